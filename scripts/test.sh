@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Command 2 of the README: install missing Debian packages, build in Release and run the
 # whole test suite with ctest; then build the unit tests with AddressSanitizer +
-# UndefinedBehaviorSanitizer and run them again (labels simulation and cli are skipped there).
+# UndefinedBehaviorSanitizer and run them again (the simulation and cli tests are not built there).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh

@@ -11,6 +11,7 @@
 #include "calibration/threshold_scoring.h"
 #include "integrators/hybrid_driver.h"
 #include "integrators/integrator.h"
+#include "integrators/simulation/run_config.h"
 #include "studies/bench/block_rover_problem.h"
 #include "studies/bench/mission_bench.h"
 #include "studies/montecarlo/result_store.h"
@@ -179,6 +180,11 @@ void RunBench(const BenchOptions& bo_in) {
               "pos err = max distance to an rtol 1e-8 reference run):\n", bo.duration_s);
   const auto mission_rows = RunMissionBench(bo.duration_s, bo.repeat);
   std::printf("%s", MissionBenchTable(mission_rows).c_str());
+  const RunConfig defaults;
+  const double Ts_us = 1e6 * defaults.sample_period_s;
+  std::printf("per-sample budgets at T_s = %.0f ms: plant 2000x real time = %.1f us, coupled 1000x = %.1f us; "
+              "'floor' = ideal sensors at rtol 1e-3 (the least a per-sample CVODE restart costs)\n",
+              Ts_us / 1e3, Ts_us / 2000, Ts_us / 1000);
   WriteFileAtomically(bo.out_dir + "/bench_missions.csv", MissionBenchCsv(mission_rows));
   std::printf("wrote %s/bench_missions.csv\n", bo.out_dir.c_str());
 

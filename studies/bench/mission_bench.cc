@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "core/plant/rover_plant_system.h"
 #include "integrators/simulation/mission_runner.h"
@@ -46,7 +47,16 @@ struct Variant {
   const char* name;
   LinearSolverKind ls;
   JacobianKind jk;
+  double rtol = 0, atol_scale = 0;  // 0: the RunConfig defaults
+  bool ideal_sensors = false;
 };
+
+double MaxAbsDifference(const TimeSeries& a, const TimeSeries& b, const std::string& column) {
+  const auto u = a.Column(column), v = b.Column(column);
+  double e = 0;
+  for (size_t i = 0; i < std::min(u.size(), v.size()); ++i) e = std::max(e, std::abs(u[i] - v[i]));
+  return e;
+}
 
 }  // namespace
 
@@ -64,22 +74,31 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
       {"dense, grouped DQ", LinearSolverKind::kDense, JacobianKind::kDifferenceQuotient},
       {"klu, analytic J", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic},
       {"klu, grouped DQ", LinearSolverKind::kSparseKlu, JacobianKind::kDifferenceQuotient},
+      {"klu, ideal sensors", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 0, 0, true},
+      {"klu, loose tol", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 1e-3, 1e-3},
+      {"floor", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 1e-3, 1e-3, true},
   };
   std::vector<MissionBenchRow> rows;
   for (const char* system : {"plant", "coupled"}) {
     RunConfig sys_cfg = base;
     sys_cfg.observer = std::string(system) == "plant" ? ObserverMode::kNone : ObserverMode::kClosedLoop;
     const int rovers = sys_cfg.observer == ObserverMode::kNone ? 1 : 2;
-    // Tight reference for the accuracy column.
-    RunConfig ref_cfg = sys_cfg;
-    ref_cfg.integrator.rtol = 1e-8;
-    ref_cfg.atol_scale = 1e-9;
-    const RunResult ref = RunMission(ref_cfg, ro);
-    const auto rx = ref.series.Column("x"), ry = ref.series.Column("y");
+    // Tight references for the accuracy columns, one per sensor setting.
+    std::optional<RunResult> reference[2];
     for (const Variant& v : variants) {
       RunConfig c = sys_cfg;
+      if (v.ideal_sensors) c.sensors = SensorParams::Ideal();
+      std::optional<RunResult>& ref = reference[v.ideal_sensors ? 1 : 0];
+      if (!ref) {
+        RunConfig ref_cfg = c;
+        ref_cfg.integrator.rtol = 1e-8;
+        ref_cfg.atol_scale = 1e-9;
+        ref = RunMission(ref_cfg, ro);
+      }
       c.integrator.linear_solver = v.ls;
       c.integrator.jacobian = v.jk;
+      if (v.rtol > 0) c.integrator.rtol = v.rtol;
+      if (v.atol_scale > 0) c.atol_scale = v.atol_scale;
       MissionBenchRow best;
       best.wall_s = 1e300;
       for (int k = 0; k < repeat; ++k) {
@@ -100,10 +119,16 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
         best.jac_time_s = v.jk == JacobianKind::kAnalytic ? s.jac_evals * rovers * jac_unit : 0.0;
         best.status = r.StatusLine();
         const auto x = r.series.Column("x"), y = r.series.Column("y");
+        const auto rx = ref->series.Column("x"), ry = ref->series.Column("y");
         best.max_position_error_m = 0;
         for (size_t i = 0; i < std::min(x.size(), rx.size()); ++i)
           best.max_position_error_m =
               std::max(best.max_position_error_m, std::hypot(x[i] - rx[i], y[i] - ry[i]));
+        if (r.monitored) {
+          best.max_heading_residual_error_rad = MaxAbsDifference(r.series, ref->series, "R_psi");
+          best.max_velocity_residual_error_mps = MaxAbsDifference(r.series, ref->series, "R_V");
+          best.max_health_error = MaxAbsDifference(r.series, ref->series, "H");
+        }
       }
       rows.push_back(best);
     }
@@ -116,18 +141,19 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
 std::string MissionBenchTable(const std::vector<MissionBenchRow>& rows) {
   std::string s;
   char line[400];
-  std::snprintf(line, sizeof line, "%-8s %-18s %8s %7s %7s %6s %8s %8s %6s %7s %6s %6s %6s %9s\n",
+  std::snprintf(line, sizeof line, "%-8s %-18s %8s %7s %7s %6s %8s %8s %6s %7s %7s %6s %6s %6s %9s %9s %9s %9s\n",
                 "system", "solver", "wall ms", "RTF", "steps", "st/smp", "rhs", "rhs(J)", "jac",
-                "setups", "%rhs", "%jac", "%cvode", "pos err m");
+                "setups", "us/smp", "%rhs", "%jac", "%cvode", "pos err m", "R_psi err", "R_V err", "H err");
   s += line;
   for (const auto& r : rows) {
     const double rest = std::max(0.0, r.wall_s - r.rhs_time_s - r.jac_time_s);
     std::snprintf(line, sizeof line,
-                  "%-8s %-18s %8.1f %7.0f %7ld %6.1f %8ld %8ld %6ld %7ld %6.0f %6.0f %6.0f %9.2e\n",
+                  "%-8s %-18s %8.1f %7.0f %7ld %6.1f %8ld %8ld %6ld %7ld %7.1f %6.0f %6.0f %6.0f %9.2e %9.2e %9.2e %9.2e\n",
                   r.system.c_str(), r.solver.c_str(), r.wall_s * 1e3, r.simulated_s / r.wall_s,
                   r.steps, static_cast<double>(r.steps) / std::max(1L, r.samples), r.rhs, r.rhs_jac,
-                  r.jac, r.setups, 100 * r.rhs_time_s / r.wall_s, 100 * r.jac_time_s / r.wall_s,
-                  100 * rest / r.wall_s, r.max_position_error_m);
+                  r.jac, r.setups, r.MicrosecondsPerSample(), 100 * r.rhs_time_s / r.wall_s,
+                  100 * r.jac_time_s / r.wall_s, 100 * rest / r.wall_s, r.max_position_error_m,
+                  r.max_heading_residual_error_rad, r.max_velocity_residual_error_mps, r.max_health_error);
     s += line;
   }
   return s;
@@ -136,13 +162,16 @@ std::string MissionBenchTable(const std::vector<MissionBenchRow>& rows) {
 std::string MissionBenchCsv(const std::vector<MissionBenchRow>& rows) {
   std::string s =
       "system,solver,wall_s,simulated_s,real_time_factor,steps,samples,rhs_evals,rhs_evals_jacobian,"
-      "jac_evals,linear_setups,rhs_time_s_est,jac_time_s_est,max_position_error_m,status\n";
+      "jac_evals,linear_setups,us_per_sample,rhs_time_s_est,jac_time_s_est,max_position_error_m,"
+      "max_heading_residual_error_rad,max_velocity_residual_error_mps,max_health_error,status\n";
   char line[512];
   for (const auto& r : rows) {
-    std::snprintf(line, sizeof line, "%s,\"%s\",%.6g,%.6g,%.6g,%ld,%ld,%ld,%ld,%ld,%ld,%.6g,%.6g,%.3e,\"%s\"\n",
+    std::snprintf(line, sizeof line,
+                  "%s,\"%s\",%.6g,%.6g,%.6g,%ld,%ld,%ld,%ld,%ld,%ld,%.4g,%.6g,%.6g,%.3e,%.3e,%.3e,%.3e,\"%s\"\n",
                   r.system.c_str(), r.solver.c_str(), r.wall_s, r.simulated_s, r.simulated_s / r.wall_s,
-                  r.steps, r.samples, r.rhs, r.rhs_jac, r.jac, r.setups, r.rhs_time_s, r.jac_time_s,
-                  r.max_position_error_m, r.status.c_str());
+                  r.steps, r.samples, r.rhs, r.rhs_jac, r.jac, r.setups, r.MicrosecondsPerSample(),
+                  r.rhs_time_s, r.jac_time_s, r.max_position_error_m, r.max_heading_residual_error_rad,
+                  r.max_velocity_residual_error_mps, r.max_health_error, r.status.c_str());
     s += line;
   }
   return s;

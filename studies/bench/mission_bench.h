@@ -7,6 +7,15 @@
 // linear setups, and where the time goes: RHS and Jacobian time estimated as counts × unit
 // cost (unit costs measured by a separate timing loop on a mid-mission state), the rest being
 // CVODE's own work (Newton iterations, LU factorisations and solves, restarts).
+//
+// Three further rows per system bound what any tuning of this architecture can reach (CVODE
+// stopped and re-initialised at every 20 ms sample, as the held voltages jump there):
+//   * "klu, ideal sensors"  default tolerances, no sensor noise: the held voltages move only as
+//                           much as the dynamics make them (the observer's own cost);
+//   * "klu, loose tol"      rtol 1e-3, atol scale 1e-3 (ten and a hundred times the defaults);
+//   * "floor"               both: the smallest transient a restart can meet.
+// Every row's accuracy is measured against an rtol 1e-8 run with the same sensors: position,
+// and for the coupled system the residuals R_psi, R_V and the health H, sample by sample.
 #pragma once
 
 #include <string>
@@ -20,7 +29,10 @@ struct MissionBenchRow {
   long steps = 0, rhs = 0, rhs_jac = 0, jac = 0, setups = 0, samples = 0;
   double rhs_time_s = 0, jac_time_s = 0;  // estimated
   double max_position_error_m = 0;        // vs the tight-tolerance reference run
+  double max_heading_residual_error_rad = 0, max_velocity_residual_error_mps = 0,
+         max_health_error = 0;            // coupled only (0 for the plant)
   std::string status;
+  double MicrosecondsPerSample() const { return 1e6 * wall_s / static_cast<double>(samples > 0 ? samples : 1); }
 };
 
 // Runs the benchmark; `repeat` = best-of count; `duration_s` caps the simulated time.

@@ -52,6 +52,28 @@ std::string ConfigErrorOf(const std::string& text) {
   return "";
 }
 
+// Every YAML file shipped under studies/ loads: study files (they have groups) as studies,
+// the others as run configs, so a renamed key cannot leave a documented command broken.
+TEST(StudySpec, EveryShippedStudyAndConfigFileLoads) {
+  int studies = 0, configs = 0;
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(ROVERHM_SOURCE_DIR) / "studies")) {
+    if (e.path().extension() != ".yaml") continue;
+    std::ifstream in(e.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    SCOPED_TRACE(e.path().string());
+    if (text.find("\ngroups:") != std::string::npos) {
+      const StudySpec s = LoadStudySpec(e.path().string());
+      EXPECT_GT(s.TotalRuns(), 0);
+      ++studies;
+    } else {
+      EXPECT_NO_THROW(LoadRunConfig(e.path().string()));
+      ++configs;
+    }
+  }
+  EXPECT_GE(studies, 3);
+  EXPECT_GE(configs, 2);
+}
+
 TEST(StudySpec, ParsesGroupsVaryAndIndices) {
   const StudySpec s = ParseStudySpec(kSmallStudy, "small.yaml", ".");
   ASSERT_EQ(s.groups.size(), 2u);

@@ -1,0 +1,36 @@
+# Is test case C (motor failure) caught within 1 s of onset, on both residuals, without false
+# alarms? Issue 4 asks for it; results/paper/README.md shows the defaults do not deliver it.
+# The randomness of paper.yaml (terrain, start pose, soil, observer model error, any wheel and
+# onset), with a 1 s detection window: "detected" in the report means an alarm within 1 s of
+# onset. Fault-free groups give the false-alarm rate of the same thresholds.
+#   roverhm montecarlo studies/montecarlo/motor_failure_1s.yaml --out results/montecarlo/motor_failure_1s/defaults
+#   roverhm montecarlo studies/montecarlo/motor_failure_1s.yaml \
+#       --config studies/montecarlo/thresholds_command_input.yaml --out results/montecarlo/motor_failure_1s/command_input
+#   roverhm montecarlo studies/montecarlo/motor_failure_1s.yaml \
+#       --config studies/montecarlo/thresholds_command_input_heading.yaml --out results/montecarlo/motor_failure_1s/command_input_heading
+seed: 2026
+quick_runs: 3
+config: {monitor: {detection: {window_s: 1}}}
+vary:
+  terrain.seed: {uniform_int: [1, 20]}
+  start.x_m: {uniform: [-2, 2]}
+  start.y_m: {uniform: [-2, 2]}
+  start.heading_deg: {normal: [0, 5]}
+  soil.peak_friction_coefficient: {uniform: [0.5, 0.7]}
+  mismatch.mass_scale: {truncated_normal: [1, 0.02, 0.95, 1.05]}
+  mismatch.motor_resistance_scale: {truncated_normal: [1, 0.03, 0.9, 1.1]}
+  mismatch.motor_torque_scale: {truncated_normal: [1, 0.02, 0.95, 1.05]}
+  mismatch.friction_scale: {truncated_normal: [1, 0.1, 0.7, 1.3]}
+groups:
+  - {name: none-straight, runs: 60, config: {mission: {kind: straight}}}
+  - {name: none-serpentine, runs: 60, config: {mission: {kind: serpentine}}}
+  - name: motor-failure-straight
+    runs: 60
+    config: {mission: {kind: straight}, faults: [{type: motor-failure}]}
+    vary: &motor
+      fault.onset_s: {uniform: [5, 25]}
+      fault.wheel: {choice: [front-left, middle-left, rear-left, front-right, middle-right, rear-right]}
+  - name: motor-failure-serpentine
+    runs: 60
+    config: {mission: {kind: serpentine}, faults: [{type: motor-failure}]}
+    vary: *motor

@@ -99,6 +99,7 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
       c.integrator.jacobian = v.jk;
       if (v.rtol > 0) c.integrator.rtol = v.rtol;
       if (v.atol_scale > 0) c.atol_scale = v.atol_scale;
+      const auto rx = ref->series.Column("x"), ry = ref->series.Column("y");
       MissionBenchRow best;
       best.wall_s = 1e300;
       for (int k = 0; k < repeat; ++k) {
@@ -119,7 +120,6 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
         best.jac_time_s = v.jk == JacobianKind::kAnalytic ? s.jac_evals * rovers * jac_unit : 0.0;
         best.status = r.StatusLine();
         const auto x = r.series.Column("x"), y = r.series.Column("y");
-        const auto rx = ref->series.Column("x"), ry = ref->series.Column("y");
         best.max_position_error_m = 0;
         for (size_t i = 0; i < std::min(x.size(), rx.size()); ++i)
           best.max_position_error_m =

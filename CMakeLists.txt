@@ -1,6 +1,6 @@
 # roverhm: stiff-ODE toolkit for rover health monitoring and fault detection.
 # Dependency direction (each layer sees only those to its left):
-#   terrain -> core -> integrators -> calibration -> studies (CLI `roverhm`)
+#   terrain -> core -> integrators -> mission -> calibration -> studies (CLI `roverhm`)
 cmake_minimum_required(VERSION 3.22)
 project(roverhm VERSION 0.1.0 LANGUAGES C CXX)
 
@@ -55,6 +55,7 @@ endfunction()
 add_subdirectory(terrain)
 add_subdirectory(core)
 add_subdirectory(integrators)
+add_subdirectory(mission)
 add_subdirectory(calibration)
 add_subdirectory(studies)
 
@@ -65,12 +66,12 @@ endif()
 
 # ---- install + export: find_package(roverhm) from another project ----
 include(CMakePackageConfigHelpers)
-set(ROVERHM_LAYERS roverhm_terrain roverhm_core roverhm_integrators roverhm_calibration roverhm_studies)
+set(ROVERHM_LAYERS roverhm_terrain roverhm_core roverhm_integrators roverhm_mission roverhm_calibration roverhm_studies)
 install(TARGETS ${ROVERHM_LAYERS} roverhm EXPORT roverhmTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(_dir terrain core integrators calibration studies)
+foreach(_dir terrain core integrators mission calibration studies)
   install(DIRECTORY ${_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/roverhm/${_dir}
     FILES_MATCHING PATTERN "*.h")
 endforeach()

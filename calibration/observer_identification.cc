@@ -12,7 +12,7 @@
 #include "core/system/hybrid_system.h"
 #include "integrators/hybrid_driver.h"
 #include "integrators/integrator.h"
-#include "integrators/simulation/mission_runner.h"
+#include "mission/mission_runner.h"
 
 namespace roverhm {
 

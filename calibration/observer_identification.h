@@ -1,5 +1,5 @@
 // Observer identification from a nominal telemetry log (Ceres): the model-error factors of the
-// fault-free observer (integrators/simulation/run_config.h ObserverMismatch: mass, motor R,
+// fault-free observer (mission/run_config.h ObserverMismatch: mass, motor R,
 // motor Kt = Ke, friction) that make the observer's rover model reproduce what the real rover
 // did, so that model mismatch stops producing residuals (and false alarms).
 //
@@ -28,7 +28,7 @@
 
 #include "calibration/fit_summary.h"
 #include "core/sim/time_series.h"
-#include "integrators/simulation/run_config.h"
+#include "mission/run_config.h"
 
 namespace roverhm {
 

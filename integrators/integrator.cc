@@ -113,7 +113,7 @@ IntegratorStats& IntegratorStats::operator+=(const IntegratorStats& o) {
   return *this;
 }
 
-std::string IntegratorStats::Brief() const {
+std::string IntegratorStats::BriefReport() const {
   std::ostringstream os;
   os << "steps=" << steps << " rhs=" << rhs_evals << " rhs(jac)=" << rhs_evals_jacobian
      << " jac=" << jac_evals << " setups=" << linear_setups << " etf=" << error_test_failures

@@ -69,7 +69,7 @@ struct IntegratorStats {
   long root_evals = 0;
   long restarts = 0;             // Reset() calls after the first initialisation
   IntegratorStats& operator+=(const IntegratorStats& o);
-  std::string Brief() const;     // one line, for logs
+  std::string BriefReport() const;     // one line, for logs
 };
 
 enum class AdvanceStatus { kReachedStop, kRootFound, kFailure };

@@ -52,7 +52,7 @@ TerrainSample PlaneTerrain::Sample(double x_m, double y_m) const {
   return sample;
 }
 
-std::string PlaneTerrain::Describe() const {
+std::string PlaneTerrain::BriefReport() const {
   std::ostringstream os;
   os.precision(6);
   if (options_.slope_rad == 0.0) {

@@ -34,7 +34,7 @@ class PlaneTerrain final : public Terrain {
 
   TerrainSample Sample(double x_m, double y_m) const override;
   TerrainBounds Bounds() const override { return options_.bounds; }
-  std::string Describe() const override;
+  std::string BriefReport() const override;
   const PlaneTerrainOptions& Options() const { return options_; }
 
  private:

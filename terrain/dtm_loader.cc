@@ -411,7 +411,7 @@ void ExportGeoTiff(const HeightField& field, const std::string& path) {
                   g.NodeX_m(g.rows - 1) + 0.5 * g.spacing_x_m, 0.0,           -g.spacing_x_m};
   if (GDALSetGeoTransform(ds.get(), gt) != CE_None) fail("cannot set the geotransform");
   if (GDALSetProjection(ds.get(), kLocalFrameWkt) != CE_None) fail("cannot set the CRS");
-  GDALSetMetadataItem(ds.get(), "ROVERHM_DESCRIPTION", field.Describe().c_str(), nullptr);
+  GDALSetMetadataItem(ds.get(), "ROVERHM_DESCRIPTION", field.BriefReport().c_str(), nullptr);
   GDALRasterBandH band = GDALGetRasterBand(ds.get(), 1);
   if (GDALSetRasterNoDataValue(band, kGeoTiffNoDataValue) != CE_None)
     fail("cannot set the no-data value");

@@ -111,7 +111,7 @@ inline constexpr float kGeoTiffNoDataValue = -3.4028226550889045e+38f;
 // Writes `field` as a single-band float32 GeoTIFF (DEFLATE) at `path`, north up: raster row 0
 // is the field's northernmost row; geotransform in the field's local metres (X = y east,
 // Y = x north) under a local engineering CRS "roverhm local frame"; no-data nodes as
-// kGeoTiffNoDataValue, declared as the band's no-data value; Describe() as metadata item
+// kGeoTiffNoDataValue, declared as the band's no-data value; BriefReport() as metadata item
 // ROVERHM_DESCRIPTION. LoadDtm(path, {reference_crs = (0, 0), origin_at_crop_centre = false})
 // reads it back on the same grid. Throws std::runtime_error with the path on failure.
 void ExportGeoTiff(const HeightField& field, const std::string& path);

@@ -399,7 +399,7 @@ TerrainSample HeightField::Sample(double x_m, double y_m) const {
   return sample;
 }
 
-std::string HeightField::Describe() const {
+std::string HeightField::BriefReport() const {
   std::ostringstream os;
   os.precision(4);
   const TerrainBounds b = Bounds();
@@ -418,7 +418,7 @@ HeightField HeightField::Crop(const TerrainBounds& roi) const {
   auto fail = [&]() {
     std::ostringstream os;
     os << "HeightField::Crop: region x [" << roi.x_min_m << ", " << roi.x_max_m << "] m, y ["
-       << roi.y_min_m << ", " << roi.y_max_m << "] m keeps fewer than 3x3 nodes of " << Describe();
+       << roi.y_min_m << ", " << roi.y_max_m << "] m keeps fewer than 3x3 nodes of " << BriefReport();
     throw std::invalid_argument(os.str());
   };
   if (!(roi.x_max_m >= roi.x_min_m) || !(roi.y_max_m >= roi.y_min_m)) fail();

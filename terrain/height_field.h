@@ -105,13 +105,13 @@ struct HeightFieldOptions {
 class HeightField final : public Terrain {
  public:
   // Validates grid and options (std::invalid_argument), fills no-data per options.fill and
-  // precomputes the interpolation coefficients. `description` prefixes Describe().
+  // precomputes the interpolation coefficients. `description` prefixes BriefReport().
   explicit HeightField(HeightGrid grid, HeightFieldOptions options = {},
                        std::string description = "height field");
 
   TerrainSample Sample(double x_m, double y_m) const override;
   TerrainBounds Bounds() const override { return geometry_.Bounds(); }
-  std::string Describe() const override;
+  std::string BriefReport() const override;
 
   // The nodes whose coordinates lie inside `roi` (inclusive, to 1e-9 of a post), as a new
   // height field with the same options. Heights are the filled values of this field and

@@ -43,7 +43,7 @@ SlopeStatistics ComputeSlopeStatistics(const Terrain& terrain, double sample_spa
   if (!(nx >= 1.0 && ny >= 1.0 && nx * ny <= kMaxSamples)) {
     std::ostringstream os;
     os << "ComputeSlopeStatistics: sample_spacing_m = " << sample_spacing_m << " over "
-       << terrain.Describe() << " gives " << nx << "x" << ny << " samples (limit " << kMaxSamples
+       << terrain.BriefReport() << " gives " << nx << "x" << ny << " samples (limit " << kMaxSamples
        << ")";
     throw std::invalid_argument(os.str());
   }
@@ -62,7 +62,7 @@ SlopeStatistics ComputeSlopeStatistics(const Terrain& terrain, double sample_spa
     }
   }
   if (slopes_deg.empty())
-    throw std::runtime_error("ComputeSlopeStatistics: no valid sample on " + terrain.Describe());
+    throw std::runtime_error("ComputeSlopeStatistics: no valid sample on " + terrain.BriefReport());
 
   SlopeStatistics stats;
   stats.samples = static_cast<long>(slopes_deg.size());

@@ -83,7 +83,7 @@ struct SyntheticTerrainOptions {
   void Validate() const;
 };
 
-// Generates the terrain described above. Describe() reads "synthetic seed=<seed> ...".
+// Generates the terrain described above. BriefReport() reads "synthetic seed=<seed> ...".
 HeightField MakeSyntheticTerrain(const SyntheticTerrainOptions& options = {});
 
 }  // namespace roverhm

@@ -38,7 +38,7 @@ class Terrain {
   virtual TerrainSample Sample(double x_m, double y_m) const = 0;
   virtual TerrainBounds Bounds() const = 0;
   // Short description for reports ("synthetic seed=7 64x64 m", "DTM file.IMG crop ...").
-  virtual std::string Describe() const = 0;
+  virtual std::string BriefReport() const = 0;
 };
 
 }  // namespace roverhm

@@ -30,14 +30,15 @@ endfunction()
 
 roverhm_test(terrain terrain LABELS terrain LIBS roverhm_terrain)
 roverhm_test(core core LABELS core LIBS roverhm_core roverhm_integrators)
-roverhm_test(integrators integrators LABELS integrators EXCLUDE simulation LIBS roverhm_integrators)
+roverhm_test(integrators integrators LABELS integrators LIBS roverhm_integrators)
+roverhm_test(mission mission LABELS mission EXCLUDE runs LIBS roverhm_mission)
 roverhm_test(calibration calibration LABELS calibration LIBS roverhm_calibration)
 roverhm_test(studies studies LABELS studies LIBS roverhm_studies)
 # Whole missions and the command line as a process (kill/resume, mpirun: needs the roverhm
 # executable) run in the release build only: under the sanitizers they take minutes and the
 # mpirun test cannot run, so the asan build does not define them at all.
 if(NOT ROVERHM_SANITIZE)
-  roverhm_test(simulation integrators/simulation LABELS simulation LIBS roverhm_integrators)
+  roverhm_test(simulation mission/runs LABELS simulation LIBS roverhm_mission)
   roverhm_test(cli cli LABELS cli LIBS roverhm_studies)
   add_dependencies(roverhm_cli_test roverhm)
 endif()

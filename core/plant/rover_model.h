@@ -129,21 +129,21 @@ struct RoverWorkspace {
 struct WheelOutputs {
   Eigen::Vector3d contact_point_NED_m = Eigen::Vector3d::Zero();  // body-fixed probe
   double penetration_m = 0.0;                                     // delta_i incl. suspension offset
-  double penetration_rate_mps = 0.0;    // delta_i' incl. quasi-static suspension motion
+  double penetration_rate_m_s = 0.0;    // delta_i' incl. quasi-static suspension motion
   double elastic_force_N = 0.0;         // f(delta_i) (vertical-penetration law)
   double damping_force_N = 0.0;         // d_i
   double normal_force_N = 0.0;          // elastic normal load N_i = f sqrt(1 + |grad h|^2)
   double total_normal_force_N = 0.0;    // (f + d) sqrt(1 + |grad h|^2)
   double slip = 0.0;                    // s (dimensionless)
-  double longitudinal_speed_mps = 0.0;  // contact velocity along the wheel heading
-  double lateral_speed_mps = 0.0;       // contact velocity along t x n (to the right)
-  double rim_speed_mps = 0.0;           // r omega_eff
+  double longitudinal_speed_m_s = 0.0;  // contact velocity along the wheel heading
+  double lateral_speed_m_s = 0.0;       // contact velocity along t x n (to the right)
+  double rim_speed_m_s = 0.0;           // r omega_eff
   double longitudinal_force_N = 0.0;    // F_t (along heading, on the body)
   double lateral_force_N = 0.0;         // F_l
   double rolling_resistance_torque_Nm = 0.0;
   double motor_torque_Nm = 0.0;          // at the wheel, after the gear
   double efficiency = 1.0;               // eta(i)
-  double motor_shaft_speed_radps = 0.0;  // gear_ratio x omega_eff
+  double motor_shaft_speed_rad_s = 0.0;  // gear_ratio x omega_eff
   bool terrain_valid = true;             // sample valid and probe inside terrain bounds
 };
 
@@ -187,10 +187,10 @@ struct RoverPowerTerms {
 
 struct RoverOutputs {
   // Specific force at the CoM in B (what an accelerometer measures): non-gravitational force / m.
-  Eigen::Vector3d specific_force_B_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d specific_force_B_m_s2 = Eigen::Vector3d::Zero();
   // Gravity-compensated acceleration in B: specific force + gravity = v' + w x v.
-  Eigen::Vector3d acceleration_B_mps2 = Eigen::Vector3d::Zero();
-  Eigen::Vector3d velocity_NED_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration_B_m_s2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_NED_m_s = Eigen::Vector3d::Zero();
   std::array<WheelOutputs, kWheelCount> wheels{};
   bool all_contacts_valid = true;
   int invalid_contact_count = 0;

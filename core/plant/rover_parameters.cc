@@ -151,11 +151,11 @@ void SuspensionJointParameters::Validate(const std::string& context) const {
 void TractionParameters::Validate(const std::string& context) const {
   RequirePositive(context, "peak_friction_coefficient", peak_friction_coefficient);
   RequirePositive(context, "slip_scale", slip_scale);
-  RequirePositive(context, "slip_regularisation_mps", slip_regularisation_mps);
+  RequirePositive(context, "slip_regularisation_m_s", slip_regularisation_m_s);
   RequireNonNegative(context, "lateral_friction_coefficient", lateral_friction_coefficient);
-  RequirePositive(context, "lateral_smoothing_mps", lateral_smoothing_mps);
+  RequirePositive(context, "lateral_smoothing_m_s", lateral_smoothing_m_s);
   RequireNonNegative(context, "rolling_resistance_coefficient", rolling_resistance_coefficient);
-  RequirePositive(context, "rolling_resistance_smoothing_mps", rolling_resistance_smoothing_mps);
+  RequirePositive(context, "rolling_resistance_smoothing_m_s", rolling_resistance_smoothing_m_s);
 }
 
 void BodyDampingParameters::Validate(const std::string& context) const {
@@ -216,7 +216,7 @@ void RoverParameters::Validate(const std::string& context) const {
     Fail(context, "body.com_height_m", body.com_height_m,
          "must exceed geometry.wheel_radius_m (" + Format(geometry.wheel_radius_m) +
              "): the CoM cannot sit below the wheel centres");
-  RequirePositive(context, "gravity_mps2", gravity_mps2);
+  RequirePositive(context, "gravity_m_s2", gravity_m_s2);
   if (!(tip_over_limit_rad > 0.0 && tip_over_limit_rad < 1.5707963267948966))
     Fail(context, "tip_over_limit_rad", tip_over_limit_rad,
          "must lie in (0, pi/2): the Euler transform is singular at pitch = +-pi/2");

@@ -131,11 +131,11 @@ struct SuspensionJointParameters {
 struct TractionParameters {
   double peak_friction_coefficient = 0.6;          // mu_max, > 0
   double slip_scale = 0.15;                        // s0, > 0 (76% of mu_max at s = s0)
-  double slip_regularisation_mps = 0.01;           // v_eps, > 0
+  double slip_regularisation_m_s = 0.01;           // v_eps, > 0
   double lateral_friction_coefficient = 0.4;       // mu_lat, >= 0
-  double lateral_smoothing_mps = 0.02;             // v_lat, > 0
+  double lateral_smoothing_m_s = 0.02;             // v_lat, > 0
   double rolling_resistance_coefficient = 0.05;    // C_rr, >= 0 (loose regolith)
-  double rolling_resistance_smoothing_mps = 0.01;  // v_rr, > 0
+  double rolling_resistance_smoothing_m_s = 0.01;  // v_rr, > 0
   void Validate(const std::string& context = "traction") const;
 };
 
@@ -201,13 +201,13 @@ struct RoverParameters {
   TractionParameters traction;
   BodyDampingParameters damping;
   MotorParameters motor;
-  double gravity_mps2 = 3.721;                     // Mars; > 0
+  double gravity_m_s2 = 3.721;                     // Mars; > 0
   double tip_over_limit_rad = 0.7853981633974483;  // |roll| or |pitch| limit (45 deg), (0, pi/2)
 
   // Wheel-bottom point of wheel i in B (the body-fixed contact probe):
   // (wheel_x, wheel_y, com_height_m).
   Eigen::Vector3d ContactProbe_B(int wheel_index) const;
-  double Weight_N() const { return body.mass_kg * gravity_mps2; }
+  double Weight_N() const { return body.mass_kg * gravity_m_s2; }
   void Validate(const std::string& context = "rover") const;
 };
 

@@ -28,8 +28,8 @@ Wheel ParseWheel(const std::string& name) {
 
 std::vector<std::string> RoverState::StateNames(const std::string& prefix) {
   std::vector<std::string> names = {"x_m",   "y_m",   "z_m",   "roll_rad", "pitch_rad", "yaw_rad",
-                                    "u_mps", "v_mps", "w_mps", "p_radps",  "q_radps",   "r_radps"};
-  for (const char* w : kWheelNames) names.push_back(std::string("omega_") + w + "_radps");
+                                    "u_m_s", "v_m_s", "w_m_s", "p_rad_s",  "q_rad_s",   "r_rad_s"};
+  for (const char* w : kWheelNames) names.push_back(std::string("omega_") + w + "_rad_s");
   for (const char* w : kWheelNames) names.push_back(std::string("current_") + w + "_A");
   for (auto& n : names) n = prefix + n;
   return names;

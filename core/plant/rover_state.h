@@ -74,7 +74,7 @@ struct RoverState {
   // 10·scale for wheel speeds (~4 rad/s) and motor currents (~1 A).
   static std::vector<double> AbsoluteTolerances(double scale);
 
-  // CSV column names (dim kSize), e.g. "x_m", "roll_rad", "u_mps", "omega_front-left_radps",
+  // CSV column names (dim kSize), e.g. "x_m", "roll_rad", "u_m_s", "omega_front-left_rad_s",
   // "current_front-left_A"; `prefix` is prepended to each ("observer." -> "observer.x_m").
   static std::vector<std::string> StateNames(const std::string& prefix = "");
   // SI unit of each state (dim kSize): "m", "rad", "m/s", "rad/s", "A".

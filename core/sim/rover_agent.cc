@@ -97,7 +97,7 @@ TrueSignals RoverAgent::CalcTruth(const Eigen::Ref<const Eigen::VectorXd>& x_ful
   // ψ̇ = (q sin φ + r cos φ) / cos θ  (ZYX Euler rate).
   s.yaw_rate_rad_s = (x[RoverState::kQ] * std::sin(phi) + x[RoverState::kR] * std::cos(phi)) /
                      std::cos(th);
-  s.forward_accel_m_s2 = out->acceleration_B_mps2.x();
+  s.forward_accel_m_s2 = out->acceleration_B_m_s2.x();
   s.x_m = x[RoverState::kX];
   s.y_m = x[RoverState::kY];
   s.speed_m_s = x[RoverState::kU];

@@ -11,7 +11,7 @@
 #include "calibration/threshold_scoring.h"
 #include "integrators/hybrid_driver.h"
 #include "integrators/integrator.h"
-#include "integrators/simulation/run_config.h"
+#include "mission/run_config.h"
 #include "studies/bench/block_rover_problem.h"
 #include "studies/bench/mission_bench.h"
 #include "studies/montecarlo/result_store.h"

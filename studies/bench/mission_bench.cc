@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "core/plant/rover_plant_system.h"
-#include "integrators/simulation/mission_runner.h"
+#include "mission/mission_runner.h"
 
 namespace roverhm {
 
@@ -118,7 +118,7 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
         best.samples = r.report.samples;
         best.rhs_time_s = (s.rhs_evals + s.rhs_evals_jacobian) * rovers * rhs_unit;
         best.jac_time_s = v.jk == JacobianKind::kAnalytic ? s.jac_evals * rovers * jac_unit : 0.0;
-        best.status = r.StatusLine();
+        best.status = r.BriefReport();
         const auto x = r.series.Column("x"), y = r.series.Column("y");
         best.max_position_error_m = 0;
         for (size_t i = 0; i < std::min(x.size(), rx.size()); ++i)
@@ -126,7 +126,7 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
               std::max(best.max_position_error_m, std::hypot(x[i] - rx[i], y[i] - ry[i]));
         if (r.monitored) {
           best.max_heading_residual_error_rad = MaxAbsDifference(r.series, ref->series, "R_psi");
-          best.max_velocity_residual_error_mps = MaxAbsDifference(r.series, ref->series, "R_V");
+          best.max_velocity_residual_error_m_s = MaxAbsDifference(r.series, ref->series, "R_V");
           best.max_health_error = MaxAbsDifference(r.series, ref->series, "H");
         }
       }
@@ -153,7 +153,7 @@ std::string MissionBenchTable(const std::vector<MissionBenchRow>& rows) {
                   r.steps, static_cast<double>(r.steps) / std::max(1L, r.samples), r.rhs, r.rhs_jac,
                   r.jac, r.setups, r.MicrosecondsPerSample(), 100 * r.rhs_time_s / r.wall_s,
                   100 * r.jac_time_s / r.wall_s, 100 * rest / r.wall_s, r.max_position_error_m,
-                  r.max_heading_residual_error_rad, r.max_velocity_residual_error_mps, r.max_health_error);
+                  r.max_heading_residual_error_rad, r.max_velocity_residual_error_m_s, r.max_health_error);
     s += line;
   }
   return s;
@@ -163,7 +163,7 @@ std::string MissionBenchCsv(const std::vector<MissionBenchRow>& rows) {
   std::string s =
       "system,solver,wall_s,simulated_s,real_time_factor,steps,samples,rhs_evals,rhs_evals_jacobian,"
       "jac_evals,linear_setups,us_per_sample,rhs_time_s_est,jac_time_s_est,max_position_error_m,"
-      "max_heading_residual_error_rad,max_velocity_residual_error_mps,max_health_error,status\n";
+      "max_heading_residual_error_rad,max_velocity_residual_error_m_s,max_health_error,status\n";
   char line[512];
   for (const auto& r : rows) {
     std::snprintf(line, sizeof line,
@@ -171,7 +171,7 @@ std::string MissionBenchCsv(const std::vector<MissionBenchRow>& rows) {
                   r.system.c_str(), r.solver.c_str(), r.wall_s, r.simulated_s, r.simulated_s / r.wall_s,
                   r.steps, r.samples, r.rhs, r.rhs_jac, r.jac, r.setups, r.MicrosecondsPerSample(),
                   r.rhs_time_s, r.jac_time_s, r.max_position_error_m, r.max_heading_residual_error_rad,
-                  r.max_velocity_residual_error_mps, r.max_health_error, r.status.c_str());
+                  r.max_velocity_residual_error_m_s, r.max_health_error, r.status.c_str());
     s += line;
   }
   return s;

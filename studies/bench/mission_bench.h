@@ -29,7 +29,7 @@ struct MissionBenchRow {
   long steps = 0, rhs = 0, rhs_jac = 0, jac = 0, setups = 0, samples = 0;
   double rhs_time_s = 0, jac_time_s = 0;  // estimated
   double max_position_error_m = 0;        // vs the tight-tolerance reference run
-  double max_heading_residual_error_rad = 0, max_velocity_residual_error_mps = 0,
+  double max_heading_residual_error_rad = 0, max_velocity_residual_error_m_s = 0,
          max_health_error = 0;            // coupled only (0 for the plant)
   std::string status;
   double MicrosecondsPerSample() const { return 1e6 * wall_s / static_cast<double>(samples > 0 ? samples : 1); }

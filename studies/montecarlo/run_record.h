@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "integrators/simulation/mission_runner.h"
+#include "mission/mission_runner.h"
 #include "studies/montecarlo/study_spec.h"
 
 namespace roverhm {

@@ -8,7 +8,7 @@
 #include <mpi.h>
 #endif
 
-#include "integrators/simulation/mission_runner.h"
+#include "mission/mission_runner.h"
 #include "studies/io/progress.h"
 
 namespace roverhm {

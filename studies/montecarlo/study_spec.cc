@@ -277,7 +277,7 @@ const std::vector<std::string>& StudyVaryKeys() {
   return keys;
 }
 
-std::string Distribution::Describe() const {
+std::string Distribution::BriefReport() const {
   std::ostringstream os;
   auto list = [&](const char* name) {
     os << name << "(";
@@ -365,7 +365,7 @@ std::string StudySpec::Fingerprint() const {
   for (double s : roc_scales) os << " " << Num(s);
   for (const StudyGroup& g : groups) {
     os << "\ngroup " << g.name << "\n" << WriteRunConfig(g.config);
-    for (const auto& [k, d] : g.vary) os << "vary " << k << " = " << d.Describe() << "\n";
+    for (const auto& [k, d] : g.vary) os << "vary " << k << " = " << d.BriefReport() << "\n";
   }
   return Hash(os.str());
 }

@@ -6,7 +6,7 @@
 //   seed: 2024             # study seed. Run i's randomness = f(seed, i, stream name) only
 //   base: run.yaml         # RunConfig file every run starts from (path relative to the study file)
 //   config: {...}          # inline RunConfig overrides on top of `base` (RunConfig YAML layout,
-//                          # integrators/simulation/run_config.h)
+//                          # mission/run_config.h)
 //   quick_runs: 3          # runs per group with --quick (CI size)
 //   roc_scales: [0.5, 1, 2]  # threshold scale factors for the ROC curves (default 0.25…4, 17 log-spaced)
 //   vary: {KEY: DIST, ...} # distributions applied to every group
@@ -51,7 +51,7 @@
 #include <string>
 #include <vector>
 
-#include "integrators/simulation/run_config.h"
+#include "mission/run_config.h"
 
 namespace roverhm {
 
@@ -63,7 +63,7 @@ struct Distribution {
   std::vector<double> weights;         // kChoice: normalised cumulative weights
   std::string where;                   // file:line:col of the definition, for messages
   // Text form for fingerprints and reports: "uniform(3, 20)".
-  std::string Describe() const;
+  std::string BriefReport() const;
 };
 
 // One sampled value: numeric, or text (choice of names).

@@ -193,7 +193,7 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
            Fmt(r.health_min, "%.4f") + "," + Fmt(r.health_min_time_s, "%.3f") + "," +
            (std::isfinite(r.health_min_after_onset) ? Fmt(r.health_min_after_onset, "%.4f") : "") + "," +
            (std::isfinite(r.health_min_after_onset) ? Fmt(r.health_min_after_onset_time_s, "%.3f") : "") + ",\"" +
-           r.StatusLine() + "\"\n";
+           r.BriefReport() + "\"\n";
   }
   WriteFileAtomically(out_dir + "/summary.md", md);
   WriteFileAtomically(out_dir + "/summary.csv", csv);
@@ -220,7 +220,7 @@ void Reproduce(const ReproduceOptions& o) {
         if (!o.quiet) {
           std::lock_guard<std::mutex> lock(io);
           std::fprintf(stderr, "reproduce: %-10s %-36s %s (%.2f s wall)\n", cases[i].mission.c_str(),
-                       cases[i].label.c_str(), cases[i].result.StatusLine().c_str(),
+                       cases[i].label.c_str(), cases[i].result.BriefReport().c_str(),
                        cases[i].result.report.wall_s);
         }
       } catch (const std::exception& e) {

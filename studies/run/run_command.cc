@@ -93,7 +93,7 @@ void RenderPathPlot(const RunResult& r, const RunConfig& c, const Terrain& terra
 }
 
 void Report(const RunResult& r, const std::string& out) {
-  std::printf("status: %s\n", r.StatusLine().c_str());
+  std::printf("status: %s\n", r.BriefReport().c_str());
   std::printf("mission: %s%s\n", r.outcome.completed ? "completed at t = " : "not completed",
               r.outcome.completed ? (std::to_string(r.outcome.completion_time_s).substr(0, 6) + " s").c_str() : "");
   if (r.monitored) {

@@ -5,7 +5,7 @@
 namespace roverhm {
 
 void RunFlags::Register(CLI::App* cmd) {
-  cmd->add_option("config", config_path, "YAML configuration (see integrators/simulation/run_config.h)")
+  cmd->add_option("config", config_path, "YAML configuration (see mission/run_config.h)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--scenario", scenario, "Mission: straight|serpentine")
       ->check(CLI::IsMember({"straight", "serpentine"}));

@@ -7,7 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "integrators/simulation/run_config.h"
+#include "mission/run_config.h"
 
 namespace roverhm {
 

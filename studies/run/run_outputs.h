@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "integrators/simulation/mission_runner.h"
+#include "mission/mission_runner.h"
 
 namespace roverhm {
 

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "calibration/observer_identification.h"
-#include "integrators/simulation/mission_runner.h"
+#include "mission/mission_runner.h"
 
 namespace roverhm {
 namespace {
@@ -25,7 +25,7 @@ TEST(ObserverIdentification, RecoversAKnownModelErrorFromTelemetry) {
 #endif
   const RunConfig c = WrongObserver();
   const RunResult run = RunMission(c);
-  ASSERT_TRUE(run.ok()) << run.StatusLine();
+  ASSERT_TRUE(run.ok()) << run.BriefReport();
   const DriveLog log = DriveLogFromSeries(run.series, c.sample_period_s);
   ObserverIdentificationOptions o;
   o.fit_torque = o.fit_friction = false;  // two factors: mass (acceleration) and R (cruise)

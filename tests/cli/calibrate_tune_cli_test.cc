@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "integrators/simulation/run_config.h"
+#include "mission/run_config.h"
 
 namespace roverhm {
 namespace {

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/guidance/angles.h"
-#include "integrators/simulation/run_config.h"
+#include "mission/run_config.h"
 #include "studies/io/yaml_json.h"
 #include "studies/run/run_flags.h"
 #include "studies/run/run_outputs.h"

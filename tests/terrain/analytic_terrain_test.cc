@@ -61,7 +61,7 @@ TEST(PlaneTerrainTest, FlatIsLevelAndValidOnlyInsideBounds) {
   const TerrainSample outside = flat.Sample(b.x_max_m + 1.0, 0.0);
   EXPECT_FALSE(outside.valid);
   EXPECT_EQ(outside.height_m, 3.0);
-  EXPECT_NE(flat.Describe().find("flat"), std::string::npos);
+  EXPECT_NE(flat.BriefReport().find("flat"), std::string::npos);
 }
 
 TEST(PlaneTerrainTest, ValidateNamesOffendingField) {

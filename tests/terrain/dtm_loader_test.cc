@@ -227,7 +227,7 @@ TEST_F(DtmLoaderTest, LoadsProjectedPds3NorthUpWithTrueScale) {
   EXPECT_NEAR(centre.y(), report.reference_crs.y(), 1e-6);
   EXPECT_NEAR(centre.x() - sw.x(), 4.5 * image.map_scale_m, 1e-6);  // CRS metres, not true
   EXPECT_NEAR(centre.y() - sw.y(), 5.5 * image.map_scale_m, 1e-6);
-  EXPECT_NE(field.Describe().find("DTEEC_TEST.IMG"), std::string::npos) << field.Describe();
+  EXPECT_NE(field.BriefReport().find("DTEEC_TEST.IMG"), std::string::npos) << field.BriefReport();
 }
 
 TEST_F(DtmLoaderTest, WithoutTrueScaleUsesProjectedMetresAndChosenOrigin) {

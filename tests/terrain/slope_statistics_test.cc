@@ -42,7 +42,7 @@ class RampedSlopes final : public Terrain {
     return s;
   }
   TerrainBounds Bounds() const override { return {0.0, 99.0, 0.0, 0.0}; }
-  std::string Describe() const override { return "ramped slopes"; }
+  std::string BriefReport() const override { return "ramped slopes"; }
 };
 
 TEST(SlopeStatisticsTest, PercentilesAreNearestRank) {

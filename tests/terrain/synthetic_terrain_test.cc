@@ -24,7 +24,7 @@ TEST(SyntheticTerrainTest, DefaultGridIsCentredEightyMetreSquare) {
   EXPECT_DOUBLE_EQ(field.Bounds().x_min_m, -40.0);
   EXPECT_DOUBLE_EQ(field.Bounds().y_max_m, 40.0);
   EXPECT_EQ(field.NoDataNodeCount(), 0);
-  EXPECT_NE(field.Describe().find("synthetic seed=1"), std::string::npos) << field.Describe();
+  EXPECT_NE(field.BriefReport().find("synthetic seed=1"), std::string::npos) << field.BriefReport();
 }
 
 TEST(SyntheticTerrainTest, SameSeedGivesIdenticalHeightsOtherSeedsDiffer) {

@@ -69,7 +69,7 @@ double ClosedFormSteadySpeed(const RoverParameters& p, double V, double grade_ra
     for (int it = 0; it < 60; ++it) {  // g(om) = r om - v - s D(om)
       const double rim = r * om;
       const double D = std::sqrt(0.5 * (rim * rim + v * v) +
-                                 T.slip_regularisation_mps * T.slip_regularisation_mps);
+                                 T.slip_regularisation_m_s * T.slip_regularisation_m_s);
       const double g = rim - v - s * D;
       const double dg = r - s * 0.5 * r * rim / D;
       om -= g / dg;
@@ -81,7 +81,7 @@ double ClosedFormSteadySpeed(const RoverParameters& p, double V, double grade_ra
     const double i = (V - M.back_emf_constant_Vs_per_rad * om) / M.resistance_ohm;
     return M.Efficiency(i) * M.torque_constant_Nm_per_A * i - M.viscous_friction_Nms_per_rad * om -
            r * T.rolling_resistance_coefficient * N *
-               std::tanh(r * om / T.rolling_resistance_smoothing_mps) -
+               std::tanh(r * om / T.rolling_resistance_smoothing_m_s) -
            r * Ft;
   };
   double lo = 0.01, hi = 2.0;  // residual > 0 at lo (accelerating), < 0 at hi

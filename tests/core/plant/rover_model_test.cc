@@ -324,12 +324,12 @@ TEST(RoverModelOutputs, AccelerometerReadsGravityAtRestAndGravityCompensatedZero
   const Vec x = model->CalcRestingState(0, 0, 0, ws);  // facing uphill, pitched up 0.1 rad
   RoverOutputs out;
   model->CalcOutputs(RoverInputs::Uniform(0), PlantFaultState{}, x, ws, &out);
-  const double g = model->parameters().gravity_mps2;
+  const double g = model->parameters().gravity_m_s2;
   EXPECT_NEAR(x(RoverState::kPitch), 0.1, 1e-3);
   // Specific force balances gravity in the body's z: about -g cos(theta).
-  EXPECT_NEAR(out.specific_force_B_mps2(2), -g * std::cos(x(RoverState::kPitch)), 1e-6);
+  EXPECT_NEAR(out.specific_force_B_m_s2(2), -g * std::cos(x(RoverState::kPitch)), 1e-6);
   // Compensated x acceleration equals the actual u' (the rover starts to creep back).
-  EXPECT_NEAR(out.acceleration_B_mps2(0), out.state_derivative(RoverState::kU), 1e-12);
+  EXPECT_NEAR(out.acceleration_B_m_s2(0), out.state_derivative(RoverState::kU), 1e-12);
 }
 
 TEST(RoverPlantSystem, ExposesJacobianPatternRootsAndValidatesFaults) {

@@ -69,7 +69,7 @@ TEST(RoverParameters, DefaultGeometryIsSmallPer) {
   EXPECT_LE(p.geometry.length_m, 0.7);
   EXPECT_NEAR(p.geometry.TrackWidth(), 0.42, 1e-12);
   EXPECT_NEAR(p.geometry.Wheelbase(), 0.50, 1e-12);
-  EXPECT_DOUBLE_EQ(p.gravity_mps2, 3.721);
+  EXPECT_DOUBLE_EQ(p.gravity_m_s2, 3.721);
 }
 
 TEST(RoverParameters, RejectsNonPhysicalValuesNamingFieldAndValue) {
@@ -114,8 +114,8 @@ TEST(RoverParameters, RejectsNonPhysicalValuesNamingFieldAndValue) {
                  {"efficiency_floor", "0.9"});
   ExpectRejected(With([](RoverParameters& p) { p.motor.wheel_inertia_kgm2 = 0.0; }),
                  {"wheel_inertia_kgm2"});
-  ExpectRejected(With([](RoverParameters& p) { p.gravity_mps2 = 0.0; }),
-                 {"rover.gravity_mps2", "= 0"});
+  ExpectRejected(With([](RoverParameters& p) { p.gravity_m_s2 = 0.0; }),
+                 {"rover.gravity_m_s2", "= 0"});
   ExpectRejected(With([](RoverParameters& p) { p.tip_over_limit_rad = 1.6; }),
                  {"tip_over_limit_rad", "1.6", "pi/2"});
   ExpectRejected(With([](RoverParameters& p) { p.body.com_height_m = 0.05; }),

@@ -27,7 +27,7 @@ class WavyTerrain final : public Terrain {
     return s;
   }
   TerrainBounds Bounds() const override { return {-1e4, 1e4, -1e4, 1e4}; }
-  std::string Describe() const override { return "wavy test terrain"; }
+  std::string BriefReport() const override { return "wavy test terrain"; }
 
  private:
   double a_, kx_, ky_, ph_, sx_;
@@ -49,7 +49,7 @@ class BumpTerrain final : public Terrain {
     return s;
   }
   TerrainBounds Bounds() const override { return {-1e4, 1e4, -1e4, 1e4}; }
-  std::string Describe() const override { return "bump test terrain"; }
+  std::string BriefReport() const override { return "bump test terrain"; }
 
  private:
   double x0_, y0_, h_, s_;

@@ -4,7 +4,7 @@
 // the rover compensates, and all of this for onsets, magnitudes and seeds other than the
 // paper's. Missions are cut short (duration 12–20 s) to keep the suite fast; the physics is
 // the full coupled rover + observer + monitor integrated by CVODE.
-#include "integrators/simulation/mission_runner.h"
+#include "mission/mission_runner.h"
 
 #include <cmath>
 
@@ -66,7 +66,7 @@ constexpr double kMaxDelay_s = 1.0;
 TEST(MissionRunner, FaultFreeRunsRaiseNoAdaptiveAlarm) {
   for (uint64_t seed : {1u, 2u, 3u}) {
     const RunResult r = Simulate(Straight(20.0, seed));
-    ASSERT_TRUE(r.ok()) << r.StatusLine();
+    ASSERT_TRUE(r.ok()) << r.BriefReport();
     EXPECT_FALSE(r.heading.adaptive.any_alarm) << "seed " << seed << " at " << r.heading.adaptive.first_alarm_s;
     EXPECT_FALSE(r.velocity.adaptive.any_alarm) << "seed " << seed << " at " << r.velocity.adaptive.first_alarm_s;
     EXPECT_FALSE(r.heading.adaptive.false_alarm);
@@ -78,7 +78,7 @@ TEST(MissionRunner, SerpentineFaultFreeRaisesNoAdaptiveAlarm) {
   c.mission = MakeMission(MissionKind::kSerpentine);
   c.mission.duration_s = 45.0;  // through the first two planned turns (~41 s)
   const RunResult r = Simulate(c);
-  ASSERT_TRUE(r.ok()) << r.StatusLine();
+  ASSERT_TRUE(r.ok()) << r.BriefReport();
   EXPECT_GE(r.series.Column("target_index").back(), 2);  // two waypoints collected
   EXPECT_FALSE(r.heading.adaptive.any_alarm) << r.heading.adaptive.first_alarm_s;
   EXPECT_FALSE(r.velocity.adaptive.any_alarm) << r.velocity.adaptive.first_alarm_s;
@@ -96,7 +96,7 @@ TEST_P(GyroOffsetDetection, HeadingAlarmWithinOneSecondAndNoneBefore) {
   RunConfig c = Straight(g.onset_s + 6.0, g.seed);
   c.faults = {GyroOffset(g.onset_s, g.magnitude_deg)};
   const RunResult r = Simulate(c);
-  ASSERT_TRUE(r.ok()) << r.StatusLine();
+  ASSERT_TRUE(r.ok()) << r.BriefReport();
   const DetectionResult& d = r.heading.adaptive;
   EXPECT_TRUE(d.detected);
   EXPECT_FALSE(d.false_alarm) << "alarm before onset at " << d.first_alarm_s;
@@ -114,7 +114,7 @@ TEST(MissionRunner, HealthRecoversAfterGyroOffsetIsCompensated) {
   RunConfig c = Straight(30.0, 1);
   c.faults = {GyroOffset(5.0, 10.0)};
   const RunResult r = Simulate(c);
-  ASSERT_TRUE(r.ok()) << r.StatusLine();
+  ASSERT_TRUE(r.ok()) << r.BriefReport();
   const double before = MeanOver(r, "H", 3.0, 5.0);
   const double after = MeanOver(r, "H", 20.0, 30.0);
   // "Returns near its pre-fault level": within 0.05 (the recovery band ε of MODEL.md §8) or
@@ -131,7 +131,7 @@ TEST(MissionRunner, MotorFailureLowersHealthAtOnsetAndLocksTheWheel) {
     f.wheel = Index(w);
     c.faults = {f};
     const RunResult r = Simulate(c);
-    ASSERT_TRUE(r.ok()) << r.StatusLine();
+    ASSERT_TRUE(r.ok()) << r.BriefReport();
     const double before = MeanOver(r, "H", 3.0, 5.0);
     const double dip = [&] {
       const auto t = r.series.Column("t"), h = r.series.Column("H");
@@ -152,7 +152,7 @@ TEST(MissionRunner, OpenLoopObserverFollowsTheRoversCommands) {
   RunConfig c = Straight(12.0, 1);
   c.observer = ObserverMode::kOpenLoop;
   const RunResult r = Simulate(c);
-  ASSERT_TRUE(r.ok()) << r.StatusLine();
+  ASSERT_TRUE(r.ok()) << r.BriefReport();
   const auto vl = r.series.Column("v_left"), ovl = r.series.Column("observer.v_left");
   for (size_t i = 0; i < vl.size(); ++i) ASSERT_EQ(vl[i], ovl[i]) << "row " << i;
   EXPECT_FALSE(r.heading.adaptive.any_alarm);
@@ -168,7 +168,7 @@ TEST(MissionRunner, SameConfigGivesBitIdenticalSeries) {
 
 TEST(MissionRunner, MissionCompletesOnTheDefaultTerrain) {
   const RunResult r = Simulate(Straight(60.0, 1));
-  ASSERT_TRUE(r.ok()) << r.StatusLine();
+  ASSERT_TRUE(r.ok()) << r.BriefReport();
   EXPECT_TRUE(r.outcome.completed) << r.outcome.stop_reason;
   EXPECT_LT(r.outcome.completion_time_s, 60.0);
 }
@@ -179,7 +179,7 @@ TEST(MissionRunner, GyroOffsetTurnsTheTrueHeadingByTheOffset) {
   RunConfig c = Straight(16.0, 1);
   c.faults = {GyroOffset(5.0, 10.0)};
   const RunResult r = Simulate(c);
-  ASSERT_TRUE(r.ok()) << r.StatusLine();
+  ASSERT_TRUE(r.ok()) << r.BriefReport();
   const auto t = r.series.Column("t"), yaw = r.series.Column("yaw"),
              oyaw = r.series.Column("observer.yaw");
   for (size_t i = 0; i < t.size(); ++i) {
@@ -204,7 +204,7 @@ TEST(MissionRunner, CompletesOnADtmFixture) {
   RunOptions o;  // terrain built from the config: the GDAL path
   const RunResult r = RunMission(c, o);
   std::filesystem::remove(path);
-  ASSERT_TRUE(r.ok()) << r.StatusLine();
+  ASSERT_TRUE(r.ok()) << r.BriefReport();
   EXPECT_TRUE(r.outcome.completed) << r.outcome.stop_reason;
   EXPECT_NE(r.terrain_description.find("mission_fixture_dtm.tif"), std::string::npos)
       << r.terrain_description;
@@ -222,9 +222,9 @@ TEST(MissionRunner, LeavingTheTerrainIsAReportedStatus) {
   const RunResult r = RunMission(c, RunOptions{});
   EXPECT_FALSE(r.outcome.completed);
   EXPECT_NE(r.report.status, HybridStatus::kCompleted);
-  EXPECT_NE(r.report.status, HybridStatus::kSolverFailure) << r.StatusLine();
-  EXPECT_NE(r.StatusLine().find("terrain"), std::string::npos) << r.StatusLine();
-  EXPECT_NE(r.StatusLine().find("t = "), std::string::npos) << r.StatusLine();
+  EXPECT_NE(r.report.status, HybridStatus::kSolverFailure) << r.BriefReport();
+  EXPECT_NE(r.BriefReport().find("terrain"), std::string::npos) << r.BriefReport();
+  EXPECT_NE(r.BriefReport().find("t = "), std::string::npos) << r.BriefReport();
   EXPECT_LT(r.report.t_end_s, 60.0);
   for (double v : r.series.Column("x")) EXPECT_TRUE(std::isfinite(v));
 }

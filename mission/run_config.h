@@ -10,7 +10,7 @@
 //   terrain:   {source: synthetic|<DTM path>, synthetic: {seed, size_x_m, size_y_m,
 //               spacing_m, fbm_rms_m, crater_count, rock_count},
 //               dtm: {band, crop_m: [x_min, x_max, y_min, y_max], no_data_fill: none|nearest|laplace}}
-//   rover:     {preset: default|glasgow-motor, mass_kg, gravity_mps2, wheel_radius_m,
+//   rover:     {preset: default|glasgow-motor, mass_kg, gravity_m_s2, wheel_radius_m,
 //               peak_friction_coefficient, motor: {resistance_ohm, inductance_H,
 //               torque_constant_Nm_per_A, back_emf_constant_Vs_per_rad, viscous_friction_Nms_per_rad}}
 //   observer:  {mode: closed_loop|open_loop|none (no observer, no monitor), mismatch: {mass_scale, motor_resistance_scale,

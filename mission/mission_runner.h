@@ -16,7 +16,7 @@
 #include "core/sim/mission_system.h"
 #include "core/sim/time_series.h"
 #include "integrators/hybrid_driver.h"
-#include "integrators/simulation/run_config.h"
+#include "mission/run_config.h"
 #include "terrain/terrain.h"
 
 namespace roverhm {
@@ -45,7 +45,7 @@ struct RunResult {
   std::string terrain_description;
   bool ok() const { return report.ok(); }
   // "completed", "stopped: mission complete", "solver-failure: CV_CONV_FAILURE at t = ..."
-  std::string StatusLine() const;
+  std::string BriefReport() const;
 };
 
 struct RunOptions {

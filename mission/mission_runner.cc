@@ -1,4 +1,4 @@
-#include "integrators/simulation/mission_runner.h"
+#include "mission/mission_runner.h"
 
 #include <cmath>
 #include <limits>
@@ -25,7 +25,7 @@ RoverParameters ObserverParameters(const RunConfig& c) {
   return p;
 }
 
-std::string RunResult::StatusLine() const {
+std::string RunResult::BriefReport() const {
   std::ostringstream os;
   os << ToString(report.status);
   if (!report.message.empty()) os << ": " << report.message;
@@ -54,7 +54,7 @@ RunResult RunMission(const RunConfig& config, const RunOptions& options) {
   config.Validate();
   RunResult result;
   std::shared_ptr<const Terrain> terrain = options.terrain ? options.terrain : BuildTerrain(config.terrain);
-  result.terrain_description = terrain->Describe();
+  result.terrain_description = terrain->BriefReport();
 
   auto real_model = std::make_shared<RoverModel>(config.rover, terrain);
   auto observer_model = config.mismatch.IsExact()

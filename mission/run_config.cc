@@ -1,4 +1,4 @@
-#include "integrators/simulation/run_config.h"
+#include "mission/run_config.h"
 
 #include <cmath>
 #include <iomanip>
@@ -213,7 +213,7 @@ void ReadRunConfig(YamlMap& root, RunConfig& c) {
       c.control = DefaultControllerParams(c.rover);
     }
     r.Read("mass_kg", c.rover.body.mass_kg, 0, 1e5, true);
-    r.Read("gravity_mps2", c.rover.gravity_mps2, 0, 100, true);
+    r.Read("gravity_m_s2", c.rover.gravity_m_s2, 0, 100, true);
     r.Read("wheel_radius_m", c.rover.geometry.wheel_radius_m, 0, 10, true);
     r.Read("peak_friction_coefficient", c.rover.traction.peak_friction_coefficient, 0, 10, true);
     YamlMap mo = r.Child("motor");
@@ -342,7 +342,7 @@ std::string WriteRunConfig(const RunConfig& c) {
   }
   const auto& r = c.rover;
   y << "}\nrover:\n  preset: " << c.rover_preset << "\n  mass_kg: " << Num(r.body.mass_kg)
-    << "\n  gravity_mps2: " << Num(r.gravity_mps2) << "\n  wheel_radius_m: " << Num(r.geometry.wheel_radius_m)
+    << "\n  gravity_m_s2: " << Num(r.gravity_m_s2) << "\n  wheel_radius_m: " << Num(r.geometry.wheel_radius_m)
     << "\n  peak_friction_coefficient: " << Num(r.traction.peak_friction_coefficient)
     << "\n  motor: {resistance_ohm: " << Num(r.motor.resistance_ohm)
     << ", inductance_H: " << Num(r.motor.inductance_H)

@@ -1,5 +1,7 @@
 #include "mission/run_config.h"
 
+#include "core/config/number_text.h"
+
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -309,84 +311,77 @@ RunConfig LoadRunConfig(const std::string& path) {
   return c;
 }
 
-namespace {
-std::string Num(double v) {
-  std::ostringstream os;
-  os << std::setprecision(17) << v;
-  return os.str();
-}
-}  // namespace
 
 std::string WriteRunConfig(const RunConfig& c) {
   std::ostringstream y;
   y << "seed: " << c.seed << "\n"
     << "run_index: " << c.run_index << "\n"
-    << "mission:\n  kind: " << ToString(c.mission.kind) << "\n  duration_s: " << Num(c.mission.duration_s)
+    << "mission:\n  kind: " << ToString(c.mission.kind) << "\n  duration_s: " << RoundTripText(c.mission.duration_s)
     << "\n  stop_when_complete: " << (c.stop_when_complete ? "true" : "false")
-    << "\n  start: {x_m: " << Num(c.mission.start.x_m) << ", y_m: " << Num(c.mission.start.y_m)
-    << ", heading_deg: " << Num(RadToDeg(c.mission.start_heading_rad)) << "}\n  waypoints: [";
+    << "\n  start: {x_m: " << RoundTripText(c.mission.start.x_m) << ", y_m: " << RoundTripText(c.mission.start.y_m)
+    << ", heading_deg: " << RoundTripText(RadToDeg(c.mission.start_heading_rad)) << "}\n  waypoints: [";
   for (size_t i = 0; i < c.mission.waypoints.size(); ++i)
-    y << (i ? ", " : "") << "[" << Num(c.mission.waypoints[i].x_m) << ", "
-      << Num(c.mission.waypoints[i].y_m) << "]";
+    y << (i ? ", " : "") << "[" << RoundTripText(c.mission.waypoints[i].x_m) << ", "
+      << RoundTripText(c.mission.waypoints[i].y_m) << "]";
   const auto& s = c.terrain.synthetic;
   y << "]\nterrain:\n  source: \"" << c.terrain.source << "\"\n  synthetic: {seed: " << s.seed
-    << ", size_x_m: " << Num(s.size_x_m) << ", size_y_m: " << Num(s.size_y_m)
-    << ", spacing_m: " << Num(s.spacing_m) << ", fbm_rms_m: " << Num(s.fbm_rms_m)
+    << ", size_x_m: " << RoundTripText(s.size_x_m) << ", size_y_m: " << RoundTripText(s.size_y_m)
+    << ", spacing_m: " << RoundTripText(s.spacing_m) << ", fbm_rms_m: " << RoundTripText(s.fbm_rms_m)
     << ", crater_count: " << s.crater_count << ", rock_count: " << s.rock_count << "}\n"
     << "  dtm: {band: " << c.terrain.dtm.band
     << ", no_data_fill: " << ToString(c.terrain.dtm.height_field.fill);
   if (c.terrain.dtm.crop_m) {
     const auto& b = *c.terrain.dtm.crop_m;
-    y << ", crop_m: [" << Num(b.x_min_m) << ", " << Num(b.x_max_m) << ", " << Num(b.y_min_m) << ", "
-      << Num(b.y_max_m) << "]";
+    y << ", crop_m: [" << RoundTripText(b.x_min_m) << ", " << RoundTripText(b.x_max_m) << ", " << RoundTripText(b.y_min_m) << ", "
+      << RoundTripText(b.y_max_m) << "]";
   }
   const auto& r = c.rover;
-  y << "}\nrover:\n  preset: " << c.rover_preset << "\n  mass_kg: " << Num(r.body.mass_kg)
-    << "\n  gravity_m_s2: " << Num(r.gravity_m_s2) << "\n  wheel_radius_m: " << Num(r.geometry.wheel_radius_m)
-    << "\n  peak_friction_coefficient: " << Num(r.traction.peak_friction_coefficient)
-    << "\n  motor: {resistance_ohm: " << Num(r.motor.resistance_ohm)
-    << ", inductance_H: " << Num(r.motor.inductance_H)
-    << ", torque_constant_Nm_per_A: " << Num(r.motor.torque_constant_Nm_per_A)
-    << ", back_emf_constant_Vs_per_rad: " << Num(r.motor.back_emf_constant_Vs_per_rad)
-    << ", viscous_friction_Nms_per_rad: " << Num(r.motor.viscous_friction_Nms_per_rad) << "}\n"
+  y << "}\nrover:\n  preset: " << c.rover_preset << "\n  mass_kg: " << RoundTripText(r.body.mass_kg)
+    << "\n  gravity_m_s2: " << RoundTripText(r.gravity_m_s2) << "\n  wheel_radius_m: " << RoundTripText(r.geometry.wheel_radius_m)
+    << "\n  peak_friction_coefficient: " << RoundTripText(r.traction.peak_friction_coefficient)
+    << "\n  motor: {resistance_ohm: " << RoundTripText(r.motor.resistance_ohm)
+    << ", inductance_H: " << RoundTripText(r.motor.inductance_H)
+    << ", torque_constant_Nm_per_A: " << RoundTripText(r.motor.torque_constant_Nm_per_A)
+    << ", back_emf_constant_Vs_per_rad: " << RoundTripText(r.motor.back_emf_constant_Vs_per_rad)
+    << ", viscous_friction_Nms_per_rad: " << RoundTripText(r.motor.viscous_friction_Nms_per_rad) << "}\n"
     << "observer:\n  mode: " << ToString(c.observer) << "\n  mismatch: {mass_scale: "
-    << Num(c.mismatch.mass_scale) << ", motor_resistance_scale: " << Num(c.mismatch.motor_resistance_scale)
-    << ", motor_torque_scale: " << Num(c.mismatch.motor_torque_scale)
-    << ", friction_scale: " << Num(c.mismatch.friction_scale) << "}\n";
+    << RoundTripText(c.mismatch.mass_scale) << ", motor_resistance_scale: " << RoundTripText(c.mismatch.motor_resistance_scale)
+    << ", motor_torque_scale: " << RoundTripText(c.mismatch.motor_torque_scale)
+    << ", friction_scale: " << RoundTripText(c.mismatch.friction_scale) << "}\n";
   const auto& n = c.sensors;
-  y << "sensors:\n  sample_period_s: " << Num(c.sample_period_s)
-    << "\n  heading_noise_rad: " << Num(n.heading_noise_rad)
-    << "\n  yaw_rate_noise_rad_s: " << Num(n.yaw_rate_noise_rad_s)
-    << "\n  forward_accel_noise_m_s2: " << Num(n.forward_accel_noise_m_s2)
-    << "\n  position_noise_m: " << Num(n.position_noise_m)
-    << "\n  speed_noise_m_s: " << Num(n.speed_noise_m_s)
-    << "\n  wheel_speed_noise_rad_s: " << Num(n.wheel_speed_noise_rad_s)
-    << "\n  heading_bias_rad: " << Num(n.heading_bias_rad)
-    << "\n  yaw_rate_bias_rad_s: " << Num(n.yaw_rate_bias_rad_s)
-    << "\n  forward_accel_bias_m_s2: " << Num(n.forward_accel_bias_m_s2) << "\nfaults:";
+  y << "sensors:\n  sample_period_s: " << RoundTripText(c.sample_period_s)
+    << "\n  heading_noise_rad: " << RoundTripText(n.heading_noise_rad)
+    << "\n  yaw_rate_noise_rad_s: " << RoundTripText(n.yaw_rate_noise_rad_s)
+    << "\n  forward_accel_noise_m_s2: " << RoundTripText(n.forward_accel_noise_m_s2)
+    << "\n  position_noise_m: " << RoundTripText(n.position_noise_m)
+    << "\n  speed_noise_m_s: " << RoundTripText(n.speed_noise_m_s)
+    << "\n  wheel_speed_noise_rad_s: " << RoundTripText(n.wheel_speed_noise_rad_s)
+    << "\n  heading_bias_rad: " << RoundTripText(n.heading_bias_rad)
+    << "\n  yaw_rate_bias_rad_s: " << RoundTripText(n.yaw_rate_bias_rad_s)
+    << "\n  forward_accel_bias_m_s2: " << RoundTripText(n.forward_accel_bias_m_s2) << "\nfaults:";
   if (c.faults.empty()) y << " []";
   for (const FaultSpec& f : c.faults)
-    y << "\n  - {type: " << ToString(f.type) << ", onset_s: " << Num(f.onset_s)
-      << ", magnitude: " << Num(f.magnitude) << ", wheel: " << WheelName(f.wheel) << "}";
+    y << "\n  - {type: " << ToString(f.type) << ", onset_s: " << RoundTripText(f.onset_s)
+      << ", magnitude: " << RoundTripText(f.magnitude) << ", wheel: " << WheelName(f.wheel) << "}";
   auto pid = [&](const PidParams& p) {
     std::ostringstream o;
-    o << "{kp: " << Num(p.kp) << ", ki: " << Num(p.ki) << ", kd: " << Num(p.kd)
-      << ", derivative_filter_s: " << Num(p.derivative_filter_s) << "}";
+    o << "{kp: " << RoundTripText(p.kp) << ", ki: " << RoundTripText(p.ki) << ", kd: " << RoundTripText(p.kd)
+      << ", derivative_filter_s: " << RoundTripText(p.derivative_filter_s) << "}";
     return o.str();
   };
   y << "\nguidance: {mode: " << ToString(c.guidance.mode)
-    << ", acceptance_radius_m: " << Num(c.guidance.acceptance_radius_m)
-    << ", lookahead_m: " << Num(c.guidance.lookahead_m)
-    << ", cruise_speed_m_s: " << Num(c.guidance.cruise_speed_m_s) << "}\n"
+    << ", acceptance_radius_m: " << RoundTripText(c.guidance.acceptance_radius_m)
+    << ", lookahead_m: " << RoundTripText(c.guidance.lookahead_m)
+    << ", cruise_speed_m_s: " << RoundTripText(c.guidance.cruise_speed_m_s) << "}\n"
     << "control:\n  heading: " << pid(c.control.heading) << "\n  speed: " << pid(c.control.speed)
-    << "\n  speed_feedforward_V_per_m_s: " << Num(c.control.speed_feedforward_V_per_m_s)
-    << "\n  heading_prefilter_wn_rad_s: " << Num(c.control.heading_prefilter_wn_rad_s) << "\n"
+    << "\n  speed_feedforward_V_per_m_s: " << RoundTripText(c.control.speed_feedforward_V_per_m_s)
+    << "\n  heading_prefilter_wn_rad_s: " << RoundTripText(c.control.heading_prefilter_wn_rad_s) << "\n"
     << "monitor:\n" << WriteHealthMonitorParams(c.monitor, 2)
-    << "integrator:\n  method: " << ToString(c.integrator.method) << "\n  rtol: " << Num(c.integrator.rtol)
-    << "\n  atol_scale: " << Num(c.atol_scale) << "\n  linear_solver: " << ToString(c.integrator.linear_solver)
-    << "\n  jacobian: " << ToString(c.integrator.jacobian) << "\n  max_step_s: " << Num(c.integrator.max_step_s)
-    << "\n  initial_step_s: " << Num(c.integrator.initial_step_s)
-    << "\n  max_steps: " << c.integrator.max_steps << "\n  fixed_step_s: " << Num(c.integrator.fixed_step_s) << "\n";
+    << "integrator:\n  method: " << ToString(c.integrator.method) << "\n  rtol: " << RoundTripText(c.integrator.rtol)
+    << "\n  atol_scale: " << RoundTripText(c.atol_scale) << "\n  linear_solver: " << ToString(c.integrator.linear_solver)
+    << "\n  jacobian: " << ToString(c.integrator.jacobian) << "\n  max_step_s: " << RoundTripText(c.integrator.max_step_s)
+    << "\n  initial_step_s: " << RoundTripText(c.integrator.initial_step_s)
+    << "\n  max_steps: " << c.integrator.max_steps << "\n  fixed_step_s: " << RoundTripText(c.integrator.fixed_step_s) << "\n";
   return y.str();
 }
 

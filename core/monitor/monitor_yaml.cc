@@ -1,5 +1,7 @@
 #include "core/monitor/monitor_yaml.h"
 
+#include "core/config/number_text.h"
+
 #include <charconv>
 #include <sstream>
 #include <stdexcept>
@@ -31,11 +33,6 @@ void ReadThreshold(YamlMap& parent, const char* key, ThresholdParams& t) {
   m.Finish();
 }
 
-std::string Num(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
-  return std::string(buf, r.ptr);
-}
 
 }  // namespace
 
@@ -107,34 +104,34 @@ std::string WriteHealthMonitorParams(const HealthMonitorParams& p, int indent) {
   const std::string i0(static_cast<size_t>(indent), ' '), i1 = i0 + "  ", i2 = i1 + "  ";
   const VitalParams& v = p.vitals;
   os << i0 << "vitals:\n"
-     << i1 << "sigma_accel: " << Num(v.sigma_accel) << "\n"
-     << i1 << "sigma_heading_rate: " << Num(v.sigma_heading_rate) << "\n"
-     << i1 << "sigma_voltage_rate: " << Num(v.sigma_voltage_rate) << "\n"
-     << i1 << "k_distance_rate: " << Num(v.k_distance_rate) << "\n"
-     << i1 << "x0_distance_rate_m_s: " << Num(v.x0_distance_rate_m_s) << "\n"
+     << i1 << "sigma_accel: " << RoundTripText(v.sigma_accel) << "\n"
+     << i1 << "sigma_heading_rate: " << RoundTripText(v.sigma_heading_rate) << "\n"
+     << i1 << "sigma_voltage_rate: " << RoundTripText(v.sigma_voltage_rate) << "\n"
+     << i1 << "k_distance_rate: " << RoundTripText(v.k_distance_rate) << "\n"
+     << i1 << "x0_distance_rate_m_s: " << RoundTripText(v.x0_distance_rate_m_s) << "\n"
      << i1 << "gaussian_form: " << ToString(v.gaussian_form) << "\n"
      << i1 << "voltage_signal: " << ToString(v.voltage_signal) << "\n"
      << i1 << "heading_rate_source: " << ToString(v.heading_rate_source) << "\n"
-     << i1 << "accel_smoothing_s: " << Num(v.accel_smoothing_s) << "\n"
-     << i1 << "distance_rate_smoothing_s: " << Num(v.distance_rate_smoothing_s) << "\n"
-     << i1 << "heading_rate_smoothing_s: " << Num(v.heading_rate_smoothing_s) << "\n"
-     << i1 << "voltage_rate_smoothing_s: " << Num(v.voltage_rate_smoothing_s) << "\n";
+     << i1 << "accel_smoothing_s: " << RoundTripText(v.accel_smoothing_s) << "\n"
+     << i1 << "distance_rate_smoothing_s: " << RoundTripText(v.distance_rate_smoothing_s) << "\n"
+     << i1 << "heading_rate_smoothing_s: " << RoundTripText(v.heading_rate_smoothing_s) << "\n"
+     << i1 << "voltage_rate_smoothing_s: " << RoundTripText(v.voltage_rate_smoothing_s) << "\n";
   const HealthParams& h = p.health;
   os << i0 << "health:\n"
-     << i1 << "eta: " << Num(h.eta) << "\n"
+     << i1 << "eta: " << RoundTripText(h.eta) << "\n"
      << i1 << "mode: " << ToString(h.mode) << "\n"
-     << i1 << "filter_natural_frequency_hz: " << Num(h.filter_natural_frequency_hz) << "\n"
-     << i1 << "filter_damping: " << Num(h.filter_damping) << "\n";
+     << i1 << "filter_natural_frequency_hz: " << RoundTripText(h.filter_natural_frequency_hz) << "\n"
+     << i1 << "filter_damping: " << RoundTripText(h.filter_damping) << "\n";
   auto filter = [&](const char* key, const FilterSpec& f) {
     os << i1 << key << ":\n"
        << i2 << "order: " << f.order << "\n"
-       << i2 << "cutoff_hz: " << Num(f.cutoff_hz) << "\n"
-       << i2 << "damping: " << Num(f.damping) << "\n";
+       << i2 << "cutoff_hz: " << RoundTripText(f.cutoff_hz) << "\n"
+       << i2 << "damping: " << RoundTripText(f.damping) << "\n";
   };
   auto threshold = [&](const char* key, const ThresholdParams& t) {
     os << i0 << key << ":\n"
-       << i1 << "c: " << Num(t.c) << "\n"
-       << i1 << "kappa: " << Num(t.kappa) << "\n"
+       << i1 << "c: " << RoundTripText(t.c) << "\n"
+       << i1 << "kappa: " << RoundTripText(t.kappa) << "\n"
        << i1 << "input: " << ToString(t.input) << "\n"
        << i1 << "unwrap_angle: " << (t.unwrap_angle ? "true" : "false") << "\n";
     filter("hpf", t.hpf);
@@ -143,15 +140,15 @@ std::string WriteHealthMonitorParams(const HealthMonitorParams& p, int indent) {
   threshold("heading_threshold", p.heading_threshold);
   threshold("velocity_threshold", p.velocity_threshold);
   os << i0 << "static_thresholds:\n"
-     << i1 << "heading_rad: " << Num(p.heading_static.level) << "\n"
-     << i1 << "velocity_m_s: " << Num(p.velocity_static.level) << "\n";
+     << i1 << "heading_rad: " << RoundTripText(p.heading_static.level) << "\n"
+     << i1 << "velocity_m_s: " << RoundTripText(p.velocity_static.level) << "\n";
   os << i0 << "initial_state: " << ToString(p.initial_state) << "\n";
   const DetectionParams& d = p.detection;
   os << i0 << "detection:\n"
-     << i1 << "window_s: " << Num(d.window_s) << "\n"
-     << i1 << "recovery_epsilon: " << Num(d.recovery_epsilon) << "\n"
-     << i1 << "prefault_window_s: " << Num(d.prefault_window_s) << "\n"
-     << i1 << "recovery_hold_s: " << Num(d.recovery_hold_s) << "\n";
+     << i1 << "window_s: " << RoundTripText(d.window_s) << "\n"
+     << i1 << "recovery_epsilon: " << RoundTripText(d.recovery_epsilon) << "\n"
+     << i1 << "prefault_window_s: " << RoundTripText(d.prefault_window_s) << "\n"
+     << i1 << "recovery_hold_s: " << RoundTripText(d.recovery_hold_s) << "\n";
   return os.str();
 }
 

@@ -1,5 +1,7 @@
 #include "studies/montecarlo/study_spec.h"
 
+#include "core/config/number_text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -19,12 +21,6 @@ namespace roverhm {
 
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
 
 bool IsTextKey(const std::string& key) {
   return key == "mission.kind" || key == "fault.type" || key == "fault.wheel";
@@ -217,7 +213,7 @@ FaultSpec& FirstFault(RunConfig& c) {
 void Apply(const std::string& key, const SampledValue& v, RunConfig& c) {
   const double x = v.number;
   if (key == "terrain.seed") {
-    if (x < 0) throw std::invalid_argument("terrain.seed sampled " + Num(x) + " (must be >= 0)");
+    if (x < 0) throw std::invalid_argument("terrain.seed sampled " + RoundTripText(x) + " (must be >= 0)");
     c.terrain.synthetic.seed = static_cast<uint64_t>(x);
   } else if (key == "start.x_m") {
     c.mission.start.x_m = x;
@@ -281,13 +277,13 @@ std::string Distribution::BriefReport() const {
   std::ostringstream os;
   auto list = [&](const char* name) {
     os << name << "(";
-    for (size_t i = 0; i < args.size(); ++i) os << (i ? ", " : "") << Num(args[i]);
+    for (size_t i = 0; i < args.size(); ++i) os << (i ? ", " : "") << RoundTripText(args[i]);
     os << ")";
   };
   switch (kind) {
     case Kind::kConstant:
       if (!choices.empty()) os << choices[0];
-      else os << Num(args[0]);
+      else os << RoundTripText(args[0]);
       break;
     case Kind::kUniform: list("uniform"); break;
     case Kind::kUniformInt: list("uniform_int"); break;
@@ -296,14 +292,14 @@ std::string Distribution::BriefReport() const {
     case Kind::kChoice:
       os << "choice(";
       for (size_t i = 0; i < choices.size(); ++i)
-        os << (i ? ", " : "") << choices[i] << "@" << Num(weights[i]);
+        os << (i ? ", " : "") << choices[i] << "@" << RoundTripText(weights[i]);
       os << ")";
       break;
   }
   return os.str();
 }
 
-std::string SampledValue::ToString() const { return is_text ? text : Num(number); }
+std::string SampledValue::ToString() const { return is_text ? text : RoundTripText(number); }
 
 SampledValue Sample(const Distribution& d, uint64_t seed, uint64_t run_index,
                     const std::string& key) {
@@ -362,7 +358,7 @@ SampledValue Sample(const Distribution& d, uint64_t seed, uint64_t run_index,
 std::string StudySpec::Fingerprint() const {
   std::ostringstream os;
   os << "seed " << seed << "\nroc";
-  for (double s : roc_scales) os << " " << Num(s);
+  for (double s : roc_scales) os << " " << RoundTripText(s);
   for (const StudyGroup& g : groups) {
     os << "\ngroup " << g.name << "\n" << WriteRunConfig(g.config);
     for (const auto& [k, d] : g.vary) os << "vary " << k << " = " << d.BriefReport() << "\n";

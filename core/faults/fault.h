@@ -1,4 +1,4 @@
-// Faults injected into the "real" rover (paper §II-C; MODEL.md §4).
+// Faults injected into the "real" rover (paper §II-C; docs/model.md §5).
 //
 //   type               effect from t ≥ onset                              magnitude means
 //   none               —                                                  —

@@ -1,4 +1,4 @@
-// Adaptive threshold on one residual R (paper §V, Fig. 5; MODEL.md §6).
+// Adaptive threshold on one residual R (paper §V, Fig. 5; docs/model.md §7).
 //
 //   ΔR_tol = LPF( th_c + th_d + th_l ),   th_c = c,   th_d = |HPF(U)|,   th_l = κ·H·|R|
 //

@@ -1,4 +1,4 @@
-// Detection metrics of one run (MODEL.md §8) and the Wilson score interval for ensembles.
+// Detection metrics of one run (docs/model.md §8) and the Wilson score interval for ensembles.
 //
 // Input: a sampled alarm series (t_i, a_i), i = 0..n−1, t ascending, and the fault onset t_f
 // (none for a fault-free run). Each alarm sample is taken to hold until the next sample (ZOH);

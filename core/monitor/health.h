@@ -1,4 +1,4 @@
-// Rover health from the vitals (paper §IV; MODEL.md §5).
+// Rover health from the vitals (paper §IV; docs/model.md §6.5, §6.6).
 //
 //   P     = min(1, η Σᵢ Vᵢ)                          probability of performance degradation
 //                                                     (η = 1/4 and Vᵢ ∈ [0, 1] keep P ≤ 1)

@@ -1,5 +1,5 @@
 // HealthMonitor: vitals → P → H → adaptive thresholds on R_ψ and R_V → alarms (paper §III–V,
-// MODEL.md §1, §5, §6). Pure model code: the lead system integrates its continuous states with
+// docs/model.md §1, §6, §7). Pure model code: the lead system integrates its continuous states with
 // the plant (CVODE) and calls OnSample at every sensor sample.
 //
 // Continuous state (dim StateSize() ≤ 10), a named layout (also the CSV column names):

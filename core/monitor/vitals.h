@@ -1,4 +1,4 @@
-// Rover vitals (paper §III; MODEL.md §5): four measured signals mapped to [0, 1], ~0 when the
+// Rover vitals (paper §III; docs/model.md §6): four measured signals mapped to [0, 1], ~0 when the
 // rover behaves nominally and ~1 when its behaviour suggests performance degradation.
 //
 //   vital                                   input x                       function
@@ -25,7 +25,7 @@
 //       V_left = u_V + u_ψ, V_right = u_V − u_ψ this is exactly the speed-loop command u_V
 //       (while unsaturated): the part that reacts when the rover compensates for a halted or
 //       dragging wheel or extra friction (the paper's stated purpose for this vital), without
-//       the differential u_ψ, which carries heading noise × heading gain (MODEL.md §5: ~20 V/s).
+//       the differential u_ψ, which carries heading noise × heading gains (docs/model.md §6.3).
 //   kMaxAbsSide  V̇_c = max(|dV_left/dt|, |dV_right/dt|)   (the vital is even, so the sign is moot)
 //   kLeft, kRight  one side's dV/dt.
 //

@@ -1,4 +1,4 @@
-// Sensors sampled at the controller period T_s (MODEL.md §3): IMU heading ψ_m, yaw rate,
+// Sensors sampled at the controller period T_s (docs/model.md §3): IMU heading ψ_m, yaw rate,
 // gravity-compensated forward acceleration, position and speed estimates, six wheel encoders.
 //
 //   y_m,k = y(t_k) + b + σ n_k,   n_k ~ N(0, 1) from the counter-based stream

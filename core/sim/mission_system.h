@@ -86,7 +86,7 @@ class MissionSystem final : public HybridSystem {
   // Component names of the continuous state (for diagnostics and tolerances).
   std::vector<std::string> StateNames() const;
   // Per-component absolute tolerances scaled by `scale` (positions, angles, speeds, currents
-  // get their own natural sizes; NUMERICS.md: atol dominates the step count).
+  // get their own natural sizes; docs/numerics.md §3: atol dominates the step count).
   std::vector<double> AbsoluteTolerances(double scale) const;
 
  private:

@@ -25,7 +25,7 @@
 namespace roverhm {
 
 struct RoverAgentConfig {
-  double sample_period_s = 0.02;  // T_s of sensors and control (MODEL.md §3), > 0
+  double sample_period_s = 0.02;  // T_s of sensors and control (docs/model.md §1.4), > 0
   SensorParams sensors;
   LosGuidanceParams guidance;
   RoverControllerParams control;

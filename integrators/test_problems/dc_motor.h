@@ -9,7 +9,7 @@
 //   x(t) = x_ss + e^{A t} (x0 - x_ss),   x_ss = -A^{-1} bV = [b V, Kt V] / (R b + Kt Ke),
 // with e^{A t} from the closed-form 2x2 exponential Expm2x2 (linear_exact.h).
 //
-// Defaults are the rover drive motor of shared/NUMERICS.md (L = 1.5 mH, R = 2.2 Ω): eigenvalues
+// Defaults are the rover drive motor of docs/model.md §2.9 (L = 1.5 mH, R = 2.2 Ω): eigenvalues
 // -12.4 1/s (mechanical) and -1455 1/s (electrical), a stiffness ratio of ~120 over
 // t_end = 0.5 s. Reference points: 4 in the electrical transient (0.1, 0.3, 1, 3 ms) and
 // 50 uniformly spaced up to t_end. Error floors 1e-6 A and 1e-4 rad/s (≈ 1e-6 of the peak

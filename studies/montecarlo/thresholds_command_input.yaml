@@ -1,4 +1,4 @@
-# Threshold settings that trade the defaults (MODEL.md's reading of the paper) for motor-failure
+# Threshold settings that trade the defaults (docs/model.md §7.3) for motor-failure
 # sensitivity (a run config, applied with --config). Not the default: see
 # results/montecarlo/motor_failure_1s/.
 #   input: command  th_d = |HPF(commanded heading / speed)|, the paper's text ("the input, U")

@@ -1,4 +1,4 @@
-// Detection metrics on constructed alarm and health series (MODEL.md §8) and the Wilson score
+// Detection metrics on constructed alarm and health series (docs/model.md §8) and the Wilson score
 // interval (Wilson 1927) against values computed by hand from its formula.
 #include "core/monitor/detection_metrics.h"
 

@@ -39,7 +39,7 @@ TEST(RoverParameters, DefaultsAndGlasgowPresetAreValid) {
 
 TEST(RoverParameters, DefaultMotorIsTheRealistic12VGearmotor) {
   const MotorParameters m = DefaultRoverParameters().motor;
-  // MODEL.md section 2: R ~ 2.2 ohm, L ~ 1-2 mH with L/R <~ 1 ms, output Kt ~ 0.37 N m/A,
+  // docs/model.md §2.9: R ~ 2.2 ohm, L ~ 1-2 mH with L/R <~ 1 ms, output Kt ~ 0.37 N m/A,
   // Ke ~ 0.55 V s/rad.
   EXPECT_NEAR(m.resistance_ohm, 2.2, 1e-12);
   EXPECT_LE(m.inductance_H / m.resistance_ohm, 1e-3);

@@ -117,7 +117,7 @@ TEST(MissionRunner, HealthRecoversAfterGyroOffsetIsCompensated) {
   ASSERT_TRUE(r.ok()) << r.BriefReport();
   const double before = MeanOver(r, "H", 3.0, 5.0);
   const double after = MeanOver(r, "H", 20.0, 30.0);
-  // "Returns near its pre-fault level": within 0.05 (the recovery band ε of MODEL.md §8) or
+  // "Returns near its pre-fault level": within 0.05 (the recovery band ε of docs/model.md §8.2) or
   // higher (the start-up turn still weighs on the pre-fault window).
   EXPECT_GT(after, before - 0.05) << "before " << before << " after " << after;
 }

@@ -55,7 +55,7 @@ void SolveSpd3(const S H[3][3], const S b[3], S x[3]) {
   x[0] = (y0 - l10 * x[1] - l20 * x[2]) / l00;
 }
 
-bool AllFinite(const TerrainSample& s) {
+inline bool AllFinite(const TerrainSample& s) {
   return std::isfinite(s.height_m) && s.gradient.allFinite() && s.hessian.allFinite();
 }
 

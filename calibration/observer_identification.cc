@@ -213,22 +213,19 @@ ObserverIdentification IdentifyObserver(const DriveLog& log, const RunConfig& co
   so.linear_solver_type = ceres::DENSE_QR;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  out.summary.solver = "ceres";
-  out.summary.iterations = static_cast<int>(summary.iterations.size());
-  out.summary.initial_cost = summary.initial_cost;
-  out.summary.final_cost = summary.final_cost;
-  out.summary.termination = ceres::TerminationTypeToString(summary.termination_type);
-  out.summary.usable = summary.IsSolutionUsable();
+  AddSolverRun(summary, out.summary);
 
   std::vector<double> cov(static_cast<size_t>(m) * m, NAN);
   {
     ceres::Covariance::Options co;
     ceres::Covariance covariance(co);
     std::vector<std::pair<const double*, const double*>> blocks = {{theta.data(), theta.data()}};
-    if (covariance.Compute(blocks, &problem))
+    if (covariance.Compute(blocks, &problem)) {
       covariance.GetCovarianceBlock(theta.data(), theta.data(), cov.data());
-    else
+    } else {
+      out.summary.no_covariance = true;
       out.summary.message = "covariance not available (parameters not identifiable from this log)";
+    }
   }
   const double z = NormalQuantile(0.5 + o.confidence / 2);
   double f[kFactors];
@@ -239,6 +236,8 @@ ObserverIdentification IdentifyObserver(const DriveLog& log, const RunConfig& co
     fac.fitted = res.fitted[i];
     fac.value = fac.fitted ? std::exp(theta[j]) : 1.0;
     if (fac.fitted) {
+      if (theta[j] <= std::log(o.scale_lower) + 1e-9 || theta[j] >= std::log(o.scale_upper) - 1e-9)
+        out.summary.at_bound.push_back(fac.name);
       const double s = std::sqrt(cov[static_cast<size_t>(j) * m + j]);
       fac.uncertainty.method = std::isnan(s) ? "none" : "covariance";
       fac.uncertainty.confidence = o.confidence;

@@ -105,6 +105,7 @@ ThresholdConstantFit FitThresholdConstant(const std::vector<RunTrace>& runs,
   out.coverage = static_cast<double>(covered) / static_cast<double>(n);
   out.at_lower_bound = out.c == 0.0;
   out.at_upper_bound = out.c == o.c_max && out.coverage < o.quantile;
+  if (out.at_lower_bound || out.at_upper_bound) out.summary.at_bound = {"c"};
 
   out.summary.solver = "closed-form";
   out.summary.termination = "CLOSED_FORM";
@@ -128,6 +129,7 @@ ThresholdConstantFit FitThresholdConstant(const std::vector<RunTrace>& runs,
     out.c_uncertainty = BootstrapUncertainty(replicates, o.confidence);
     msg << "; bootstrap over runs";
   } else if (o.bootstrap_replicates > 0) {
+    out.summary.no_covariance = true;
     msg << "; bootstrap needs at least 2 runs with nominal samples";
   }
   out.summary.message = msg.str();

@@ -22,6 +22,11 @@
 // Uncertainty: bootstrap over whole runs (samples within a run are autocorrelated), seeded. For
 // q = 1 the bootstrap replicates never exceed ĉ (a resample cannot contain a larger sample than
 // the data), so the interval is one-sided by construction: use more runs, or q < 1 with a margin.
+//
+// FitSummary flags (fit_summary.h): at_bound = {"c"} when ĉ is clamped — to 0 (the order
+// statistic is negative: the threshold without c already covers the samples, so 0 is the bound,
+// not an estimate) or to c_max with coverage below q; no_covariance when a bootstrap was
+// requested but fewer than 2 runs have nominal samples.
 #pragma once
 
 #include <cstdint>

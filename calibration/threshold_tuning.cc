@@ -246,6 +246,8 @@ const char* ToString(TunedParameter p) {
   return "?";
 }
 
+double TunedParameterValue(const HealthMonitorParams& m, TunedParameter p) { return Get(m, p); }
+
 TuningSpace TuningSpace::ForDetector(DetectorKind detector) {
   TuningSpace s;
   for (TunedParameter p : kAllParameters) s.at(p).tuned = UsedBy(p, detector);
@@ -326,6 +328,14 @@ long MaxFalseAlarmRuns(double alpha, long runs) {
   return k;
 }
 
+long MinRunsForFalseAlarmBound(double alpha) {
+  if (!(alpha > 0) || !(alpha < 1)) ThrowInvalidField("tuning", "max_false_alarm_rate", alpha, "in (0, 1)");
+  // The closed form, then the exact test of WilsonScoreInterval against its rounding.
+  long n = std::max(1L, static_cast<long>(std::ceil(kZ95 * kZ95 * (1 - alpha) / alpha)) - 1);
+  while (WilsonScoreInterval(0, n).upper > alpha) ++n;
+  return n;
+}
+
 std::string TuningSummary::BriefReport() const {
   std::ostringstream os;
   os << algorithm << " (" << nlopt_algorithm << ", " << constraint_handling << "): " << nlopt_result
@@ -354,8 +364,8 @@ TuningResult TuneThresholds(const TraceScorer& scorer, const HealthMonitorParams
     std::ostringstream os;
     os << "tuning.max_false_alarm_rate = " << options.max_false_alarm_rate
        << " is below the Wilson 95 % upper bound for 0 false alarms in " << n_runs << " runs ("
-       << WilsonScoreInterval(0, n_runs).upper
-       << "): no threshold can satisfy it; use more runs or a larger rate";
+       << WilsonScoreInterval(0, n_runs).upper << "): no threshold can satisfy it; it needs at least "
+       << MinRunsForFalseAlarmBound(options.max_false_alarm_rate) << " runs, or a larger rate";
     throw std::invalid_argument(os.str());
   }
   const TuningAlgorithm& algo = FindAlgorithm(options.algorithm);
@@ -455,6 +465,7 @@ std::vector<ParetoPoint> TuneParetoFront(const TraceScorer& scorer,
     p.false_alarm_upper = r.score.false_alarm_interval.upper;
     p.mean_delay_s = r.score.mean_delay_s;
     p.detection_rate = r.score.detection_rate;
+    p.mean_detected_delay_s = r.score.mean_detected_delay_s;
     p.values = r.values;
     p.params = r.params;
     p.summary = r.summary;

@@ -81,6 +81,8 @@ constexpr int kTunedParameterCount = 7;
 // "heading_threshold.c", "velocity_threshold.c", "hpf.cutoff_hz", "lpf.cutoff_hz", "kappa",
 // "static_thresholds.heading_rad", "static_thresholds.velocity_m_s"
 const char* ToString(TunedParameter p);
+// The parameter's value in m (the heading threshold's for the shared cut-offs and κ).
+double TunedParameterValue(const HealthMonitorParams& m, TunedParameter p);
 
 struct ParameterRange {
   bool tuned = false;
@@ -133,6 +135,9 @@ const std::vector<TuningAlgorithm>& TuningAlgorithms();
 
 // k_max = max{k : W⁺(k, runs) ≤ alpha}, or −1 if even k = 0 exceeds alpha.
 long MaxFalseAlarmRuns(double alpha, long runs);
+// The fewest runs for which α can be met at all: min{n : W⁺(0, n) ≤ α}. W⁺(0, n) = z²/(n + z²),
+// so n = ⌈z²(1 − α)/α⌉ (73 for α = 0.05, 35 for 0.1); alpha in (0, 1).
+long MinRunsForFalseAlarmBound(double alpha);
 
 struct TunedValue {
   TunedParameter parameter;
@@ -165,7 +170,8 @@ struct TuningResult {
 
 // scorer: the runs (with at least one faulty run); start: the parameters to start from and to
 // keep where not tuned (its detection.window_s is the missed-detection window). Throws
-// std::invalid_argument on invalid options/space, no faulty run, or an α below W⁺(0, N).
+// std::invalid_argument on invalid options/space, no faulty run, or an α below W⁺(0, N) (fewer
+// than MinRunsForFalseAlarmBound(α) runs; the message names that count).
 TuningResult TuneThresholds(const TraceScorer& scorer, const HealthMonitorParams& start,
                             const TuningSpace& space, const TuningOptions& options);
 
@@ -173,7 +179,8 @@ struct ParetoPoint {
   double alpha = 0.0;
   bool feasible = false;
   double false_alarm_rate = 0.0, false_alarm_upper = 0.0;  // rate and its Wilson 95 % upper limit
-  double mean_delay_s = 0.0, detection_rate = 0.0;
+  double mean_delay_s = 0.0, detection_rate = 0.0;  // mean delay: a miss counts as the window
+  double mean_detected_delay_s = 0.0;                // over the detected runs only
   std::vector<TunedValue> values;
   HealthMonitorParams params;
   TuningSummary summary;

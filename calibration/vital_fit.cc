@@ -52,11 +52,8 @@ ceres::Solver::Options SolverOptions(int max_iterations) {
   return o;
 }
 
-int Iterations(const ceres::Solver::Summary& s) {
-  return s.num_successful_steps + s.num_unsuccessful_steps;
-}
-
 struct ScaleFit {
+  double s0 = 0.0;  // MAD start
   double s = 0.0;
   long inliers = 0;
   int rounds = 0;
@@ -78,8 +75,7 @@ ScaleFit FitHalfNormalScale(const std::vector<double>& abs_sorted,
   for (int j = 0; j < o.qq_points; ++j) z[j] = NormalQuantile((1.0 + (j + 0.5) / o.qq_points) / 2);
 
   ScaleFit fit;
-  fit.s = s0;
-  fit.summary.solver = "ceres";
+  fit.s0 = fit.s = s0;
   auto inliers_for = [&](double s) {
     return static_cast<long>(
         std::upper_bound(abs_sorted.begin(), abs_sorted.end(), o.outlier_cutoff * s) -
@@ -105,11 +101,7 @@ ScaleFit FitHalfNormalScale(const std::vector<double>& abs_sorted,
     problem.SetParameterUpperBound(&s, 0, s0 * o.scale_bound_factor);
     ceres::Solver::Summary summary;
     ceres::Solve(SolverOptions(100), &problem, &summary);
-    if (round == 1) fit.summary.initial_cost = summary.initial_cost;
-    fit.summary.final_cost = summary.final_cost;
-    fit.summary.iterations += Iterations(summary);
-    fit.summary.termination = ceres::TerminationTypeToString(summary.termination_type);
-    fit.summary.usable = summary.IsSolutionUsable();
+    AddSolverRun(summary, fit.summary);
     fit.s = s;
     fit.rounds = round;
     const long next = inliers_for(s);
@@ -118,6 +110,9 @@ ScaleFit FitHalfNormalScale(const std::vector<double>& abs_sorted,
     if (settled) break;
   }
   fit.inliers = inliers;
+  // On a bound: the QQ line cannot be fitted within a factor scale_bound_factor of the MAD start.
+  const double lo = s0 / o.scale_bound_factor, hi = s0 * o.scale_bound_factor;
+  if (fit.s <= lo * (1 + 1e-9) || fit.s >= hi * (1 - 1e-9)) fit.summary.at_bound = {"sigma"};
   return fit;
 }
 
@@ -258,9 +253,13 @@ GaussianVitalFit FitGaussianVitalSigma(const std::vector<std::vector<double>>& r
   std::ostringstream msg;
   msg << fit.rounds << " rejection round(s), " << n - fit.inliers << " of " << n
       << " samples beyond " << o.outlier_cutoff << "·s excluded";
+  if (out.summary.AtBound())
+    msg << "; s at a bound (s0/" << o.scale_bound_factor << " or s0*" << o.scale_bound_factor
+        << ", s0 = " << fit.s0 << ")";
   if (o.bootstrap_replicates == 0) {
     msg << "; no bootstrap requested";
   } else if (groups.size() < 2) {
+    out.summary.no_covariance = true;
     msg << "; bootstrap needs at least 2 runs or blocks, got " << groups.size();
   } else {
     std::vector<double> sigmas;
@@ -276,6 +275,7 @@ GaussianVitalFit FitGaussianVitalSigma(const std::vector<std::vector<double>>& r
       }
     }
     if (!sigmas.empty()) out.sigma_uncertainty = BootstrapUncertainty(sigmas, o.confidence);
+    else out.summary.no_covariance = true;
     msg << "; bootstrap over " << groups.size()
         << (o.bootstrap_block_samples > 0 ? " blocks" : " runs");
     if (failed > 0) msg << " (" << failed << " replicates not identifiable, left out)";
@@ -380,22 +380,21 @@ LogisticVitalFit FitLogisticVital(const std::vector<double>& x,
   out.samples = static_cast<long>(x.size());
   out.degraded_samples = count[1];
   out.classes_separable = max_nominal < min_degraded;
-  out.summary.solver = "ceres";
-  out.summary.iterations = Iterations(summary);
-  out.summary.initial_cost = summary.initial_cost;
-  out.summary.final_cost = summary.final_cost;
-  out.summary.termination = ceres::TerminationTypeToString(summary.termination_type);
-  out.summary.usable = summary.IsSolutionUsable();
+  AddSolverRun(summary, out.summary);
   std::ostringstream msg;
   const double bound_tol = 1e-9 * (o.k_upper - o.k_lower);
   out.k_at_bound = theta[0] <= o.k_lower + bound_tol || theta[0] >= o.k_upper - bound_tol;
-  const bool x0_at_bound = theta[1] <= x0_lo + 1e-9 * span || theta[1] >= x0_hi - 1e-9 * span;
+  out.x0_at_bound = theta[1] <= x0_lo + 1e-9 * span || theta[1] >= x0_hi - 1e-9 * span;
+  if (out.k_at_bound) out.summary.at_bound.push_back("k");
+  if (out.x0_at_bound) out.summary.at_bound.push_back("x0");
   msg << "bounds k in [" << o.k_lower << ", " << o.k_upper << "] s/m, x0 in [" << x0_lo << ", "
       << x0_hi << "] m/s";
   if (out.classes_separable) {
+    out.summary.no_covariance = true;
     msg << "; classes separable (every nominal ḋ < every degraded ḋ): the likelihood grows "
            "without bound in k, which stops at the solver tolerance or k_upper; no covariance";
-  } else if (out.k_at_bound || x0_at_bound) {
+  } else if (out.k_at_bound || out.x0_at_bound) {
+    out.summary.no_covariance = true;
     msg << "; estimate at a bound (" << (out.k_at_bound ? "k" : "x0")
         << "): labels inverted or uninformative, no covariance";
   } else {
@@ -417,6 +416,7 @@ LogisticVitalFit FitLogisticVital(const std::vector<double>& x,
       out.k_x0_covariance = cov[1];
       msg << "; covariance from the Fisher information";
     } else {
+      out.summary.no_covariance = true;
       msg << "; Fisher information singular, no covariance";
     }
   }

@@ -37,6 +37,9 @@
 // with many samples per run the interval is optimistic. Separable classes (every nominal ḋ below
 // every degraded ḋ) have no maximum-likelihood k (the likelihood grows as k → ∞): the fit flags
 // them and reports no covariance, as it does when an estimate ends on a bound.
+// FitSummary flags (fit_summary.h): at_bound lists "sigma" (s on a bound of step 3) or "k" /
+// "x0"; no_covariance is set when a requested bootstrap gave no interval (fewer than 2 runs or
+// blocks, or no identifiable replicate) and when the logistic fit has no covariance.
 #pragma once
 
 #include <cstdint>
@@ -116,6 +119,7 @@ struct LogisticVitalFit {
   double k_x0_covariance = std::numeric_limits<double>::quiet_NaN();
   long samples = 0, degraded_samples = 0;
   bool k_at_bound = false;         // k reached k_lower or k_upper
+  bool x0_at_bound = false;        // x0 reached x0_lower or x0_upper
   bool classes_separable = false;  // max nominal ḋ < min degraded ḋ: k is not identifiable
   FitSummary summary;
 };

@@ -15,6 +15,7 @@
 #include "core/faults/fault.h"
 #include "core/monitor/monitor_yaml.h"
 #include "studies/calibrate/ensemble.h"
+#include "studies/calibrate/parameter_changes.h"
 #include "studies/montecarlo/study_options.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/number_format.h"
@@ -31,20 +32,45 @@ struct CalibrateOptions {
   std::string out_path = "calibration.yaml";
   std::string report_dir;  // default: results/calibration
   bool force = false;
+  bool accept_bounded = false;
   double quantile = 0.95, nominal_vital = 0.1;
   double margin = 0.1, c_quantile = 1.0;
   int bootstrap = 200;
   int logistic_stride = 10;
 };
 
+// One calibrated parameter: the value in force before (old), the fit's estimate, and what the
+// calibration file holds (new: the estimate when written, else old).
 struct ParameterRow {
-  ParameterRow(std::string n, std::string u, double s) : name(std::move(n)), unit(std::move(u)), start(s) {}
+  ParameterRow(std::string n, std::string u, double o) : name(std::move(n)), unit(std::move(u)), old_value(o) {}
   std::string name, unit;
-  double start = NAN, value = NAN;
+  double old_value = NAN, estimate = NAN, new_value = NAN;
   Uncertainty uncertainty;
-  std::string summary;
+  bool fitted = false;        // false: not fitted (reason in `summary`), old kept
+  FitSummary fit;             // the fit's flags (shared by the parameters of one fit)
+  bool written = false;       // the estimate is in the calibration file
+  std::string summary;        // solver summary and sample counts
+  std::string Flags() const { return fitted ? fit.Flags() : "not fitted"; }
+  // What happened to the estimate, for the screen and the report.
+  std::string Decision() const {
+    if (!fitted) return "old kept: not fitted";
+    if (fit.Trusted()) return "written";
+    return written ? "written (--accept-bounded): " + fit.Flags()
+                   : "old kept: estimate " + FormatNumber(estimate) + " " + fit.Flags() +
+                         " (--accept-bounded writes it)";
+  }
 };
 
+// Sets the row from a fit and returns whether its estimate goes into the calibration file.
+bool Decide(ParameterRow& row, double estimate, const Uncertainty& u, const FitSummary& fit, bool accept_bounded) {
+  row.fitted = true;
+  row.estimate = estimate;
+  row.uncertainty = u;
+  row.fit = fit;
+  row.written = fit.Trusted() || accept_bounded;
+  row.new_value = row.written ? estimate : row.old_value;
+  return row.written;
+}
 
 std::string IntervalText(const Uncertainty& u) {
   if (u.method == "none" || std::isnan(u.lower)) return "– (" + u.method + ")";
@@ -62,6 +88,7 @@ void Calibrate(CalibrateOptions o) {
     throw std::runtime_error("--out " + o.out_path + " exists (use --force to overwrite)");
   PrepareOutputDirectory(o.report_dir, o.force);
   const HealthMonitorParams start = spec.CommonMonitor("calibrate");
+  const std::string old_source = MonitorSource(o.study, start);
 
   StudyExecutionOptions eo;
   eo.threads = threads;
@@ -74,10 +101,13 @@ void Calibrate(CalibrateOptions o) {
                e.records.size(), e.traces.size(), nominal_runs, faulty_runs, e.execution.wall_s);
   if (e.traces.empty()) throw std::runtime_error("calibrate: no usable run in the ensemble");
 
+  // `cal` holds what the calibration file will hold: each later fit uses the earlier written
+  // values (the c fits replay the health with the vitals of the file).
   HealthMonitorParams cal = start;
   std::vector<ParameterRow> rows;
 
-  // σ of the three Gaussian vitals.
+  // σ of the three Gaussian vitals, fitted for the normalised form (which the file then sets
+  // when at least one σ is written).
   GaussianVitalFitOptions go;
   go.quantile = o.quantile;
   go.nominal_vital = o.nominal_vital;
@@ -87,22 +117,23 @@ void Calibrate(CalibrateOptions o) {
   const struct {
     const char* name;
     const char* unit;
-    double start;
+    double& value;
     const GaussianVitalFit& fit;
-  } sigmas[] = {{"vitals.sigma_accel", "m/s^2", start.vitals.sigma_accel, gv.accel},
-                {"vitals.sigma_heading_rate", "rad/s", start.vitals.sigma_heading_rate, gv.heading_rate},
-                {"vitals.sigma_voltage_rate", "V/s", start.vitals.sigma_voltage_rate, gv.voltage_rate}};
-  cal.vitals = gv.vitals;
-  for (const auto& s : sigmas) {
-    ParameterRow row{s.name, s.unit, s.start};
-    row.value = s.fit.sigma;
-    row.uncertainty = s.fit.sigma_uncertainty;
-    row.summary = s.fit.summary.BriefReport() + "; " + std::to_string(s.fit.inliers) + "/" +
-                  std::to_string(s.fit.samples) + " samples inliers";
+  } sigmas[] = {{"vitals.sigma_accel", "m/s^2", cal.vitals.sigma_accel, gv.accel},
+                {"vitals.sigma_heading_rate", "rad/s", cal.vitals.sigma_heading_rate, gv.heading_rate},
+                {"vitals.sigma_voltage_rate", "V/s", cal.vitals.sigma_voltage_rate, gv.voltage_rate}};
+  for (const auto& sg : sigmas) {
+    ParameterRow row{sg.name, sg.unit, sg.value};
+    if (Decide(row, sg.fit.sigma, sg.fit.sigma_uncertainty, sg.fit.summary, o.accept_bounded)) {
+      sg.value = sg.fit.sigma;
+      cal.vitals.gaussian_form = GaussianForm::kNormalised;
+    }
+    row.summary = sg.fit.summary.BriefReport() + "; " + std::to_string(sg.fit.inliers) + "/" +
+                  std::to_string(sg.fit.samples) + " samples inliers";
     rows.push_back(row);
   }
 
-  // k, x0 of the logistic distance-rate vital.
+  // k, x0 of the logistic distance-rate vital (one fit: both written or neither).
   {
     ParameterRow rk{"vitals.k_distance_rate", "s/m", start.vitals.k_distance_rate};
     ParameterRow rx{"vitals.x0_distance_rate_m_s", "m/s", start.vitals.x0_distance_rate_m_s};
@@ -127,15 +158,16 @@ void Calibrate(CalibrateOptions o) {
     add(e.traces, SampleSelection::kNominal, 0);
     add(degraded, SampleSelection::kAfterOnset, 1);
     if (degraded.empty()) {
-      rk.value = rk.start;
-      rx.value = rx.start;
-      rk.summary = rx.summary = "not fitted: the study has no wheel-fault runs (degraded samples); start value kept";
+      rk.new_value = rk.old_value;
+      rx.new_value = rx.old_value;
+      rk.summary = rx.summary = "not fitted: the study has no wheel-fault runs (degraded samples)";
     } else {
       const LogisticVitalFit f = FitLogisticVital(x, y);
-      cal.vitals.k_distance_rate = rk.value = f.k;
-      cal.vitals.x0_distance_rate_m_s = rx.value = f.x0;
-      rk.uncertainty = f.k_uncertainty;
-      rx.uncertainty = f.x0_uncertainty;
+      Decide(rk, f.k, f.k_uncertainty, f.summary, o.accept_bounded);
+      if (Decide(rx, f.x0, f.x0_uncertainty, f.summary, o.accept_bounded)) {
+        cal.vitals.k_distance_rate = f.k;
+        cal.vitals.x0_distance_rate_m_s = f.x0;
+      }
       rk.summary = rx.summary = f.summary.BriefReport() + "; " + std::to_string(f.samples) + " samples (" +
                                 std::to_string(f.degraded_samples) + " degraded, every " +
                                 std::to_string(o.logistic_stride) + "th)";
@@ -144,7 +176,7 @@ void Calibrate(CalibrateOptions o) {
     rows.push_back(rx);
   }
 
-  // c of each residual, with the calibrated vitals' health.
+  // c of each residual, with the health of the vitals the file holds.
   ThresholdConstantFitOptions co;
   co.margin = o.margin;
   co.quantile = o.c_quantile;
@@ -154,24 +186,29 @@ void Calibrate(CalibrateOptions o) {
     double& c = r == ResidualChannel::kHeading ? cal.heading_threshold.c : cal.velocity_threshold.c;
     ParameterRow row{std::string(ToString(r)) + "_threshold.c", r == ResidualChannel::kHeading ? "rad" : "m/s", c};
     const ThresholdConstantFit f = FitThresholdConstant(e.traces, cal, r, co);
-    c = row.value = f.c;
-    row.uncertainty = f.c_uncertainty;
+    if (Decide(row, f.c, f.c_uncertainty, f.summary, o.accept_bounded)) c = f.c;
     char cov[64];
     std::snprintf(cov, sizeof cov, "; coverage %.4f of %ld samples", f.coverage, f.samples);
     row.summary = f.summary.BriefReport() + cov;
     rows.push_back(row);
   }
   cal.Validate();
+  long kept = 0;
+  for (const ParameterRow& r : rows) kept += r.fitted && !r.written;
+  long flagged = 0;
+  for (const ParameterRow& r : rows) flagged += r.fitted && !r.fit.Trusted();
 
-  // Calibration file: a run-config overlay with the monitor section.
+  // Calibration file: a run-config overlay with the monitor section (the old values where an
+  // estimate was not written).
   std::ostringstream y;
-  y << "# roverhm calibrate " << study_path << (quick ? " --quick" : "") << ": "
-    << e.traces.size() << " runs (" << nominal_runs << " fault-free, " << faulty_runs << " faulty)\n"
+  y << "# roverhm calibrate " << study_path << (quick ? " --quick" : "") << (o.accept_bounded ? " --accept-bounded" : "")
+    << ": " << e.traces.size() << " runs (" << nominal_runs << " fault-free, " << faulty_runs << " faulty)\n"
     << "# Targets: " << o.quantile * 100 << "% of nominal samples with each Gaussian vital <= " << o.nominal_vital
-    << "; nominal |R| <= threshold / (1 + " << o.margin << ") on " << o.c_quantile * 100 << "% of samples.\n";
+    << "; nominal |R| <= threshold / (1 + " << o.margin << ") on " << o.c_quantile * 100 << "% of samples.\n"
+    << "# old = " << old_source << "\n";
   for (const ParameterRow& r : rows)
-    y << "#   " << r.name << " = " << FormatNumber(r.value) << " " << r.unit << "  95% " << IntervalText(r.uncertainty)
-      << "  (start " << FormatNumber(r.start) << ")\n";
+    y << "#   " << r.name << ": " << FormatNumber(r.old_value) << " -> " << FormatNumber(r.new_value) << " " << r.unit
+      << "  95% " << IntervalText(r.uncertainty) << "  " << r.Decision() << "\n";
   y << "# Use: roverhm run FILE | roverhm reproduce FILE | roverhm montecarlo STUDY --config FILE\n";
   y << "monitor:\n" << WriteHealthMonitorParams(cal, 2);
   if (fs::path(o.out_path).has_parent_path()) fs::create_directories(fs::path(o.out_path).parent_path());
@@ -181,29 +218,55 @@ void Calibrate(CalibrateOptions o) {
   std::ostringstream md;
   md << "# Calibration: " << study_path << (quick ? " (--quick)" : "") << "\n\n"
      << e.traces.size() << " usable runs (" << nominal_runs << " fault-free, " << faulty_runs
-     << " faulty), simulated in " << FormatNumber(e.execution.wall_s) << " s on " << threads << " threads.\n\n"
-     << "| parameter | unit | start | calibrated | 95% interval | solver |\n|---|---|---|---|---|---|\n";
+     << " faulty), simulated in " << FormatNumber(e.execution.wall_s) << " s on " << threads << " threads. "
+     << "Old values: " << old_source << ".\n\n";
+  if (flagged > 0)
+    md << "**" << flagged << " estimate(s) flagged** (at a bound of the fit's search interval, or without a "
+       << "covariance / interval, or not usable: see flags); "
+       << (o.accept_bounded ? "written anyway (--accept-bounded).\n\n"
+                            : "the calibration file keeps their old values (--accept-bounded writes them).\n\n");
+  md << "| parameter | unit | old | estimate | 95% interval | flags | new (file) | solver |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
   nlohmann::json js;
   js["study"] = study_path;
+  js["old_values"] = old_source;
+  js["accept_bounded"] = o.accept_bounded;
+  js["flagged"] = flagged;
+  js["kept_old"] = kept;
   js["runs"] = {{"usable", e.traces.size()}, {"fault_free", nominal_runs}, {"faulty", faulty_runs}};
   js["targets"] = {{"quantile", o.quantile}, {"nominal_vital", o.nominal_vital}, {"margin", o.margin},
                    {"c_quantile", o.c_quantile}};
+  std::vector<ParameterChange> changes;
   for (const ParameterRow& r : rows) {
-    md << "| " << r.name << " | " << r.unit << " | " << FormatNumber(r.start) << " | " << FormatNumber(r.value) << " | "
-       << IntervalText(r.uncertainty) << " | " << r.summary << " |\n";
-    js["parameters"].push_back({{"name", r.name}, {"unit", r.unit}, {"start", JsonNumber(r.start)},
-                                {"value", JsonNumber(r.value)},
+    const std::string flags = r.Flags();
+    md << "| " << r.name << " | " << r.unit << " | " << FormatNumber(r.old_value) << " | "
+       << (r.fitted ? FormatNumber(r.estimate) : "–") << " | " << IntervalText(r.uncertainty) << " | "
+       << (flags.empty() ? "–" : "**" + flags + "**") << " | " << FormatNumber(r.new_value)
+       << (r.fitted && !r.written ? " (old kept)" : "") << " | " << r.summary << " |\n";
+    js["parameters"].push_back({{"name", r.name}, {"unit", r.unit}, {"old", JsonNumber(r.old_value)},
+                                {"estimate", JsonNumber(r.estimate)}, {"new", JsonNumber(r.new_value)},
+                                {"fitted", r.fitted}, {"written", r.written},
+                                {"flags", {{"at_bound", r.fit.at_bound}, {"no_covariance", r.fit.no_covariance},
+                                           {"usable", r.fit.usable}, {"text", flags}}},
                                 {"uncertainty", {{"method", r.uncertainty.method},
                                                  {"std_error", JsonNumber(r.uncertainty.std_error)},
                                                  {"lower", JsonNumber(r.uncertainty.lower)},
                                                  {"upper", JsonNumber(r.uncertainty.upper)},
                                                  {"replicates", r.uncertainty.replicates}}},
                                 {"solver", r.summary}});
+    changes.push_back({r.name, r.unit, r.old_value, r.new_value, r.written && r.fit.Trusted() ? "" : r.Decision()});
   }
-  md << "\nGaussian vitals use the normalised form V = 1 − exp(−x²/2σ²) after calibration.\n";
+  md << "\nold: the value in force before calibration (" << old_source << "); new: the value " << o.out_path
+     << " holds. Gaussian vitals use the normalised form V = 1 − exp(−x²/2σ²) once a σ is written.\n";
   WriteFileAtomically(o.report_dir + "/summary.md", md.str());
   WriteFileAtomically(o.report_dir + "/summary.json", js.dump(2) + "\n");
-  if (!quiet) std::cout << md.str();
+  if (!quiet) {
+    std::cout << md.str() << "\n"
+              << FormatParameterChanges("calibrate: old (" + old_source + ") → new (" + o.out_path + "):", changes);
+  }
+  for (const ParameterRow& r : rows)
+    if (r.fitted && !r.fit.Trusted())
+      std::fprintf(stderr, "calibrate: warning: %s: %s\n", r.name.c_str(), r.Decision().c_str());
   std::cout << "calibrate: wrote " << o.out_path << " and " << o.report_dir << "/summary.{md,json}\n";
 }
 
@@ -231,6 +294,9 @@ void AddCalibrateCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_option("--logistic-stride", o->logistic_stride, "use every n-th sample in the logistic fit")
       ->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd->add_flag("--accept-bounded", o->accept_bounded,
+               "Write estimates that ended on a bound of their fit or have no covariance/interval to the "
+               "calibration file (default: flag them and keep the old value)");
   cmd->add_flag("--force", o->force, "Overwrite an existing calibration file / report directory");
   cmd->callback([o]() { Calibrate(*o); });
 }

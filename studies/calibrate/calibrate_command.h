@@ -10,7 +10,13 @@
 // Nominal samples: every active sample of a fault-free run and the pre-onset samples of faulty
 // runs. Writes the calibration file (a run-config YAML with a `monitor:` section, accepted by
 // `run`, `reproduce` and, with --config, `montecarlo` and `tune`), and a report (summary.md,
-// summary.json: calibrated versus start parameters with uncertainties and solver summaries).
+// summary.json: old → new per parameter with estimate, uncertainty, flags and solver summary),
+// and prints old → new for every parameter (old: the value in force — built-in default, study
+// file or --config).
+// Trust (calibration/fit_summary.h): an estimate on a bound of its fit, or without the
+// covariance / bootstrap interval its fit promises, is flagged in the report and on stderr, and
+// the calibration file keeps the old value instead, unless --accept-bounded. k and x0 come from
+// one fit and are written together or not at all; later fits use the values the file holds.
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -12,6 +12,7 @@
 #include "calibration/threshold_tuning.h"
 #include "core/monitor/monitor_yaml.h"
 #include "studies/calibrate/ensemble.h"
+#include "studies/calibrate/parameter_changes.h"
 #include "studies/montecarlo/study_options.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/number_format.h"
@@ -42,7 +43,9 @@ struct TuneOptions {
 struct Evaluation {
   std::string label, how;  // "replay" | "simulation"
   long runs = 0, faulty = 0, false_alarms = 0, detected = 0;
-  double false_alarm_rate = NAN, false_alarm_upper = NAN, detection_rate = NAN, mean_delay_s = NAN;
+  double false_alarm_rate = NAN, false_alarm_upper = NAN, detection_rate = NAN;
+  double mean_delay_s = NAN;           // a miss counts as the window
+  double mean_detected_delay_s = NAN;  // over the detected runs only
 };
 
 Evaluation FromScore(const std::string& label, const CandidateScore& s) {
@@ -57,6 +60,7 @@ Evaluation FromScore(const std::string& label, const CandidateScore& s) {
   e.false_alarm_upper = s.false_alarm_interval.upper;
   e.detection_rate = s.detection_rate;
   e.mean_delay_s = s.mean_delay_s;
+  e.mean_detected_delay_s = s.mean_detected_delay_s;
   return e;
 }
 
@@ -66,7 +70,7 @@ Evaluation FromRecords(const std::string& label, const std::vector<RunRecord>& r
   Evaluation e;
   e.label = label;
   e.how = "simulation";
-  double delay_sum = 0;
+  double delay_sum = 0, detected_delay_sum = 0;
   for (const RunRecord& r : records) {
     if (!r.ok()) continue;
     const DetectionRecord a = CombinedDetection(r, ThresholdKind::kAdaptive);
@@ -88,18 +92,40 @@ Evaluation FromRecords(const std::string& label, const std::vector<RunRecord>& r
       ++e.faulty;
       e.detected += det;
       delay_sum += det ? std::min(delay, window_s) : window_s;
+      if (det) detected_delay_sum += std::min(delay, window_s);
     }
   }
   e.false_alarm_rate = e.runs ? double(e.false_alarms) / e.runs : NAN;
   e.false_alarm_upper = WilsonScoreInterval(e.false_alarms, e.runs).upper;
   e.detection_rate = e.faulty ? double(e.detected) / e.faulty : NAN;
   e.mean_delay_s = e.faulty ? delay_sum / e.faulty : NAN;
+  e.mean_detected_delay_s = e.detected ? detected_delay_sum / e.detected : NAN;
   return e;
 }
 
 void SetMonitor(StudySpec& spec, const HealthMonitorParams& m) {
   for (StudyGroup& g : spec.groups) g.config.monitor = m;
 }
+
+const char* Unit(TunedParameter p) {
+  switch (p) {
+    case TunedParameter::kHeadingC:
+    case TunedParameter::kHeadingStatic:
+      return "rad";
+    case TunedParameter::kVelocityC:
+    case TunedParameter::kVelocityStatic:
+      return "m/s";
+    case TunedParameter::kHpfCutoff:
+    case TunedParameter::kLpfCutoff:
+      return "Hz";
+    case TunedParameter::kKappa:
+      return "";
+  }
+  return "";
+}
+
+// α can be met only with at least MinRunsForFalseAlarmBound(α) runs (W⁺(0, n) ≤ α).
+bool Attainable(double alpha, long runs) { return MaxFalseAlarmRuns(alpha, runs) >= 0; }
 
 std::string ValuesText(const std::vector<TunedValue>& values) {
   std::string s;
@@ -112,11 +138,9 @@ void Tune(TuneOptions o) {
   const int threads = o.study.Threads();
   const bool quiet = o.study.quiet, quick = o.study.quick;
   const std::string& study_path = o.study.study_path;
-  const std::string& config_path = o.study.config_path;
   if (o.report_dir.empty()) o.report_dir = "results/tuning";
   if (fs::exists(o.out_path) && !o.force)
     throw std::runtime_error("--out " + o.out_path + " exists (use --force to overwrite)");
-  PrepareOutputDirectory(o.report_dir, o.force);
   const DetectorKind detector = ParseDetectorKind(o.detector, "--detector");
   const HealthMonitorParams start = spec.CommonMonitor("tune");
   TuningOptions to;
@@ -127,6 +151,31 @@ void Tune(TuneOptions o) {
   to.seed = o.seed;
   to.Validate();
   const TuningSpace space = TuningSpace::ForDetector(detector);
+  const std::string old_source = MonitorSource(o.study, start);
+
+  // Refuse an α no threshold can meet before simulating anything: even 0 false alarms in n runs
+  // has a Wilson 95 % upper bound z²/(n + z²) > α when n is small.
+  const long planned = spec.TotalRuns();
+  if (!Attainable(o.alpha, planned))
+    throw std::invalid_argument(
+        "--alpha " + FormatNumber(o.alpha) + " cannot be met with " + std::to_string(planned) +
+        " training runs: even 0 false alarms has a Wilson 95% upper bound of " +
+        FormatNumber(WilsonScoreInterval(0, planned).upper) + " > " + FormatNumber(o.alpha) + "; it needs at least " +
+        std::to_string(MinRunsForFalseAlarmBound(o.alpha)) + " runs (--runs sets the runs per group; the study has " +
+        std::to_string(spec.groups.size()) + " group(s)), or a larger --alpha");
+  std::vector<double> alphas;
+  for (double a : o.pareto) {
+    if (!(a > 0) || !(a < 1))
+      throw std::invalid_argument("--pareto: value " + FormatNumber(a) + " is outside (0, 1) (a false-alarm rate bound)");
+    if (Attainable(a, planned))
+      alphas.push_back(a);
+    else
+      std::fprintf(stderr, "tune: --pareto value %s left out: it needs at least %ld runs, the study has %ld\n",
+                   FormatNumber(a).c_str(), MinRunsForFalseAlarmBound(a), planned);
+  }
+  if (std::find(alphas.begin(), alphas.end(), o.alpha) == alphas.end()) alphas.push_back(o.alpha);
+
+  PrepareOutputDirectory(o.report_dir, o.force);
 
   StudyExecutionOptions eo;
   eo.threads = threads;
@@ -136,18 +185,18 @@ void Tune(TuneOptions o) {
   if (train.traces.empty()) throw std::runtime_error("tune: no usable training run");
   const TraceScorer scorer(train.traces, start);
 
-  // Pareto front (ε-constraint over α), then the chosen α.
-  std::vector<double> alphas = o.pareto;
-  if (std::find(alphas.begin(), alphas.end(), o.alpha) == alphas.end()) alphas.push_back(o.alpha);
+  // Pareto front (ε-constraint over α), then the chosen α. Failed runs can leave fewer usable
+  // runs than planned: the check again on those.
   std::vector<double> valid;
   for (double a : alphas)
-    if (WilsonScoreInterval(0, scorer.run_count()).upper <= a) valid.push_back(a);
-    else std::fprintf(stderr, "tune: alpha %.3g is below the Wilson upper bound of 0 false alarms in %ld runs (%.3g): skipped\n",
-                      a, scorer.run_count(), WilsonScoreInterval(0, scorer.run_count()).upper);
+    if (Attainable(a, scorer.run_count())) valid.push_back(a);
+    else std::fprintf(stderr, "tune: alpha %s left out: %ld usable training runs, it needs at least %ld\n",
+                      FormatNumber(a).c_str(), scorer.run_count(), MinRunsForFalseAlarmBound(a));
   if (std::find(valid.begin(), valid.end(), o.alpha) == valid.end())
-    throw std::invalid_argument("--alpha " + FormatNumber(o.alpha) + " cannot be met with " +
-                                std::to_string(scorer.run_count()) + " training runs (even 0 false alarms has a Wilson upper bound of " +
-                                FormatNumber(WilsonScoreInterval(0, scorer.run_count()).upper) + "): use more runs");
+    throw std::runtime_error("--alpha " + FormatNumber(o.alpha) + " cannot be met with the " +
+                             std::to_string(scorer.run_count()) + " usable training runs (" +
+                             std::to_string(planned - scorer.run_count()) + " failed): it needs at least " +
+                             std::to_string(MinRunsForFalseAlarmBound(o.alpha)) + " runs");
   std::fprintf(stderr, "tune: %zu training runs; %s over %zu values of alpha\n", train.traces.size(),
                o.algorithm.c_str(), valid.size());
   const std::vector<ParetoPoint> front = TuneParetoFront(scorer, start, space, to, valid);
@@ -168,10 +217,11 @@ void Tune(TuneOptions o) {
     d.detection = start.detection;
     return d;
   }();
-  evals.push_back(FromScore("paper defaults", TraceScorer(hold.traces, defaults).Score(defaults, detector)));
-  if (!config_path.empty())
-    evals.push_back(FromScore("start (" + fs::path(config_path).filename().string() + ")",
-                              TraceScorer(hold.traces, start).Score(start, detector)));
+  const bool start_is_default = start == defaults;
+  evals.push_back(FromScore(start_is_default ? "built-in defaults (= start)" : "built-in defaults",
+                            TraceScorer(hold.traces, defaults).Score(defaults, detector)));
+  if (!start_is_default)
+    evals.push_back(FromScore("start (" + old_source + ")", TraceScorer(hold.traces, start).Score(start, detector)));
   evals.push_back(FromScore("tuned", TraceScorer(hold.traces, tuned).Score(tuned, detector)));
   evals.push_back(FromRecords("tuned", hold.records, detector, tuned.detection.window_s));
 
@@ -180,10 +230,15 @@ void Tune(TuneOptions o) {
   y << "# roverhm tune " << study_path << (quick ? " --quick" : "") << ": " << o.algorithm
     << ", detector " << o.detector << ", alpha " << o.alpha << " (Wilson 95% upper bound of the false-alarm rate)\n"
     << "# training: " << train.traces.size() << " runs, false-alarm rate " << FormatNumber(chosen->false_alarm_rate)
-    << " (upper " << FormatNumber(chosen->false_alarm_upper) << "), mean delay " << FormatNumber(chosen->mean_delay_s) << " s, detection rate "
-    << FormatNumber(chosen->detection_rate) << (chosen->feasible ? "" : "  ** NOT FEASIBLE **") << "\n"
-    << "# tuned: " << ValuesText(chosen->values) << "\n"
-    << "monitor:\n" << WriteHealthMonitorParams(tuned, 2);
+    << " (upper " << FormatNumber(chosen->false_alarm_upper) << "), detection rate " << FormatNumber(chosen->detection_rate)
+    << ", mean delay " << FormatNumber(chosen->mean_delay_s) << " s (a miss counts as the "
+    << FormatNumber(start.detection.window_s) << " s window; detected runs only: "
+    << FormatNumber(chosen->mean_detected_delay_s) << " s)" << (chosen->feasible ? "" : "  ** NOT FEASIBLE **") << "\n"
+    << "# old = " << old_source << "\n";
+  for (const TunedValue& v : chosen->values)
+    y << "#   " << ToString(v.parameter) << ": " << FormatNumber(TunedParameterValue(start, v.parameter)) << " -> "
+      << FormatNumber(v.value) << " " << Unit(v.parameter) << "\n";
+  y << "monitor:\n" << WriteHealthMonitorParams(tuned, 2);
   if (fs::path(o.out_path).has_parent_path()) fs::create_directories(fs::path(o.out_path).parent_path());
   WriteFileAtomically(o.out_path, y.str());
 
@@ -191,10 +246,13 @@ void Tune(TuneOptions o) {
   md << "# Threshold tuning: " << study_path << (quick ? " (--quick)" : "") << "\n\n"
      << "Algorithm " << o.algorithm << ", detector " << o.detector << ", training runs " << train.traces.size()
      << " (seed " << spec.seed << "), held-out runs " << hold.traces.size() << " (seed " << held.seed << ").\n"
-     << "Objective: mean detection delay (a miss counts as the " << FormatNumber(start.detection.window_s)
-     << " s window); constraint: Wilson 95% upper bound of the false-alarm rate <= alpha.\n\n"
-     << "## Pareto front (training)\n\n| alpha | feasible | false-alarm rate | Wilson upper | mean delay [s] | detection rate | parameters | NLopt |\n"
-     << "|---|---|---|---|---|---|---|---|\n";
+     << "Start (old values): " << old_source << ".\n"
+     << "Objective: mean detection delay, a miss counting as the " << FormatNumber(start.detection.window_s)
+     << " s window (so read it with the detection rate beside it); constraint: Wilson 95% upper bound of the "
+        "false-alarm rate <= alpha.\n\n"
+     << "## Pareto front (training)\n\n| alpha | feasible | false-alarm rate | Wilson upper | detection rate | "
+        "mean delay [s] (miss = window) | mean delay of detected [s] | parameters | NLopt |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::json js;
   js["study"] = study_path;
   js["algorithm"] = o.algorithm;
@@ -202,28 +260,35 @@ void Tune(TuneOptions o) {
   js["alpha"] = o.alpha;
   for (const ParetoPoint& p : front) {
     md << "| " << FormatNumber(p.alpha) << " | " << (p.feasible ? "yes" : "no") << " | " << FormatNumber(p.false_alarm_rate) << " | "
-       << FormatNumber(p.false_alarm_upper) << " | " << FormatNumber(p.mean_delay_s) << " | " << FormatNumber(p.detection_rate) << " | "
-       << ValuesText(p.values) << " | " << p.summary.BriefReport() << " |\n";
+       << FormatNumber(p.false_alarm_upper) << " | " << FormatNumber(p.detection_rate) << " | " << FormatNumber(p.mean_delay_s)
+       << " | " << FormatNumber(p.mean_detected_delay_s) << " | " << ValuesText(p.values) << " | " << p.summary.BriefReport()
+       << " |\n";
     nlohmann::json v;
     for (const TunedValue& t : p.values) v[ToString(t.parameter)] = t.value;
     js["pareto"].push_back({{"alpha", p.alpha}, {"feasible", p.feasible}, {"false_alarm_rate", p.false_alarm_rate},
                             {"false_alarm_upper", p.false_alarm_upper}, {"mean_delay_s", JsonNumber(p.mean_delay_s)},
+                            {"mean_detected_delay_s", JsonNumber(p.mean_detected_delay_s)},
                             {"detection_rate", JsonNumber(p.detection_rate)}, {"parameters", v},
                             {"nlopt", p.summary.BriefReport()}});
   }
   md << "\n## Held-out comparison (alpha = " << FormatNumber(o.alpha) << ")\n\n"
-     << "| parameters | scored by | runs | false alarms | false-alarm rate [Wilson upper] | faulty | detection rate | mean delay [s] |\n"
-     << "|---|---|---|---|---|---|---|---|\n";
+     << "| parameters | scored by | runs | false alarms | false-alarm rate [Wilson upper] | faulty | detection rate | "
+        "mean delay [s] (miss = window) | mean delay of detected [s] |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
   for (const Evaluation& e : evals) {
     md << "| " << e.label << " | " << e.how << " | " << e.runs << " | " << e.false_alarms << " | "
        << FormatNumber(e.false_alarm_rate) << " [" << FormatNumber(e.false_alarm_upper) << "] | " << e.faulty << " | "
-       << FormatNumber(e.detection_rate) << " | " << FormatNumber(e.mean_delay_s) << " |\n";
+       << FormatNumber(e.detection_rate) << " | " << FormatNumber(e.mean_delay_s) << " | "
+       << FormatNumber(e.mean_detected_delay_s) << " |\n";
     js["holdout"].push_back({{"parameters", e.label}, {"scored_by", e.how}, {"runs", e.runs},
                              {"false_alarms", e.false_alarms}, {"false_alarm_rate", JsonNumber(e.false_alarm_rate)},
                              {"false_alarm_upper", JsonNumber(e.false_alarm_upper)}, {"faulty", e.faulty},
-                             {"detection_rate", JsonNumber(e.detection_rate)}, {"mean_delay_s", JsonNumber(e.mean_delay_s)}});
+                             {"detection_rate", JsonNumber(e.detection_rate)}, {"mean_delay_s", JsonNumber(e.mean_delay_s)},
+                             {"mean_detected_delay_s", JsonNumber(e.mean_detected_delay_s)}});
   }
-  md << "\nReplay and simulation of the tuned point differ only where CVODE's integration of the threshold "
+  md << "\nbuilt-in defaults: the toolkit's HealthMonitorParams (the paper's values) with the study's detection "
+        "window; start: the parameters the tuning started from (" << old_source << ").\n"
+        "Replay and simulation of the tuned point differ only where CVODE's integration of the threshold "
         "filters (rtol) and the exact ZOH replay put a sample on different sides of a threshold.\n";
   WriteFileAtomically(o.report_dir + "/summary.md", md.str());
   WriteFileAtomically(o.report_dir + "/summary.json", js.dump(2) + "\n");
@@ -233,7 +298,7 @@ void Tune(TuneOptions o) {
   plot::Panel p;
   p.title = "Pareto front over alpha (detector " + o.detector + ")";
   p.x_label = "false-alarm rate";
-  p.y_label = "mean detection delay [s] (miss = window)";
+  p.y_label = "mean detection delay [s] (a miss counts as the " + FormatNumber(start.detection.window_s) + " s window)";
   plot::Series s;
   s.label = "tuned, training";
   s.color = "#d62728";
@@ -262,7 +327,16 @@ void Tune(TuneOptions o) {
   fig.panels.push_back(p);
   const plot::RenderReport rr = plot::RenderFigure(fig, o.report_dir + "/pareto");
   if (!rr.ok) std::fprintf(stderr, "tune: pareto plot not rendered: %s\n", rr.message.c_str());
-  if (!quiet) std::cout << md.str();
+  if (!quiet) {
+    std::vector<ParameterChange> changes;
+    for (const TunedValue& v : chosen->values)
+      changes.push_back({ToString(v.parameter), Unit(v.parameter), TunedParameterValue(start, v.parameter), v.value,
+                         chosen->feasible ? "" : "NOT FEASIBLE: least infeasible point"});
+    std::cout << md.str() << "\n"
+              << FormatParameterChanges("tune: old (" + old_source + ") → new (" + o.out_path + ", alpha " +
+                                            FormatNumber(o.alpha) + "):",
+                                        changes);
+  }
   std::cout << "tune: wrote " << o.out_path << " and " << o.report_dir << "/summary.{md,json}, pareto.{png,svg}\n";
 }
 

@@ -11,6 +11,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/plot/gnuplot.h"
 #include "studies/run/run_outputs.h"
+#include "studies/run/run_report.h"
 
 namespace roverhm {
 
@@ -157,7 +158,9 @@ std::string Fmt(double v, const char* f = "%.2f") {
 
 void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
   std::string md =
-      "| mission | case | completed | time [s] | heading adaptive: first alarm [s] / delay [s] / false alarm | "
+      "Detection window " + Fmt(cases.front().config.monitor.detection.window_s, "%.3g") +
+      " s after the onset.\n\n"
+      "| mission | case | outcome | time [s] | heading adaptive: verdict (first alarm [s] / delay [s]) | "
       "heading static | velocity adaptive | velocity static | min health (t [s]) | min health after onset (t [s]) |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n";
   std::string csv =
@@ -167,10 +170,13 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
       "velocity_adaptive_false_alarm,velocity_static_first_alarm_s,velocity_static_delay_s,"
       "velocity_static_false_alarm,health_min,health_min_time_s,health_min_after_onset,"
       "health_min_after_onset_time_s,status\n";
+  // The verdict in run's words (studies/run/run_report.h); a delay beyond the window is a miss.
   auto cell = [](const DetectionResult& d) {
+    const std::string verdict = DetectionVerdict(d);
     const std::string first = d.any_alarm ? Fmt(d.first_alarm_s) : "none";
-    const std::string delay = d.detected ? Fmt(d.detection_delay_s) : "—";
-    return first + " / " + delay + " / " + (d.false_alarm ? "**yes**" : "no");
+    const std::string delay = std::isfinite(d.detection_delay_s) ? Fmt(d.detection_delay_s) : "—";
+    const bool bad = d.false_alarm || d.missed_detection;
+    return (bad ? "**" + verdict + "**" : verdict) + " (" + first + " / " + delay + ")";
   };
   auto csvd = [](const DetectionResult& d) {
     return (d.any_alarm ? Fmt(d.first_alarm_s, "%.3f") : std::string("")) + "," +
@@ -180,7 +186,7 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
   for (const Case& c : cases) {
     const RunResult& r = c.result;
     const double time = r.outcome.completed ? r.outcome.completion_time_s : r.report.t_end_s;
-    md += "| " + c.mission + " | " + c.label + " | " + (r.outcome.completed ? "yes" : "no") + " | " +
+    md += "| " + c.mission + " | " + c.label + " | " + DescribeRunEnd(r).word + " | " +
           Fmt(time) + " | " + cell(r.heading.adaptive) + " | " + cell(r.heading.fixed) + " | " +
           cell(r.velocity.adaptive) + " | " + cell(r.velocity.fixed) + " | " +
           Fmt(r.health_min, "%.3f") + " (" + Fmt(r.health_min_time_s) + ") | " +
@@ -193,8 +199,12 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
            Fmt(r.health_min, "%.4f") + "," + Fmt(r.health_min_time_s, "%.3f") + "," +
            (std::isfinite(r.health_min_after_onset) ? Fmt(r.health_min_after_onset, "%.4f") : "") + "," +
            (std::isfinite(r.health_min_after_onset) ? Fmt(r.health_min_after_onset_time_s, "%.3f") : "") + ",\"" +
-           r.BriefReport() + "\"\n";
+           DescribeRunEnd(r).Text() + "\"\n";
   }
+  md += "\nOutcome: completed = every waypoint reached; time limit = the mission duration ran out "
+        "first; stopped = tip-over or left the terrain; solver failure. Verdicts: detected = first alarm within "
+        "the detection window after the onset (missed otherwise; the delay of a later alarm is shown); "
+        "false alarm = an alarm before the onset, or any alarm in a fault-free run.\n";
   WriteFileAtomically(out_dir + "/summary.md", md);
   WriteFileAtomically(out_dir + "/summary.csv", csv);
 }
@@ -220,7 +230,7 @@ void Reproduce(const ReproduceOptions& o) {
         if (!o.quiet) {
           std::lock_guard<std::mutex> lock(io);
           std::fprintf(stderr, "reproduce: %-10s %-36s %s (%.2f s wall)\n", cases[i].mission.c_str(),
-                       cases[i].label.c_str(), cases[i].result.BriefReport().c_str(),
+                       cases[i].label.c_str(), DescribeRunEnd(cases[i].result).Text().c_str(),
                        cases[i].result.report.wall_s);
         }
       } catch (const std::exception& e) {
@@ -237,19 +247,13 @@ void Reproduce(const ReproduceOptions& o) {
   RenderMissionFigure(cases, "straight", o.out_dir);
   RenderMissionFigure(cases, "serpentine", o.out_dir);
   WriteTables(cases, o.out_dir);
-  std::printf("%s", [&] {
-    std::string s;
-    for (const Case& c : cases) {
-      char b[256];
-      std::snprintf(b, sizeof b, "%-10s %-36s heading %-6s velocity %-6s min H %.3f  %s\n",
-                    c.mission.c_str(), c.label.c_str(),
-                    c.result.heading.adaptive.any_alarm ? Fmt(c.result.heading.adaptive.first_alarm_s).c_str() : "none",
-                    c.result.velocity.adaptive.any_alarm ? Fmt(c.result.velocity.adaptive.first_alarm_s).c_str() : "none",
-                    c.result.health_min, c.result.outcome.completed ? "completed" : "not completed");
-      s += b;
-    }
-    return s;
-  }().c_str());
+  for (const Case& c : cases) {
+    const RunResult& r = c.result;
+    std::printf("%-10s %-36s %s\n  heading (adaptive): %s; velocity (adaptive): %s; min H %.3f\n",
+                c.mission.c_str(), c.label.c_str(), DescribeRunEnd(r).Text().c_str(),
+                BriefVerdict(r.heading.adaptive).c_str(), BriefVerdict(r.velocity.adaptive).c_str(),
+                r.health_min);
+  }
   std::printf("wrote %s/{summary.md,summary.csv,fig_straight.png,fig_serpentine.png} and per-run outputs\n",
               o.out_dir.c_str());
 }

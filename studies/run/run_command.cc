@@ -9,23 +9,11 @@
 #include "studies/plot/gnuplot.h"
 #include "studies/run/run_flags.h"
 #include "studies/run/run_outputs.h"
+#include "studies/run/run_report.h"
 
 namespace roverhm {
 
 namespace {
-
-void PrintDetection(const char* name, const ResidualDetection& d) {
-  auto one = [](const DetectionResult& r) {
-    char buf[128];
-    if (!r.any_alarm) return std::string("no alarm");
-    std::snprintf(buf, sizeof buf, "first alarm %.2f s%s%s", r.first_alarm_s,
-                  r.false_alarm ? " (FALSE ALARM)" : "",
-                  r.detected ? (", delay " + std::to_string(r.detection_delay_s).substr(0, 5) + " s").c_str() : "");
-    return std::string(buf);
-  };
-  std::printf("  %-8s adaptive: %s\n  %-8s static:   %s\n", name, one(d.adaptive).c_str(), "",
-              one(d.fixed).c_str());
-}
 
 RunResult Execute(const RunConfig& config, bool quiet, std::shared_ptr<const Terrain> terrain) {
   ProgressReporter progress("simulating", config.mission.duration_s, "s simulated", !quiet);
@@ -92,14 +80,19 @@ void RenderPathPlot(const RunResult& r, const RunConfig& c, const Terrain& terra
   if (!rr.ok) std::fprintf(stderr, "simulate: path plot not rendered: %s\n", rr.message.c_str());
 }
 
-void Report(const RunResult& r, const std::string& out) {
-  std::printf("status: %s\n", r.BriefReport().c_str());
-  std::printf("mission: %s%s\n", r.outcome.completed ? "completed at t = " : "not completed",
-              r.outcome.completed ? (std::to_string(r.outcome.completion_time_s).substr(0, 6) + " s").c_str() : "");
+void Report(const RunResult& r, const RunConfig& config, const std::string& out) {
+  std::printf("outcome: %s\n", DescribeRunEnd(r).Text().c_str());
   if (r.monitored) {
-    PrintDetection("heading", r.heading);
-    PrintDetection("velocity", r.velocity);
-    std::printf("  health min %.3f at t = %.2f s\n", r.health_min, r.health_min_time_s);
+    std::printf("%s", FormatDetectionTable(config.faults, r.fault_onset_s, config.monitor.detection.window_s,
+                                           {{"heading", r.heading}, {"velocity", r.velocity}})
+                          .c_str());
+    std::printf("health: min %.3f at t = %.2f s", r.health_min, r.health_min_time_s);
+    if (std::isfinite(r.health_min_after_onset))
+      std::printf("; after the onset min %.3f at t = %.2f s", r.health_min_after_onset,
+                  r.health_min_after_onset_time_s);
+    std::printf("\n");
+  } else {
+    std::printf("fault: %s (no monitor: simulate runs the plant alone)\n", FaultText(config.faults).c_str());
   }
   const IntegratorStats& s = r.report.stats;
   std::printf("solver: %ld steps, %ld RHS (+%ld for Jacobians), %ld Jacobians, %ld restarts, "
@@ -124,7 +117,7 @@ void AddRunCommand(CLI::App& app) {
     PrepareOutputDirectory(flags->out_dir, flags->force);
     RunResult r = Execute(config, flags->quiet, nullptr);
     WriteRunOutputs(r, config, flags->out_dir);
-    Report(r, flags->out_dir);
+    Report(r, config, flags->out_dir);
   });
 }
 
@@ -141,7 +134,7 @@ void AddSimulateCommand(CLI::App& app) {
     RunResult r = Execute(config, flags->quiet, terrain);
     WriteRunOutputs(r, config, flags->out_dir);
     RenderPathPlot(r, config, *terrain, flags->out_dir + "/path");
-    Report(r, flags->out_dir);
+    Report(r, config, flags->out_dir);
     std::printf("wrote %s/path.png and %s/path.svg\n", flags->out_dir.c_str(), flags->out_dir.c_str());
   });
 }

@@ -1,0 +1,114 @@
+#include "studies/run/run_report.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/guidance/angles.h"
+#include "core/plant/rover_state.h"
+#include "studies/io/number_format.h"
+
+namespace roverhm {
+
+namespace {
+
+std::string Seconds(double t) { return FormatNumber(t, "%.2f") + " s"; }
+
+std::string Pad(std::string s, size_t width) {
+  // Column widths count code points, not bytes ("—" is three bytes).
+  size_t chars = 0;
+  for (unsigned char c : s) chars += (c & 0xC0) != 0x80;
+  if (chars < width) s.append(width - chars, ' ');
+  return s;
+}
+
+}  // namespace
+
+RunEnd DescribeRunEnd(const RunResult& r) {
+  RunEnd e;
+  if (!r.ok()) {
+    e.word = "solver failure";
+    e.detail = r.report.message.empty() ? "at " + Seconds(r.report.t_end_s) : r.report.message;
+  } else if (r.outcome.completed) {
+    e.word = "completed";
+    e.detail = "every waypoint reached at " + Seconds(r.outcome.completion_time_s);
+  } else if (r.report.status == HybridStatus::kCompleted) {
+    e.word = "time limit";
+    e.detail = Seconds(r.report.t_end_s) + " reached before the last waypoint";
+  } else {
+    e.word = "stopped";
+    const std::string& why = r.outcome.stop_reason.empty() ? r.report.message : r.outcome.stop_reason;
+    e.detail = why + (why.find(" at t = ") == std::string::npos ? " at t = " + Seconds(r.report.t_end_s) : "");
+  }
+  return e;
+}
+
+std::string FaultText(const std::vector<FaultSpec>& faults) {
+  std::string s;
+  for (const FaultSpec& f : faults) {
+    if (f.type == FaultType::kNone) continue;
+    std::string one = ToString(f.type);
+    switch (f.type) {
+      case FaultType::kGyroOffset:
+        one += " " + FormatNumber(RadToDeg(f.magnitude), "%.3g") + " deg";
+        break;
+      case FaultType::kGyroDrift:
+        one += " " + FormatNumber(RadToDeg(f.magnitude), "%.3g") + " deg/s";
+        break;
+      case FaultType::kMotorDegradation:
+        one += " " + FormatNumber(100 * f.magnitude, "%.3g") + " % torque lost";
+        break;
+      case FaultType::kFriction:
+        one += " +" + FormatNumber(100 * f.magnitude, "%.3g") + " % viscous friction";
+        break;
+      case FaultType::kMotorFailure:
+      case FaultType::kNone:
+        break;
+    }
+    if (IsWheelFault(f.type)) one += std::string(", ") + WheelName(f.wheel) + " wheel";
+    one += ", onset " + Seconds(f.onset_s);
+    s += (s.empty() ? "" : "; ") + one;
+  }
+  return s.empty() ? "none (fault-free run)" : s;
+}
+
+std::string DetectionVerdict(const DetectionResult& d) {
+  if (!d.fault_present) return d.any_alarm ? "false alarm" : "no alarm";
+  const std::string outcome = d.detected ? "detected" : "missed";
+  return d.false_alarm ? "false alarm + " + outcome : outcome;
+}
+
+std::string BriefVerdict(const DetectionResult& d) {
+  const std::string verdict = DetectionVerdict(d);
+  if (!d.fault_present) return d.any_alarm ? verdict + " at " + Seconds(d.first_alarm_s) : verdict;
+  if (d.detected) return verdict + ", delay " + Seconds(d.detection_delay_s);
+  if (std::isfinite(d.detection_delay_s))
+    return verdict + ", first alarm " + Seconds(d.detection_delay_s) + " after the onset";
+  return verdict;
+}
+
+std::string FormatDetectionTable(const std::vector<FaultSpec>& faults, std::optional<double> onset_s,
+                                 double window_s, const std::vector<DetectionRow>& rows) {
+  std::string out = "fault: " + FaultText(faults) + "\n";
+  if (onset_s) {
+    out += "detection window: " + FormatNumber(window_s, "%.3g") + " s after the onset (detected = first alarm in [" +
+           Seconds(*onset_s) + ", " + Seconds(*onset_s + window_s) + "]; an alarm before the onset is a false alarm)\n";
+  } else {
+    out += "detection window: none (fault-free run: any alarm is a false alarm)\n";
+  }
+  const size_t w_res = 10, w_kind = 10, w_verdict = 22, w_first = 16;
+  out += "  " + Pad("residual", w_res) + Pad("threshold", w_kind) + Pad("verdict", w_verdict) +
+         Pad("first alarm", w_first) + "delay\n";
+  for (const auto& [name, rd] : rows) {
+    for (const auto& [kind, d] : {std::pair<const char*, const DetectionResult*>{"adaptive", &rd.adaptive},
+                                  {"static", &rd.fixed}}) {
+      std::string delay = "—";
+      if (d->fault_present && std::isfinite(d->detection_delay_s))
+        delay = Seconds(d->detection_delay_s) + (d->detected ? "" : " (after the window)");
+      out += "  " + Pad(name, w_res) + Pad(kind, w_kind) + Pad(DetectionVerdict(*d), w_verdict) +
+             Pad(d->any_alarm ? Seconds(d->first_alarm_s) : "—", w_first) + delay + "\n";
+    }
+  }
+  return out;
+}
+
+}  // namespace roverhm

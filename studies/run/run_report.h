@@ -1,0 +1,59 @@
+// What `run`, `simulate` and `reproduce` say about one mission, in one vocabulary.
+//
+// How the run ended (RunEnd), one word and a detail, the same on screen and in summary.md:
+//   completed       the rover collected every waypoint ("completed at 71.84 s")
+//   time limit      the integration reached mission.duration_s before the last waypoint
+//   stopped         the simulation stopped the rover early: tip-over, left the terrain
+//   solver failure  the integrator failed (flag and time in the detail)
+// "completed" means the mission, never merely that the integrator reached its final time.
+//
+// The verdict of the monitor (FormatDetectionTable): the fault and its onset, the detection
+// window, then one row per (residual, threshold kind) with
+//   fault run:       detected      first alarm at or after onset within the window (delay ≤ window)
+//                    missed        no alarm within the window (a later alarm is shown with its
+//                                  delay, marked as after the window)
+//                    either one prefixed "false alarm + " when an alarm came before the onset
+//   fault-free run:  false alarm   any alarm
+//                    no alarm
+// (core/monitor/detection_metrics.h defines the quantities). The table is a function of a list
+// of (residual name, ResidualDetection) rows so that further residuals are further rows.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mission/mission_runner.h"
+
+namespace roverhm {
+
+struct RunEnd {
+  std::string word;    // "completed" | "time limit" | "stopped" | "solver failure"
+  std::string detail;  // "at 71.84 s", "120 s reached before the last waypoint", ...
+  std::string Text() const { return word + " (" + detail + ")"; }
+};
+RunEnd DescribeRunEnd(const RunResult& result);
+
+// "motor-failure of the front-left wheel at 15 s", "gyro-offset 10 deg at 5 s", ... joined by
+// "; " for several faults; "none (fault-free run)" without one.
+std::string FaultText(const std::vector<FaultSpec>& faults);
+
+// One verdict word of a detection (header comment): "detected", "missed", "false alarm +
+// detected", "false alarm + missed", "false alarm", "no alarm".
+std::string DetectionVerdict(const DetectionResult& d);
+
+// The verdict with its time: "detected, delay 0.40 s", "missed, first alarm 56.84 s after the
+// onset", "missed", "false alarm at 3.20 s", "no alarm", "false alarm + detected, delay 0.00 s".
+std::string BriefVerdict(const DetectionResult& d);
+
+using DetectionRow = std::pair<std::string, ResidualDetection>;  // residual name, detection
+
+// The fault line, the window line and the table (header comment); lines end in '\n'.
+// onset_s: the first fault onset (none for a fault-free run); window_s: the missed-detection
+// window (monitor.detection.window_s).
+std::string FormatDetectionTable(const std::vector<FaultSpec>& faults,
+                                 std::optional<double> onset_s, double window_s,
+                                 const std::vector<DetectionRow>& rows);
+
+}  // namespace roverhm

@@ -395,7 +395,7 @@ LogisticVitalFit FitLogisticVital(const std::vector<double>& x,
            "without bound in k, which stops at the solver tolerance or k_upper; no covariance";
   } else if (out.k_at_bound || out.x0_at_bound) {
     out.summary.no_covariance = true;
-    msg << "; estimate at a bound (" << (out.k_at_bound ? "k" : "x0")
+    msg << "; estimate at a bound (" << (out.k_at_bound && out.x0_at_bound ? "k, x0" : out.k_at_bound ? "k" : "x0")
         << "): labels inverted or uninformative, no covariance";
   } else {
     ceres::Problem fisher;

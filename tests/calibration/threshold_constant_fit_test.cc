@@ -81,6 +81,7 @@ TEST(FitThresholdConstant, RecoversTheScaledResidualQuantile) {
     EXPECT_GE(fit.coverage, o.quantile);
     EXPECT_LT(fit.coverage, o.quantile + 1e-3);
     EXPECT_FALSE(fit.at_lower_bound || fit.at_upper_bound);
+    EXPECT_TRUE(fit.summary.Trusted()) << fit.summary.BriefReport();
     EXPECT_EQ(fit.summary.termination, "CLOSED_FORM");
     EXPECT_LT(fit.summary.final_cost, fit.summary.initial_cost);  // pinball loss at ĉ vs at 0
   }
@@ -129,6 +130,8 @@ TEST(FitThresholdConstant, BoundsAreReported) {
   EXPECT_TRUE(high.at_upper_bound);
   EXPECT_LT(high.coverage, 0.1);
   EXPECT_THAT(high.summary.message, HasSubstr("c_max"));
+  EXPECT_EQ(high.summary.at_bound, std::vector<std::string>{"c"});
+  EXPECT_FALSE(high.summary.Trusted());
   // A large κ·H·|R| covers (1 + m)|R| by itself (κ H ≥ 1 + m with H ≈ 1): c = 0.
   HealthMonitorParams p;
   p.heading_threshold.kappa = 5.0;
@@ -140,6 +143,16 @@ TEST(FitThresholdConstant, BoundsAreReported) {
   EXPECT_EQ(low.c, 0.0);
   EXPECT_TRUE(low.at_lower_bound);
   EXPECT_EQ(low.coverage, 1.0);
+  // c = 0 is the clamp (the order statistic is negative), not an estimate: flagged as well.
+  EXPECT_EQ(low.summary.at_bound, std::vector<std::string>{"c"});
+  EXPECT_FALSE(low.summary.no_covariance);  // 3 runs: the bootstrap interval exists
+  EXPECT_FALSE(low.summary.Trusted());
+  // A bootstrap over a single run is impossible: no interval, flagged.
+  const ThresholdConstantFit one = FitThresholdConstant({runs[0]}, ConstantOnlyThresholds(),
+                                                        ResidualChannel::kHeading, {});
+  EXPECT_TRUE(one.summary.at_bound.empty()) << one.summary.BriefReport();
+  EXPECT_TRUE(one.summary.no_covariance);
+  EXPECT_EQ(one.summary.Flags(), "no covariance");
 }
 
 TEST(FitThresholdConstant, RejectsMalformedInput) {

@@ -248,6 +248,20 @@ TEST(MaxFalseAlarmRuns, InvertsTheWilsonUpperBound) {
     }
 }
 
+TEST(MinRunsForFalseAlarmBound, IsTheFewestRunsWithAnAttainableAlpha) {
+  EXPECT_EQ(MinRunsForFalseAlarmBound(0.05), 73);  // ⌈z²·0.95/0.05⌉ = ⌈72.99⌉
+  EXPECT_EQ(MinRunsForFalseAlarmBound(0.1), 35);
+  for (double alpha : {0.01, 0.02, 0.05, 0.1, 0.243, 0.3, 0.9}) {
+    const long n = MinRunsForFalseAlarmBound(alpha);
+    EXPECT_GE(MaxFalseAlarmRuns(alpha, n), 0) << alpha;
+    if (n > 1) {
+      EXPECT_EQ(MaxFalseAlarmRuns(alpha, n - 1), -1) << alpha;
+    }
+  }
+  EXPECT_THROW(MinRunsForFalseAlarmBound(0.0), std::invalid_argument);
+  EXPECT_THROW(MinRunsForFalseAlarmBound(1.0), std::invalid_argument);
+}
+
 TEST(TuneThresholds, RejectsInvalidInput) {
   const std::vector<RunTrace> runs = RampProblem(1);
   const TraceScorer scorer(runs, StaticStart());
@@ -258,6 +272,7 @@ TEST(TuneThresholds, RejectsInvalidInput) {
   o.max_false_alarm_rate = 0.05;
   ExpectInvalid([&] { TuneThresholds(scorer, StaticStart(), StaticSpace(), o); },
                 "below the Wilson 95 % upper bound for 0 false alarms in 60 runs");
+  ExpectInvalid([&] { TuneThresholds(scorer, StaticStart(), StaticSpace(), o); }, "needs at least 73 runs");
   o.max_false_alarm_rate = 1.0;
   ExpectInvalid([&] { TuneThresholds(scorer, StaticStart(), StaticSpace(), o); },
                 "tuning.max_false_alarm_rate = 1");

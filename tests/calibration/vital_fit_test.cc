@@ -57,6 +57,9 @@ TEST(FitGaussianVitalSigma, RecoversSigmaDespiteStartupTurn) {
   EXPECT_TRUE(fit.summary.usable);
   EXPECT_EQ(fit.summary.solver, "ceres");
   EXPECT_GT(fit.summary.iterations, 0);
+  EXPECT_EQ(fit.summary.solver_runs, fit.rejection_rounds);  // one Ceres solve per round
+  EXPECT_TRUE(fit.summary.Trusted()) << fit.summary.BriefReport();
+  EXPECT_EQ(fit.summary.Flags(), "");
   // The requirement itself: the q-quantile of V over the nominal samples is v_nom.
   std::vector<double> v;
   for (const auto& r : runs)
@@ -79,7 +82,27 @@ TEST(FitGaussianVitalSigma, RecoversSigmaDespiteStartupTurn) {
     EXPECT_NEAR(f.sigma, sigma, 0.04 * sigma) << ToString(loss);
     EXPECT_EQ(f.sigma_uncertainty.method, "none");
     EXPECT_THAT(f.summary.message, HasSubstr("no bootstrap requested"));
+    EXPECT_FALSE(f.summary.no_covariance);  // an interval not asked for is not missing
   }
+}
+
+TEST(FitGaussianVitalSigma, ScaleOnItsBoundIsFlagged) {
+  // Uniform |x| on (0, 1): median 0.5, so s₀ = 0.5/z_0.75 = 0.741, while the QQ line through the
+  // uniform quantiles against the half-normal ones has a slope about 20 % lower; bounds within
+  // 0.1 % of s₀ cannot hold it, so s ends on one of them.
+  std::vector<double> run;
+  for (int i = 0; i < 400; ++i) run.push_back((i + 0.5) / 400);
+  GaussianVitalFitOptions o;
+  o.scale_bound_factor = 1.001;
+  o.bootstrap_replicates = 0;
+  const GaussianVitalFit fit = FitGaussianVitalSigma({run}, o);
+  ASSERT_EQ(fit.summary.at_bound.size(), 1u) << fit.summary.BriefReport();
+  EXPECT_EQ(fit.summary.at_bound.front(), "sigma");
+  EXPECT_FALSE(fit.summary.Trusted());
+  EXPECT_THAT(fit.summary.message, HasSubstr("s at a bound"));
+  // The same data with the default bounds: the optimum is inside, nothing flagged.
+  o.scale_bound_factor = GaussianVitalFitOptions{}.scale_bound_factor;
+  EXPECT_TRUE(FitGaussianVitalSigma({run}, o).summary.Trusted());
 }
 
 TEST(FitGaussianVitalSigma, BlockBootstrapOnASingleRun) {
@@ -99,6 +122,9 @@ TEST(FitGaussianVitalSigma, BlockBootstrapOnASingleRun) {
   const GaussianVitalFit one = FitGaussianVitalSigma(runs, o);
   EXPECT_EQ(one.sigma_uncertainty.method, "none");
   EXPECT_THAT(one.summary.message, HasSubstr("at least 2 runs"));
+  EXPECT_TRUE(one.summary.no_covariance);  // asked for, not available
+  EXPECT_FALSE(one.summary.Trusted());
+  EXPECT_TRUE(fit.summary.Trusted()) << fit.summary.BriefReport();
 }
 
 TEST(FitGaussianVitalSigma, RejectsMalformedInput) {
@@ -174,6 +200,7 @@ TEST(FitLogisticVital, RecoversPaperValuesWithFisherCovariance) {
   EXPECT_TRUE(fit.x0_uncertainty.Contains(0.1)) << fit.x0 << " ± " << fit.x0_uncertainty.std_error;
   EXPECT_NEAR(fit.k_uncertainty.std_error, 0.70, 0.07);  // 0.665–0.717 over seeds
   EXPECT_FALSE(fit.k_at_bound);
+  EXPECT_TRUE(fit.summary.Trusted()) << fit.summary.BriefReport();
   EXPECT_EQ(fit.samples, 5000);
   // The covariance is the Fisher information's inverse: a 4× larger sample halves the errors.
   std::vector<double> x4;
@@ -190,6 +217,9 @@ TEST(FitLogisticVital, SeparableClassesAndInvertedLabelsAreFlagged) {
   EXPECT_GT(fit.k, 50.0);  // heading for +∞
   EXPECT_EQ(fit.k_uncertainty.method, "none");
   EXPECT_THAT(fit.summary.message, HasSubstr("separable"));
+  EXPECT_TRUE(fit.summary.no_covariance);
+  EXPECT_FALSE(fit.summary.Trusted());
+  EXPECT_THAT(fit.summary.Flags(), HasSubstr("no covariance"));
   // Degraded samples with the smaller ḋ want k < 0: k ends on its lower bound.
   std::vector<double> xi;
   std::vector<std::uint8_t> yi;
@@ -200,7 +230,15 @@ TEST(FitLogisticVital, SeparableClassesAndInvertedLabelsAreFlagged) {
   EXPECT_TRUE(inv.k_at_bound);
   EXPECT_NEAR(inv.k, LogisticVitalFitOptions{}.k_lower, 1e-9);
   EXPECT_EQ(inv.x0_uncertainty.method, "none");
-  EXPECT_THAT(inv.summary.message, HasSubstr("at a bound (k)"));
+  EXPECT_THAT(inv.summary.message, HasSubstr("at a bound (k"));
+  // The flags a report and `calibrate` act on: k on its bound, no covariance, not trusted.
+  ASSERT_FALSE(inv.summary.at_bound.empty());
+  EXPECT_EQ(inv.summary.at_bound.front(), "k");
+  EXPECT_EQ(inv.summary.at_bound.size(), inv.x0_at_bound ? 2u : 1u);
+  EXPECT_TRUE(inv.summary.no_covariance);
+  EXPECT_FALSE(inv.summary.Trusted());
+  EXPECT_THAT(inv.summary.Flags(), HasSubstr("at bound (k"));
+  EXPECT_THAT(inv.summary.BriefReport(), HasSubstr("[at bound (k"));
 }
 
 TEST(FitLogisticVital, RejectsMalformedInput) {

@@ -1,7 +1,9 @@
-// The `run` layer: configuration files and flags, output directories, summary.json contents.
+// The `run` layer: configuration files and flags, output directories, summary.json contents, and
+// the printed report (verdict table, run-end vocabulary).
 #include <filesystem>
 #include <fstream>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "core/guidance/angles.h"
@@ -9,6 +11,7 @@
 #include "studies/io/yaml_json.h"
 #include "studies/run/run_flags.h"
 #include "studies/run/run_outputs.h"
+#include "studies/run/run_report.h"
 
 namespace roverhm {
 namespace {
@@ -138,6 +141,119 @@ TEST(Summary, CarriesTheRequiredFields) {
   EXPECT_TRUE(j["health"].contains("min_time_s"));
   EXPECT_EQ(j["config"]["faults"][0]["type"], "gyro-offset");
   EXPECT_EQ(j["config"]["monitor"]["vitals"]["sigma_accel"], 0.4);
+}
+
+using ::testing::HasSubstr;
+
+// The table row of `residual` / `kind` ("heading", "adaptive"), or "" if absent.
+std::string Row(const std::string& table, const std::string& residual, const std::string& kind) {
+  size_t at = 0;
+  while ((at = table.find("\n  " + residual, at)) != std::string::npos) {
+    const size_t end = table.find('\n', at + 1);
+    const std::string line = table.substr(at + 1, end - at - 1);
+    if (line.find(" " + kind + " ") != std::string::npos) return line;
+    at = end;
+  }
+  return "";
+}
+
+// A detection scored by EvaluateDetection from a 0.1 s alarm series with alarms at `alarm_s`.
+DetectionResult Scored(std::optional<double> onset_s, const std::vector<double>& alarm_s, double window_s) {
+  std::vector<double> t;
+  std::vector<bool> a;
+  for (int i = 0; i <= 1000; ++i) {
+    t.push_back(0.1 * i);
+    bool on = false;
+    for (double s : alarm_s) on = on || std::abs(t.back() - s) < 1e-9;
+    a.push_back(on);
+  }
+  DetectionParams p;
+  p.window_s = window_s;
+  return EvaluateDetection(t, a, onset_s, p);
+}
+
+TEST(RunReport, VerdictTableSaysMissedDetectedAndFalseAlarm) {
+  // The fault at 15 s, the first alarm at 71.8 s: 56.8 s after the onset, beyond the 10 s window.
+  ResidualDetection heading{Scored(15.0, {71.8}, 10.0), Scored(15.0, {15.4}, 10.0)};
+  ResidualDetection velocity{Scored(15.0, {3.0, 16.0}, 10.0), Scored(15.0, {}, 10.0)};
+  FaultSpec f;
+  f.type = FaultType::kMotorFailure;
+  f.onset_s = 15.0;
+  const std::string table = FormatDetectionTable({f}, 15.0, 10.0, {{"heading", heading}, {"velocity", velocity}});
+  EXPECT_THAT(table, HasSubstr("fault: motor-failure, front-left wheel, onset 15.00 s")) << table;
+  EXPECT_THAT(table, HasSubstr("[15.00 s, 25.00 s]")) << table;
+  EXPECT_THAT(Row(table, "heading", "adaptive"), HasSubstr("missed")) << table;
+  EXPECT_THAT(Row(table, "heading", "adaptive"), HasSubstr("71.80 s")) << table;
+  EXPECT_THAT(Row(table, "heading", "adaptive"), HasSubstr("56.80 s (after the window)")) << table;
+  EXPECT_THAT(Row(table, "heading", "static"), HasSubstr("detected")) << table;
+  EXPECT_THAT(Row(table, "heading", "static"), HasSubstr("0.40 s")) << table;
+  EXPECT_THAT(Row(table, "velocity", "adaptive"), HasSubstr("false alarm + detected")) << table;
+  EXPECT_THAT(Row(table, "velocity", "static"), HasSubstr("missed")) << table;
+  EXPECT_EQ(BriefVerdict(heading.adaptive), "missed, first alarm 56.80 s after the onset");
+  EXPECT_EQ(BriefVerdict(velocity.fixed), "missed");
+
+  // Fault-free: an alarm is a false alarm, none is "no alarm".
+  ResidualDetection quiet{Scored(std::nullopt, {}, 10.0), Scored(std::nullopt, {42.0}, 10.0)};
+  const std::string free_table = FormatDetectionTable({}, std::nullopt, 10.0, {{"heading", quiet}});
+  EXPECT_THAT(free_table, HasSubstr("fault: none (fault-free run)")) << free_table;
+  EXPECT_THAT(Row(free_table, "heading", "adaptive"), HasSubstr("no alarm")) << free_table;
+  EXPECT_THAT(Row(free_table, "heading", "static"), HasSubstr("false alarm")) << free_table;
+  EXPECT_EQ(BriefVerdict(quiet.fixed), "false alarm at 42.00 s");
+  // Further residuals are further rows.
+  const std::string more = FormatDetectionTable({}, std::nullopt, 10.0,
+                                                {{"heading", quiet}, {"velocity", quiet}, {"wheel_fl", quiet}});
+  EXPECT_THAT(Row(more, "wheel_fl", "static"), HasSubstr("false alarm")) << more;
+}
+
+TEST(RunReport, PrintedVerdictOfRealRuns) {
+  // A 0.01° gyro offset at 2 s is far below every threshold: missed.
+  RunConfig c;
+  c.mission.duration_s = 5.0;
+  FaultSpec f;
+  f.type = FaultType::kGyroOffset;
+  f.onset_s = 2.0;
+  f.magnitude = DegToRad(0.01);
+  c.faults = {f};
+  c.monitor.detection.window_s = 2.0;
+  const RunResult missed = RunMission(c);
+  ASSERT_TRUE(missed.monitored);
+  const std::string t1 = FormatDetectionTable(c.faults, missed.fault_onset_s, 2.0, {{"heading", missed.heading}});
+  EXPECT_THAT(Row(t1, "heading", "adaptive"), HasSubstr("missed")) << t1;
+  EXPECT_THAT(t1, HasSubstr("gyro-offset 0.01 deg, onset 2.00 s")) << t1;
+  // Fault-free with a static level of 1e-9 m/s: the velocity residual's noise crosses it.
+  RunConfig ff;
+  ff.mission.duration_s = 3.0;
+  ff.monitor.velocity_static.level = 1e-9;
+  const RunResult alarmed = RunMission(ff);
+  const std::string t2 = FormatDetectionTable(ff.faults, alarmed.fault_onset_s, 10.0, {{"velocity", alarmed.velocity}});
+  EXPECT_THAT(Row(t2, "velocity", "static"), HasSubstr("false alarm")) << t2;
+  // The mission ran out of time: "time limit", not "completed".
+  const RunEnd end = DescribeRunEnd(alarmed);
+  EXPECT_EQ(end.word, "time limit") << end.Text();
+  EXPECT_THAT(end.detail, HasSubstr("3.00 s"));
+}
+
+TEST(RunReport, RunEndVocabulary) {
+  RunResult r;
+  r.outcome.completed = true;
+  r.outcome.completion_time_s = 71.84;
+  r.report.status = HybridStatus::kStoppedBySystem;
+  r.report.message = "mission complete";
+  EXPECT_EQ(DescribeRunEnd(r).Text(), "completed (every waypoint reached at 71.84 s)");
+  r = RunResult{};
+  r.report.status = HybridStatus::kStoppedByRoot;
+  r.report.t_end_s = 12.5;
+  r.outcome.stop_reason = "tip-over (roll)";
+  EXPECT_EQ(DescribeRunEnd(r).Text(), "stopped (tip-over (roll) at t = 12.50 s)");
+  r = RunResult{};
+  r.report.status = HybridStatus::kSolverFailure;
+  r.report.message = "CV_CONV_FAILURE at t = 3.2 s";
+  EXPECT_EQ(DescribeRunEnd(r).Text(), "solver failure (CV_CONV_FAILURE at t = 3.2 s)");
+  r = RunResult{};
+  r.report.status = HybridStatus::kCompleted;  // the integrator reached t_final ...
+  r.report.t_end_s = 120.0;
+  r.report.message = "reached t_final";
+  EXPECT_EQ(DescribeRunEnd(r).word, "time limit");  // ... which is not a completed mission
 }
 
 TEST(YamlToJson, ConvertsScalarsByType) {

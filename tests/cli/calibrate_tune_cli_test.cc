@@ -1,11 +1,15 @@
 // `roverhm calibrate` and `roverhm tune` end to end on a small study: the files they write are
-// accepted by `run`, the tuned point meets its false-alarm bound on the training runs, and the
-// held-out replay of the tuned point agrees with its re-simulation.
+// accepted by `run`, the tuned point meets its false-alarm bound on the training runs, the
+// held-out replay of the tuned point agrees with its re-simulation; estimates at a bound are
+// flagged and kept out of the calibration file; an unattainable alpha is refused up front.
 #include <sys/wait.h>
+
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -46,6 +50,22 @@ int RunRoverhm(const std::string& args) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
+// Runs roverhm with stdout and stderr into `output`; returns the exit status.
+int RunRoverhm(const std::string& args, std::string& output) {
+  const std::string path = (fs::temp_directory_path() / ("roverhm_cli_out_" + std::to_string(::getpid()))).string();
+  const int rc = std::system((kRoverhm + " " + args + " > " + path + " 2>&1").c_str());
+  std::ifstream in(path);
+  output.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  fs::remove(path);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+const nlohmann::json* Parameter(const nlohmann::json& summary, const std::string& name) {
+  for (const auto& p : summary["parameters"])
+    if (p["name"] == name) return &p;
+  return nullptr;
+}
+
 TEST(CalibrateTuneCli, CalibrationAndTuningFilesAreWrittenAndAccepted) {
   const fs::path d = fs::temp_directory_path() / ("roverhm_cli_cal_" + std::to_string(::getpid()));
   fs::remove_all(d);
@@ -70,6 +90,14 @@ TEST(CalibrateTuneCli, CalibrationAndTuningFilesAreWrittenAndAccepted) {
                 tuned + " --report " + (d / "tune").string() + " --quiet"), 0);
   const nlohmann::json tj = nlohmann::json::parse(std::ifstream(d / "tune" / "summary.json"));
   ASSERT_EQ(tj["pareto"].size(), 2u);
+  // The held-out table names its defaults: the built-in ones and the start (the --config file).
+  EXPECT_EQ(tj["holdout"][0]["parameters"], "built-in defaults");
+  EXPECT_EQ(tj["holdout"][1]["parameters"], "start (--config calibration.yaml)");
+  for (const auto& e : tj["holdout"]) EXPECT_TRUE(e.contains("mean_detected_delay_s"));
+  std::ifstream tuned_in(tuned);
+  const std::string tuned_text((std::istreambuf_iterator<char>(tuned_in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(tuned_text, HasSubstr("# old = --config calibration.yaml"));
+  EXPECT_THAT(tuned_text, HasSubstr("a miss counts as the 10 s window"));
   for (const auto& p : tj["pareto"]) {
     EXPECT_TRUE(p["feasible"].get<bool>());
     EXPECT_LE(p["false_alarm_upper"].get<double>(), p["alpha"].get<double>() + 1e-12);
@@ -86,6 +114,64 @@ TEST(CalibrateTuneCli, CalibrationAndTuningFilesAreWrittenAndAccepted) {
   // The tuned file runs.
   EXPECT_EQ(RunRoverhm("run " + tuned + " --duration 3 --out " + (d / "run").string() + " --quiet"), 0);
   EXPECT_TRUE(fs::exists(d / "tune" / "pareto.svg") || std::system("command -v gnuplot > /dev/null") != 0);
+}
+
+// --c-quantile 0.5 with no margin: the median nominal sample is already under the threshold
+// without c, so both c estimates are the clamp 0 — at their bound. Calibrate flags them and
+// keeps the old value unless --accept-bounded.
+TEST(CalibrateTuneCli, EstimatesAtABoundAreFlaggedAndKeptUnlessAccepted) {
+  const fs::path d = fs::temp_directory_path() / ("roverhm_cli_bound_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string study = (d / "study.yaml").string();
+  std::ofstream(study) << kStudy;
+  const std::string args = "calibrate " + study + " --runs 1 --bootstrap 0 --c-quantile 0.5 --margin 0 --force";
+  const double old_c = RunConfig().monitor.heading_threshold.c;
+  std::string out;
+  ASSERT_EQ(RunRoverhm(args + " --out " + (d / "kept.yaml").string() + " --report " + (d / "kept").string(), out), 0)
+      << out;
+  // On screen: old → new for every parameter, the flagged one kept, and a warning.
+  EXPECT_THAT(out, HasSubstr("old (built-in defaults)"));
+  EXPECT_THAT(out, HasSubstr("vitals.sigma_accel"));
+  EXPECT_THAT(out, HasSubstr("heading_threshold.c: old kept: estimate 0 at bound (c)"));
+  const nlohmann::json kept = nlohmann::json::parse(std::ifstream(d / "kept" / "summary.json"));
+  const nlohmann::json* c = Parameter(kept, "heading_threshold.c");
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ((*c)["flags"]["at_bound"], nlohmann::json::array({"c"}));
+  EXPECT_FALSE((*c)["written"].get<bool>());
+  EXPECT_EQ((*c)["estimate"].get<double>(), 0.0);
+  EXPECT_EQ((*c)["new"].get<double>(), old_c);
+  EXPECT_EQ(LoadRunConfig((d / "kept.yaml").string()).monitor.heading_threshold.c, old_c);
+  std::ifstream md(d / "kept" / "summary.md");
+  const std::string md_text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(md_text, HasSubstr("**at bound (c)**"));
+  EXPECT_THAT(md_text, HasSubstr("(old kept)"));
+
+  ASSERT_EQ(RunRoverhm(args + " --accept-bounded --quiet --out " + (d / "accepted.yaml").string() + " --report " +
+                           (d / "accepted").string()),
+            0);
+  const nlohmann::json accepted = nlohmann::json::parse(std::ifstream(d / "accepted" / "summary.json"));
+  EXPECT_TRUE((*Parameter(accepted, "heading_threshold.c"))["written"].get<bool>());
+  EXPECT_EQ(LoadRunConfig((d / "accepted.yaml").string()).monitor.heading_threshold.c, 0.0);
+}
+
+// α = 0.05 needs 73 runs (W⁺(0, n) = z²/(n + z²) ≤ 0.05); 12 are refused before anything runs.
+TEST(CalibrateTuneCli, UnattainableAlphaIsRefusedBeforeSimulating) {
+  const fs::path d = fs::temp_directory_path() / ("roverhm_cli_alpha_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string study = (d / "study.yaml").string();
+  std::ofstream(study) << kStudy;
+  std::string out;
+  EXPECT_NE(RunRoverhm("tune " + study + " --alpha 0.05 --out " + (d / "t.yaml").string() + " --report " +
+                           (d / "t").string(),
+                       out),
+            0);
+  EXPECT_THAT(out, HasSubstr("--alpha 0.05 cannot be met with 12 training runs"));
+  EXPECT_THAT(out, HasSubstr("at least 73 runs"));
+  EXPECT_THAT(out, ::testing::Not(HasSubstr("training runs;")));  // the line printed after simulating
+  EXPECT_FALSE(fs::exists(d / "t"));
+  EXPECT_FALSE(fs::exists(d / "t.yaml"));
 }
 
 TEST(CalibrateTuneCli, BadInputIsRejectedWithAMessage) {

@@ -8,10 +8,16 @@
 //   3. the point at --alpha is written to tuned.yaml (a run-config overlay with `monitor:`)
 //   4. held-out confirmation: the study re-simulated with another seed (--holdout-seed, default
 //      s + 1: new noise, terrain, poses, faults) and the tuned parameters, scored from the
-//      simulated runs; the paper defaults, the start parameters (--config, e.g. a
-//      calibration.yaml) and the tuned ones are also scored by replay of the same held-out
-//      traces, and replay and simulation of the tuned point are compared.
-// Report (results/tuning/ by default): summary.md, summary.json, pareto.{png,svg}.
+//      simulated runs; the built-in defaults (the paper's values), the start parameters
+//      (--config, e.g. a calibration.yaml, or the study file's) and the tuned ones are also
+//      scored by replay of the same held-out traces, and replay and simulation of the tuned
+//      point are compared.
+// An --alpha the planned run count cannot meet (W⁺(0, n) > α: fewer than
+// MinRunsForFalseAlarmBound(α) runs) is refused before anything is simulated; such --pareto
+// values are left out. Mean delays count a miss as the detection window and are reported beside
+// the detection rate and the mean delay of the detected runs.
+// Report (results/tuning/ by default): summary.md, summary.json, pareto.{png,svg}; tuned.yaml's
+// header and the screen list old → new for every tuned parameter.
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -65,6 +65,10 @@ if(ROVERHM_BUILD_TESTS)
 endif()
 
 # ---- install + export: find_package(roverhm) from another project ----
+# Two trees provide the same package: the build tree (CMAKE_PREFIX_PATH=build: roverhmConfig.cmake
+# and roverhmTargets.cmake written by export() below, headers from the source tree) and an install
+# tree (cmake --install build --prefix P: P/lib/cmake/roverhm, headers in P/include/roverhm).
+# tests/consumer/check.sh builds a consumer against both.
 include(CMakePackageConfigHelpers)
 set(ROVERHM_LAYERS roverhm_terrain roverhm_core roverhm_integrators roverhm_mission roverhm_calibration roverhm_studies)
 install(TARGETS ${ROVERHM_LAYERS} roverhm EXPORT roverhmTargets
@@ -77,6 +81,16 @@ foreach(_dir terrain core integrators mission calibration studies)
 endforeach()
 install(EXPORT roverhmTargets NAMESPACE roverhm::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/roverhm)
+export(EXPORT roverhmTargets NAMESPACE roverhm::
+  FILE ${CMAKE_CURRENT_BINARY_DIR}/roverhmTargets.cmake)
+# The static layers carry their private dependencies as link-only entries, so the config must
+# find each one again; MPI only when studies/ linked it (found there, in the subdirectory's scope).
+get_target_property(_studies_links roverhm_studies LINK_LIBRARIES)
+if("MPI::MPI_CXX" IN_LIST _studies_links)
+  set(ROVERHM_CONFIG_NEEDS_MPI TRUE)
+else()
+  set(ROVERHM_CONFIG_NEEDS_MPI FALSE)
+endif()
 configure_package_config_file(cmake/roverhmConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/roverhmConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/roverhm)

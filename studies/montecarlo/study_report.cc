@@ -261,7 +261,8 @@ void WriteStudyReport(const StudyReport& report, const std::string& dir, const s
     const plot::RenderReport rr = plot::RenderFigure(f, dir + "/" + stem);
     if (!rr.ok) std::fprintf(stderr, "montecarlo: %s not rendered: %s\n", stem.c_str(), rr.message.c_str());
   };
-  // ROC: one panel per fault type, adaptive vs static.
+  // ROC: one panel per fault type, adaptive vs static, each with its default operating point
+  // (threshold scale factor 1, the thresholds as configured) marked.
   if (!report.roc.empty()) {
     plot::Figure fig;
     fig.title = title + ": ROC (threshold scale factor swept; residual = either)";
@@ -272,13 +273,33 @@ void WriteStudyReport(const StudyReport& report, const std::string& dir, const s
       p.title = c.fault_type;
       p.x_label = "false-alarm rate";
       p.y_label = "detection rate";
+      p.x_min = p.y_min = 0.0;
+      p.x_max = p.y_max = 1.0;
+      p.key = plot::KeyPlacement::kBottomRight;
+      const bool adaptive = c.kind == "adaptive";
       plot::Series s;
-      s.label = c.kind;
+      s.label = c.kind + " (scale swept)";
       s.x = c.false_alarm_rate;
       s.y = c.detection_rate;
-      s.color = c.kind == "adaptive" ? palette[1] : palette[0];
-      s.dashed = c.kind != "adaptive";
+      s.color = adaptive ? palette[1] : palette[0];
+      s.dashed = !adaptive;
       p.series.push_back(s);
+      const auto one = std::find_if(c.scale.begin(), c.scale.end(),
+                                    [](double v) { return std::abs(v - 1.0) < 1e-12; });
+      if (one == c.scale.end()) {
+        p.notes.push_back(c.kind + ": scale 1 not among roc_scales");
+        continue;
+      }
+      const size_t j = static_cast<size_t>(one - c.scale.begin());
+      plot::Series op;
+      op.label = c.kind + " at scale 1 (default)";
+      op.x = {c.false_alarm_rate[j]};
+      op.y = {c.detection_rate[j]};
+      op.color = s.color;
+      op.line = false;
+      op.point_type = adaptive ? 7 : 5;  // filled circle / filled square
+      op.point_size = 2.0;
+      p.series.push_back(op);
     }
     for (auto& [k, p] : panels) fig.panels.push_back(p);
     render(fig, "roc");
@@ -291,10 +312,12 @@ void WriteStudyReport(const StudyReport& report, const std::string& dir, const s
     p.title = "empirical CDF (after onset for faulty runs)";
     p.x_label = "minimum H";
     p.y_label = "fraction of runs";
+    p.y_min = 0.0;
+    p.y_max = 1.0;
     int i = 0;
     for (const HealthRow& h : report.health) {
       plot::Series s;
-      s.label = h.fault_type;
+      s.label = h.fault_type + " (" + std::to_string(h.runs) + " runs)";
       s.color = palette[i++ % 6];
       s.points = false;
       for (size_t j = 0; j < h.values.size(); ++j) {
@@ -308,33 +331,56 @@ void WriteStudyReport(const StudyReport& report, const std::string& dir, const s
       render(fig, "health");
     }
   }
-  // Detection delay (residual "any"): median and p90 per fault type and threshold kind.
+  // Detection delay (residual "any", all missions): median and p90 per fault type (a category
+  // on the x axis) and threshold kind (side by side). Without any detected faulty run the
+  // figure says why in its title.
   {
+    std::vector<std::string> fault_types;
+    for (const ReportRow& r : report.rows)
+      if (r.residual == "any" && r.mission == "all" && r.fault_type != "none" &&
+          std::find(fault_types.begin(), fault_types.end(), r.fault_type) == fault_types.end())
+        fault_types.push_back(r.fault_type);
     plot::Figure fig;
-    fig.title = title + ": detection delay (either residual, all missions)";
     plot::Panel p;
-    p.title = "median (solid) and p90 (dashed) delay by fault type";
-    p.x_label = "fault type index (see summary.md order)";
-    p.y_label = "delay [s]";
+    p.title = "median (filled) and p90 (open) over the detected runs";
+    p.x_label = "fault type";
+    p.y_label = "detection delay [s]";
+    p.y_min = 0.0;
+    p.x_min = -0.5;
+    p.x_max = std::max<double>(0.5, static_cast<double>(fault_types.size()) - 0.5);
+    for (size_t i = 0; i < fault_types.size(); ++i) p.x_tick_labels.push_back({double(i), fault_types[i]});
+    bool missing = false;
     for (ThresholdKind kind : kThresholdKinds)
       for (int q = 0; q < 2; ++q) {
+        const bool adaptive = kind == ThresholdKind::kAdaptive;
         plot::Series s;
         s.label = std::string(ToString(kind)) + (q ? " p90" : " median");
-        s.color = kind == ThresholdKind::kAdaptive ? palette[1] : palette[0];
-        s.dashed = q == 1;
-        double x = 0;
+        s.color = adaptive ? palette[1] : palette[0];
+        s.line = false;
+        s.point_size = 1.6;
+        s.point_type = adaptive ? (q ? 6 : 7) : (q ? 4 : 5);  // circles / squares, open = p90
         for (const ReportRow& r : report.rows)
-          if (r.residual == "any" && r.mission == "all" && r.kind == ToString(kind) &&
-              r.fault_type != "none") {
-            s.x.push_back(x++);
-            s.y.push_back(q ? r.delay_p90_s : r.delay_median_s);
+          if (r.residual == "any" && r.mission == "all" && r.kind == ToString(kind) && r.fault_type != "none") {
+            const double x = double(std::find(fault_types.begin(), fault_types.end(), r.fault_type) -
+                                    fault_types.begin());
+            const double y = q ? r.delay_p90_s : r.delay_median_s;
+            missing = missing || std::isnan(y);
+            s.x.push_back(x + (adaptive ? -0.12 : 0.12));
+            s.y.push_back(y);
           }
-        if (!s.x.empty()) p.series.push_back(s);
+        p.series.push_back(s);
       }
-    if (!p.series.empty()) {
-      fig.panels.push_back(p);
-      render(fig, "delay");
-    }
+    if (missing) p.notes.push_back("no point: no run of that fault type detected");
+    fig.title = title + ": detection delay (either residual, all missions)";
+    bool any_delay = false;
+    for (const plot::Series& s : p.series)
+      for (double y : s.y) any_delay = any_delay || std::isfinite(y);
+    if (fault_types.empty())
+      fig.title += " - no data: the study has no faulty runs";
+    else if (!any_delay)
+      fig.title += " - no data: no faulty run was detected within the missed-detection window";
+    fig.panels.push_back(p);
+    render(fig, "delay");
   }
 }
 

@@ -17,6 +17,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 #include "studies/io/atomic_file.h"
 
@@ -70,16 +72,51 @@ bool HasRaster(const Panel& p) {
          p.raster.values.size() == static_cast<size_t>(p.raster.nx) * p.raster.ny;
 }
 
-// The data file: per panel, its raster (if any) then one index block per series that has
-// plottable points, in order.
+std::string OneLine(std::string label) {
+  std::replace_if(
+      label.begin(), label.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+  return label;
+}
+
+std::string ShortNumber(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.3g", v);
+  return buffer;
+}
+
+// Excursions of a series above a panel's clipping level: (x at the peak, peak value), one per
+// maximal run of consecutive plottable samples above y_max.
+std::vector<std::pair<double, double>> ClippedPeaks(const Series& s, const Panel& p) {
+  std::vector<std::pair<double, double>> peaks;
+  if (!p.mark_clipped || !std::isfinite(p.y_max) || p.log_y) return peaks;
+  bool inside = false;
+  for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
+    if (!Plottable(s.x[i], p.log_x) || !Plottable(s.y[i], false)) continue;
+    if (s.y[i] > p.y_max) {
+      if (!inside) peaks.emplace_back(s.x[i], s.y[i]);
+      if (s.y[i] > peaks.back().second) peaks.back() = {s.x[i], s.y[i]};
+      inside = true;
+    } else {
+      inside = false;
+    }
+  }
+  return peaks;
+}
+
+// The data file: per panel, its raster (if any) then, per series that has plottable points,
+// one index block and, when the series is clipped, one block of its clipped peaks (x, y_max).
 std::string MakeData(const Figure& figure) {
   std::ostringstream os;
   int block = 0;
+  auto begin_block = [&](size_t p, const std::string& what) {
+    if (block > 0) os << "\n\n";
+    os << "# index " << block << ": panel " << p << ", " << OneLine(what) << "\n";
+    ++block;
+  };
   for (size_t p = 0; p < figure.panels.size(); ++p) {
     const Panel& panel = figure.panels[p];
     if (HasRaster(panel)) {
-      if (block > 0) os << "\n\n";
-      os << "# index " << block << ": panel " << p << ", raster\n";
+      begin_block(p, "raster");
       const Raster& r = panel.raster;
       for (int j = 0; j < r.ny; ++j) {
         for (int i = 0; i < r.nx; ++i) {
@@ -89,23 +126,173 @@ std::string MakeData(const Figure& figure) {
         }
         os << '\n';
       }
-      ++block;
     }
     for (const Series& s : panel.series) {
       if (PlottablePoints(s, panel) == 0) continue;
-      if (block > 0) os << "\n\n";
-      std::string label = s.label;
-      std::replace_if(
-          label.begin(), label.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
-      os << "# index " << block << ": panel " << p << ", " << label << "\n";
+      begin_block(p, s.label);
       for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
         if (Plottable(s.x[i], panel.log_x) && Plottable(s.y[i], panel.log_y))
           os << FormatDouble(s.x[i]) << ' ' << FormatDouble(s.y[i]) << '\n';
-      ++block;
+      const auto peaks = ClippedPeaks(s, panel);
+      if (peaks.empty()) continue;
+      begin_block(p, s.label + ", clipped peaks (x, top edge)");
+      for (const auto& [x, y] : peaks) os << FormatDouble(x) << ' ' << FormatDouble(panel.y_max) << '\n';
     }
   }
   os << '\n';
   return os.str();
+}
+
+// ---- layout: the pixel size of a panel's plot area, to choose tick steps ----
+// Estimates for the Sans 10 terminals: line height, title, x tick labels + x label.
+constexpr double kLineHeightPx = 15.0;
+constexpr double kTitlePx = 28.0;
+constexpr double kXAxisPx = 45.0;
+constexpr double kKeySamplePx = 40.0;   // a key entry's line sample and its gaps
+constexpr double kColorBoxPx = 90.0;    // a raster's colour bar with its labels
+constexpr double kYLabelPx = 40.0;      // rotated y label and gaps, besides the tick labels
+
+struct Range {
+  double lo = INFINITY, hi = -INFINITY;
+  void Add(double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  bool Valid() const { return lo <= hi; }
+};
+
+// Number of key entries of a panel (series with data, markers, notes).
+int KeyEntries(const Panel& p, size_t* widest_chars) {
+  int n = 0;
+  size_t widest = 0;
+  auto add = [&](const std::string& text) {
+    ++n;
+    widest = std::max(widest, text.size());
+  };
+  for (const Series& s : p.series)
+    if (PlottablePoints(s, p) > 0) add(s.label + " (clipped; peak 0.000)");
+  for (const Marker& m : p.markers) add(m.label);
+  for (const std::string& note : p.notes) add(note);
+  *widest_chars = widest;
+  return n;
+}
+
+// Key rows of a below-the-plot key in a panel cell width_px wide.
+int KeyRowsBelow(const Panel& p, double width_px) {
+  size_t widest = 0;
+  const int n = KeyEntries(p, &widest);
+  if (n == 0) return 0;
+  const double entry_px = static_cast<double>(widest) * kCharWidthPx + kKeySamplePx;
+  const int columns = std::max(1, static_cast<int>((width_px - 20.0) / entry_px));
+  return (n + columns - 1) / columns;
+}
+
+// Ranges and tick steps in the script: 12 significant digits (0.05, not 0.050000000000000003).
+std::string Number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.12g", v);
+  return buffer;
+}
+
+std::string TickFormat(const Ticks& t) { return "'%." + std::to_string(t.decimals) + "f'"; }
+
+// Axis settings (range, tics, format) of one panel.
+std::string AxisCommands(const Figure& figure, const Panel& panel) {
+  Range xr, yr;
+  if (HasRaster(panel)) {
+    const Raster& r = panel.raster;
+    xr.Add(r.x0);
+    xr.Add(r.x0 + (r.nx - 1) * r.dx);
+    yr.Add(r.y0);
+    yr.Add(r.y0 + (r.ny - 1) * r.dy);
+  }
+  for (const Series& s : panel.series)
+    for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
+      if (Plottable(s.x[i], panel.log_x) && Plottable(s.y[i], panel.log_y)) {
+        xr.Add(s.x[i]);
+        yr.Add(s.y[i]);
+      }
+  for (const Marker& m : panel.markers) xr.Add(m.x);
+  for (const TickLabel& t : panel.x_tick_labels) xr.Add(t.at);
+  if (std::isfinite(panel.x_min)) xr.lo = panel.x_min;
+  if (std::isfinite(panel.x_max)) xr.hi = panel.x_max;
+  if (std::isfinite(panel.y_min)) yr.lo = panel.y_min;
+  if (std::isfinite(panel.y_max)) yr.hi = panel.y_max;
+  for (Range* r : {&xr, &yr}) {
+    if (!r->Valid()) *r = Range{0.0, 1.0};
+    if (r->hi - r->lo <= 1e-12 * std::max(1.0, std::abs(r->lo))) {
+      const double pad = std::max(1.0, std::abs(r->lo) * 0.1);
+      r->lo -= pad;
+      r->hi += pad;
+    }
+  }
+  // Plot area: the panel cell less title, x axis, key rows below, y labels, colour bar.
+  const double cell_w = figure.panel_width_px, cell_h = figure.panel_height_px;
+  const int key_rows = panel.key == KeyPlacement::kBelow ? KeyRowsBelow(panel, cell_w) : 0;
+  double h = cell_h - kTitlePx - kXAxisPx - (key_rows > 0 ? key_rows * kLineHeightPx + 8.0 : 0.0);
+  h = std::max(h, 60.0);
+  Ticks yt = ChooseTicks(yr.lo, yr.hi, h, false);
+  const int y_chars = panel.log_y ? 5 : TickLabelChars(yr.lo, yr.hi, yt);
+  double w = cell_w - kYLabelPx - y_chars * kCharWidthPx - 20.0 - (HasRaster(panel) ? kColorBoxPx : 0.0);
+  w = std::max(w, 60.0);
+  const bool extend_x = panel.equal_axes;
+  if (panel.equal_axes && !panel.log_x && !panel.log_y) {
+    // size ratio -1: one scale for both axes, the tighter one.
+    const double ppu = std::min(w / (xr.hi - xr.lo), h / (yr.hi - yr.lo));
+    w = ppu * (xr.hi - xr.lo);
+    h = ppu * (yr.hi - yr.lo);
+    yt = ChooseTicks(yr.lo, yr.hi, h, false);
+  }
+  std::ostringstream os;
+  auto extend = [](Range r, const Ticks& t, bool fixed_lo, bool fixed_hi) {
+    if (!fixed_lo) r.lo = std::floor(r.lo / t.step + 1e-9) * t.step;
+    if (!fixed_hi) r.hi = std::ceil(r.hi / t.step - 1e-9) * t.step;
+    return r;
+  };
+  if (!panel.log_y) {
+    // Extending to whole ticks changes the span a little: choose again on the final range.
+    Range e = extend(yr, yt, std::isfinite(panel.y_min), std::isfinite(panel.y_max));
+    yt = ChooseTicks(e.lo, e.hi, h * (e.hi - e.lo) / (yr.hi - yr.lo), false);
+    e = extend(yr, yt, std::isfinite(panel.y_min), std::isfinite(panel.y_max));
+    os << "set yrange [" << Number(e.lo) << ":" << Number(e.hi) << "]\n"
+       << "set ytics " << Number(yt.step) << "\nset format y " << TickFormat(yt) << "\n";
+  } else {
+    os << "set ytics autofreq\nset format y '%.0e'\n";
+  }
+  if (!panel.x_tick_labels.empty()) {
+    os << "set xrange [" << Number(xr.lo) << ":" << Number(xr.hi) << "]\nset xtics (";
+    for (size_t i = 0; i < panel.x_tick_labels.size(); ++i)
+      os << (i ? ", " : "") << QuoteGnuplotString(panel.x_tick_labels[i].text) << " "
+         << Number(panel.x_tick_labels[i].at);
+    os << ")\n";
+  } else if (!panel.log_x) {
+    const Ticks xt = ChooseTicks(xr.lo, xr.hi, w, true);
+    const Range e = extend_x ? extend(xr, xt, std::isfinite(panel.x_min), std::isfinite(panel.x_max)) : xr;
+    os << "set xrange [" << Number(e.lo) << ":" << Number(e.hi) << "]\n"
+       << "set xtics " << Number(xt.step) << "\nset format x " << TickFormat(xt) << "\n";
+  } else {
+    os << "set xtics autofreq\nset format x '%.0e'\n";
+  }
+  return os.str();
+}
+
+std::string KeyCommand(KeyPlacement k) {
+  switch (k) {
+    case KeyPlacement::kBelow:
+      return "set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque\n";
+    case KeyPlacement::kTopLeft:
+      return "set key on inside left top vertical Left reverse noautotitle samplen 3 opaque box\n";
+    case KeyPlacement::kTopRight:
+      return "set key on inside right top vertical Left reverse noautotitle samplen 3 opaque box\n";
+    case KeyPlacement::kBottomLeft:
+      return "set key on inside left bottom vertical Left reverse noautotitle samplen 3 opaque box\n";
+    case KeyPlacement::kBottomRight:
+      return "set key on inside right bottom vertical Left reverse noautotitle samplen 3 opaque box\n";
+    case KeyPlacement::kNone:
+      break;
+  }
+  return "set key off\n";
 }
 
 std::string MakeBody(const Figure& figure, const std::string& data_path) {
@@ -121,14 +308,14 @@ std::string MakeBody(const Figure& figure, const std::string& data_path) {
   }
   int block = 0;
   for (const Panel& panel : figure.panels) {
-    os << "unset logscale\nunset label\nset xrange [*:*]\nset yrange [*:*]\n";
-    os << "set format x '% g'\nset format y '% g'\n";
-    if (panel.log_x) os << "set logscale x 10\nset format x '%.0e'\n";
-    if (panel.log_y) os << "set logscale y 10\nset format y '%.0e'\n";
+    os << "unset logscale\nunset label\nunset arrow\nset xrange [*:*]\nset yrange [*:*]\n";
+    if (panel.log_x) os << "set logscale x 10\n";
+    if (panel.log_y) os << "set logscale y 10\n";
+    os << AxisCommands(figure, panel);
     os << "set title " << QuoteGnuplotString(panel.title) << "\n";
     os << "set xlabel " << QuoteGnuplotString(panel.x_label) << "\n";
     os << "set ylabel " << QuoteGnuplotString(panel.y_label) << "\n";
-    os << "set grid\nset key outside right top vertical Left reverse noautotitle\n";
+    os << "set grid\n" << KeyCommand(panel.key);
     os << (panel.equal_axes ? "set size ratio -1\n" : "set size noratio\n");
     std::vector<std::string> clauses;
     if (HasRaster(panel)) {
@@ -141,21 +328,48 @@ std::string MakeBody(const Figure& figure, const std::string& data_path) {
     for (const Series& s : panel.series) {
       if (PlottablePoints(s, panel) == 0) continue;
       const char* with = s.line && s.points ? "linespoints" : (s.line ? "lines" : "points");
-      std::string style = std::string(" using 1:2 with ") + with + (s.points ? " pointsize 0.8" : "");
-      if (IsHexColor(s.color)) style += " linecolor rgb '" + s.color + "'";
+      const double point_size = s.point_size > 0 ? s.point_size : 0.8;
+      std::string style = std::string(" using 1:2 with ") + with +
+                          (s.points ? " pointsize " + ShortNumber(point_size) : std::string());
+      const std::string color = IsHexColor(s.color) ? " linecolor rgb '" + s.color + "'" : "";
+      style += color;
       style += s.dashed ? " dashtype 2" : " dashtype 1";
       if (s.point_type > 0) style += " pointtype " + std::to_string(s.point_type);
+      const auto peaks = ClippedPeaks(s, panel);
+      std::string title = s.label;
+      if (!peaks.empty()) {
+        double peak = peaks.front().second;
+        for (const auto& q : peaks) peak = std::max(peak, q.second);
+        title += " (clipped; peak " + ShortNumber(peak) + ")";
+      }
       clauses.push_back(QuoteGnuplotString(data_path) + " index " + std::to_string(block) + style +
-                        " title " + QuoteGnuplotString(s.label));
+                        " title " + QuoteGnuplotString(title));
+      ++block;
+      if (peaks.empty()) continue;
+      clauses.push_back(QuoteGnuplotString(data_path) + " index " + std::to_string(block) +
+                        " using 1:2 with points pointtype 9 pointsize 1.4" + color + " notitle");
       ++block;
     }
     if (clauses.empty()) {
       // Keep the layout: an empty frame that says so.
-      os << "unset logscale\nset xrange [0:1]\nset yrange [0:1]\n"
+      os << "unset logscale\nset xrange [0:1]\nset yrange [0:1]\nset xtics autofreq\n"
+            "set ytics autofreq\nset format x '% g'\nset format y '% g'\n"
             "set label 1 'no plottable data' at graph 0.5,0.5 center\n"
             "plot 2 notitle\n";
       continue;
     }
+    int arrow = 1;
+    for (const Marker& m : panel.markers) {
+      if (!std::isfinite(m.x)) continue;
+      const std::string color = IsHexColor(m.color) ? m.color : std::string("#000000");
+      const std::string style = " linecolor rgb '" + color + "' dashtype " +
+                                std::to_string(std::max(1, m.dash_type)) + " linewidth 1.5";
+      os << "set arrow " << arrow++ << " from " << Number(m.x) << ", graph 0 to " << Number(m.x)
+         << ", graph 1 nohead front" << style << "\n";
+      clauses.push_back("keyentry with lines" + style + " title " + QuoteGnuplotString(m.label));
+    }
+    for (const std::string& note : panel.notes)
+      clauses.push_back("keyentry with lines linecolor bgnd title " + QuoteGnuplotString(note));
     os << "plot ";
     for (size_t i = 0; i < clauses.size(); ++i) os << (i ? ", \\\n     " : "") << clauses[i];
     os << "\n";
@@ -205,6 +419,43 @@ std::string RunGnuplot(const std::string& script, const std::string& log) {
 }
 
 }  // namespace
+
+int TickLabelChars(double lo, double hi, const Ticks& ticks) {
+  int widest = 1;
+  for (double v : {lo, hi, std::floor(lo / ticks.step) * ticks.step, std::ceil(hi / ticks.step) * ticks.step}) {
+    if (!std::isfinite(v)) continue;
+    char buffer[64];
+    const int n = std::snprintf(buffer, sizeof(buffer), "%.*f", ticks.decimals, v);
+    widest = std::max(widest, n);
+  }
+  return widest;
+}
+
+Ticks ChooseTicks(double lo, double hi, double length_px, bool horizontal) {
+  Ticks t;
+  const double span = hi - lo;
+  if (!(span > 0) || !std::isfinite(span) || !(length_px > 0)) return t;
+  const double px_per_unit = length_px / span;
+  // Start one decade below the step that would give one tick per 4 px and walk up the
+  // 1-2-2.5-5 ladder until the spacing fits the labels.
+  const double start = std::pow(10.0, std::floor(std::log10(4.0 / px_per_unit)) - 1.0);
+  static const double kMantissa[] = {1.0, 2.0, 2.5, 5.0};
+  for (int decade = 0; decade < 40; ++decade) {
+    const double base = start * std::pow(10.0, decade);
+    for (double m : kMantissa) {
+      Ticks c;
+      c.step = m * base;
+      // Decimals the step needs: 0.25 -> 2, 2.5 -> 1, 20 -> 0.
+      const double exponent = std::floor(std::log10(c.step) + 1e-9);
+      c.decimals = std::max(0, static_cast<int>(-exponent) + (m == 2.5 ? 1 : 0));
+      const double need_px =
+          horizontal ? (TickLabelChars(lo, hi, c) + kTickGapChars) * kCharWidthPx : kMinVerticalTickSpacingPx;
+      if (c.step * px_per_unit >= need_px) return c;
+    }
+  }
+  t.step = span;
+  return t;
+}
 
 bool GnuplotAvailable() {
   const char* path = std::getenv("PATH");

@@ -9,6 +9,20 @@
 // each atomically (studies/io/atomic_file.h for the text files; gnuplot renders into
 // "<file>.tmp.<pid>" temporaries that are renamed into place once it has succeeded).
 //
+// Reading at a glance:
+//   * the key (legend) sits below the panel or inside one of its corners (Panel::key), never
+//     beside it, so a panel's width is its plot's;
+//   * linear axes get their tick step from the axis range and the panel's size in pixels
+//     (ChooseTicks): the smallest 1-2-2.5-5 x 10^k step whose labels, printed with just the
+//     decimals the step needs, leave a gap between neighbours (no "80100120140");
+//   * vertical Markers (fault onset, first alarm) are drawn across the panel and named in the
+//     key, notes add key lines without a sample ("static: no alarm");
+//   * a fixed y range (Panel::y_min/y_max) can clip spikes; with mark_clipped every excursion
+//     of a series above y_max is marked by a filled triangle on the top edge at its peak and the
+//     series' key entry gives the largest clipped value, so a 5 deg threshold stays readable
+//     next to 180 deg spikes without hiding that they happened;
+//   * a categorical x axis names its ticks (Panel::x_tick_labels).
+//
 // Safety: gnuplot is started with posix_spawnp and an argument vector (no shell), so paths
 // and labels are never interpreted by /bin/sh. Inside the script every path and label is a
 // single-quoted gnuplot string — gnuplot performs no backquote (command) substitution or
@@ -22,6 +36,7 @@
 // when possible, so the plot can be made later by `gnuplot <stem>.gp`).
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -36,6 +51,25 @@ struct Series {
   int point_type = 0;        // gnuplot point type, 0 = automatic
   bool line = true;          // draw the connecting line
   bool points = true;        // draw point markers (off for dense time series)
+  double point_size = 0.8;   // gnuplot pointsize, > 0
+};
+
+// Where a panel's key (legend) goes: below the plot (the default: it never covers data), inside
+// a corner (where the data leave room, e.g. the lower right of an ROC plot), or nowhere.
+enum class KeyPlacement { kBelow, kTopLeft, kTopRight, kBottomLeft, kBottomRight, kNone };
+
+// A vertical line at x across the whole panel (fault onset, first alarm), named in the key.
+struct Marker {
+  double x = 0;
+  std::string label;   // key entry
+  std::string color;   // "#rrggbb", or empty for black
+  int dash_type = 2;   // gnuplot dashtype: 1 solid, 2 dashed, 3 dotted, 4 dash-dot
+};
+
+// A named tick of a categorical x axis.
+struct TickLabel {
+  double at = 0;
+  std::string text;
 };
 
 // A regular grid of values drawn as a colour image under the series (terrain height maps):
@@ -54,6 +88,14 @@ struct Panel {
   bool equal_axes = false;     // same scale on x and y (maps)
   std::vector<Series> series;
   Raster raster;               // drawn first when nx, ny > 0
+  KeyPlacement key = KeyPlacement::kBelow;
+  // Fixed axis bounds; NaN = from the data (x: the data's extent; y and map axes: extended to
+  // the enclosing ticks). Linear axes only.
+  double x_min = NAN, x_max = NAN, y_min = NAN, y_max = NAN;
+  bool mark_clipped = false;             // with a finite y_max: mark excursions above it
+  std::vector<Marker> markers;
+  std::vector<std::string> notes;        // key lines without a sample
+  std::vector<TickLabel> x_tick_labels;  // replaces the numeric x ticks when non-empty
 };
 
 struct Figure {
@@ -69,6 +111,21 @@ struct RenderReport {
   std::string message;                                     // why not, when !ok
   std::string data_path, script_path, png_path, svg_path;  // files actually written
 };
+
+// Tick step and label decimals of a linear axis showing [lo, hi] on length_px pixels.
+// Horizontal axes need each step to span the widest label plus a gap of kTickGapChars
+// characters (kCharWidthPx each, Sans 10); vertical axes need kMinVerticalTickSpacingPx.
+struct Ticks {
+  double step = 1;
+  int decimals = 0;  // printf "%.<decimals>f"
+};
+constexpr double kCharWidthPx = 7.0;
+constexpr double kTickGapChars = 1.5;
+constexpr double kMinVerticalTickSpacingPx = 28.0;
+Ticks ChooseTicks(double lo, double hi, double length_px, bool horizontal);
+
+// Width in characters of the widest tick label of [lo, hi] printed with `ticks`.
+int TickLabelChars(double lo, double hi, const Ticks& ticks);
 
 // True when an executable `gnuplot` is on PATH.
 bool GnuplotAvailable();

@@ -1,11 +1,13 @@
 #include "studies/reproduce/reproduce_command.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include "core/guidance/angles.h"
 #include "studies/io/atomic_file.h"
@@ -80,24 +82,76 @@ std::vector<double> Scaled(std::vector<double> v, double k) {
   return v;
 }
 
+// A spike of the heading residual can reach 180 deg while the static threshold is 5 deg: when
+// the data exceed kClipRatio static thresholds, the panel's y range stops there and the
+// clipped excursions are marked (studies/plot/gnuplot.h), so the thresholds stay readable.
+constexpr double kClipRatio = 8.0;
+
+std::string Seconds(double t) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f s", t);
+  return b;
+}
+
+// Vertical lines at the fault onset and at the first alarm of each threshold kind (a note in
+// the key when a kind never alarms).
+void MarkOnsetAndAlarms(const Case& c, const ResidualDetection& d, plot::Panel& p) {
+  if (c.result.fault_onset_s) {
+    plot::Marker onset;
+    onset.x = *c.result.fault_onset_s;
+    onset.label = "fault onset " + Seconds(onset.x);
+    onset.color = "#000000";
+    onset.dash_type = 2;
+    p.markers.push_back(onset);
+  }
+  const std::pair<const DetectionResult*, const char*> kinds[] = {{&d.adaptive, "adaptive"},
+                                                                  {&d.fixed, "static"}};
+  for (const auto& [result, name] : kinds) {
+    if (!result->any_alarm) {
+      p.notes.push_back(std::string("no ") + name + " alarm");
+      continue;
+    }
+    plot::Marker alarm;
+    alarm.x = result->first_alarm_s;
+    alarm.label = std::string("first ") + name + " alarm " + Seconds(alarm.x);
+    alarm.color = result == &d.adaptive ? "#d62728" : "#555555";
+    alarm.dash_type = result == &d.adaptive ? 3 : 4;
+    p.markers.push_back(alarm);
+  }
+}
+
 plot::Panel ResidualPanel(const Case& c, const std::string& which, double scale,
                           const std::string& unit) {
   const TimeSeries& s = c.result.series;
   const auto t = s.Column("t");
-  const std::string rc = which == "psi" ? "R_psi" : "R_V";
-  const std::string tc = which == "psi" ? "threshold_psi" : "threshold_V";
-  const std::string sc = which == "psi" ? "static_threshold_psi" : "static_threshold_V";
+  const bool heading = which == "psi";
+  const std::string rc = heading ? "R_psi" : "R_V";
+  const std::string tc = heading ? "threshold_psi" : "threshold_V";
+  const std::string sc = heading ? "static_threshold_psi" : "static_threshold_V";
   plot::Panel p;
-  p.title = "Test case " + c.name + ": " + (which == "psi" ? "heading" : "velocity") +
-            " residual (" + c.mission + ")";
+  p.title = "Test case " + c.name + ": " + (heading ? "heading" : "velocity") + " residual (" +
+            c.mission + ")";
   p.x_label = "t [s]";
-  p.y_label = (which == "psi" ? "R_psi [" : "R_V [") + unit + "]";
-  p.series.push_back(Line("|R|", t, Scaled(s.Column(rc), scale), "#1f77b4"));
+  p.y_label = (heading ? "|R_psi| [" : "|R_V| [") + unit + "]";
   auto r = s.Column(rc);
   for (double& v : r) v = std::abs(v) * scale;
-  p.series.back().y = r;
-  p.series.push_back(Line("adaptive threshold", t, Scaled(s.Column(tc), scale), "#d62728"));
-  p.series.push_back(Line("static threshold", t, Scaled(s.Column(sc), scale), "#7f7f7f", true));
+  const auto adaptive = Scaled(s.Column(tc), scale);
+  const auto fixed = Scaled(s.Column(sc), scale);
+  p.series.push_back(Line("|R|", t, r, "#1f77b4"));
+  p.series.push_back(Line("adaptive threshold", t, adaptive, "#d62728"));
+  p.series.push_back(Line("static threshold", t, fixed, "#7f7f7f", true));
+  p.y_min = 0.0;
+  double static_level = 0.0, data_max = 0.0;
+  for (double v : fixed)
+    if (std::isfinite(v)) static_level = std::max(static_level, v);
+  for (const auto* column : {&r, &adaptive})
+    for (double v : *column)
+      if (std::isfinite(v)) data_max = std::max(data_max, v);
+  if (static_level > 0.0 && data_max > kClipRatio * static_level) {
+    p.y_max = kClipRatio * static_level;
+    p.mark_clipped = true;
+  }
+  MarkOnsetAndAlarms(c, heading ? c.result.heading : c.result.velocity, p);
   return p;
 }
 
@@ -109,14 +163,15 @@ void RenderMissionFigure(const std::vector<Case>& cases, const std::string& miss
   plot::Figure fig;
   fig.title = "roverhm reproduce: " + mission + " mission";
   fig.columns = 3;
-  fig.panel_width_px = 560;
-  fig.panel_height_px = 420;
+  fig.panel_width_px = 600;
+  fig.panel_height_px = 480;
   const char* colors[] = {"#2ca02c", "#1f77b4", "#d62728"};
   // (a) paths (x east, y north so the map reads like a map), waypoints.
   plot::Panel path;
   path.title = "Rover paths and waypoints";
   path.x_label = "east y [m]";
   path.y_label = "north x [m]";
+  path.equal_axes = true;
   for (size_t i = 0; i < mc.size(); ++i)
     path.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column("y"),
                                mc[i]->result.series.Column("x"), colors[i]));
@@ -138,9 +193,18 @@ void RenderMissionFigure(const std::vector<Case>& cases, const std::string& miss
   health.title = "Rover health H (" + mission + ")";
   health.x_label = "t [s]";
   health.y_label = "H";
+  health.y_min = 0.0;
+  health.y_max = 1.0;
   for (size_t i = 0; i < mc.size(); ++i)
     health.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column("t"),
                                  mc[i]->result.series.Column("H"), colors[i]));
+  if (mc[1]->result.fault_onset_s) {
+    plot::Marker onset;
+    onset.x = *mc[1]->result.fault_onset_s;
+    onset.label = "fault onset (B, C) " + Seconds(onset.x);
+    onset.color = "#000000";
+    health.markers.push_back(onset);
+  }
   fig.panels.push_back(health);
   fig.panels.push_back(ResidualPanel(*mc[2], "psi", deg, "deg"));
   fig.panels.push_back(ResidualPanel(*mc[2], "V", 1.0, "m/s"));

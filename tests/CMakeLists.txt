@@ -42,3 +42,11 @@ if(NOT ROVERHM_SANITIZE)
   roverhm_test(cli cli LABELS cli LIBS roverhm_studies)
   add_dependencies(roverhm_cli_test roverhm)
 endif()
+# roverhm as a library: tests/consumer builds a separate CMake project against the build tree
+# (find_package(roverhm) with CMAKE_PREFIX_PATH=build) and against an install tree
+# (cmake --install build --prefix build/install), and runs it. Release build only, label cli.
+if(NOT ROVERHM_SANITIZE)
+  add_test(NAME roverhm_consumer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(roverhm_consumer PROPERTIES LABELS cli TIMEOUT 600)
+endif()

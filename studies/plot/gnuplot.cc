@@ -84,23 +84,31 @@ std::string ShortNumber(double v) {
   return buffer;
 }
 
-// Excursions of a series above a panel's clipping level: (x at the peak, peak value), one per
-// maximal run of consecutive plottable samples above y_max.
-std::vector<std::pair<double, double>> ClippedPeaks(const Series& s, const Panel& p) {
-  std::vector<std::pair<double, double>> peaks;
-  if (!p.mark_clipped || !std::isfinite(p.y_max) || p.log_y) return peaks;
+// Excursions of a series above a panel's clipping level: one per maximal run of consecutive
+// plottable samples above y_max, with the run's first and last x and its peak (x, value).
+struct Excursion {
+  double x_first, x_last, x_peak, peak;
+};
+std::vector<Excursion> ClippedPeaks(const Series& s, const Panel& p) {
+  std::vector<Excursion> runs;
+  if (!p.mark_clipped || !std::isfinite(p.y_max) || p.log_y) return runs;
   bool inside = false;
   for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
     if (!Plottable(s.x[i], p.log_x) || !Plottable(s.y[i], false)) continue;
     if (s.y[i] > p.y_max) {
-      if (!inside) peaks.emplace_back(s.x[i], s.y[i]);
-      if (s.y[i] > peaks.back().second) peaks.back() = {s.x[i], s.y[i]};
+      if (!inside) runs.push_back({s.x[i], s.x[i], s.x[i], s.y[i]});
+      Excursion& e = runs.back();
+      e.x_last = s.x[i];
+      if (s.y[i] > e.peak) {
+        e.x_peak = s.x[i];
+        e.peak = s.y[i];
+      }
       inside = true;
     } else {
       inside = false;
     }
   }
-  return peaks;
+  return runs;
 }
 
 // The data file: per panel, its raster (if any) then, per series that has plottable points,
@@ -133,10 +141,16 @@ std::string MakeData(const Figure& figure) {
       for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
         if (Plottable(s.x[i], panel.log_x) && Plottable(s.y[i], panel.log_y))
           os << FormatDouble(s.x[i]) << ' ' << FormatDouble(s.y[i]) << '\n';
-      const auto peaks = ClippedPeaks(s, panel);
-      if (peaks.empty()) continue;
+      const auto runs = ClippedPeaks(s, panel);
+      if (runs.empty()) continue;
+      // Where the series is above the top edge: a bar along it, and a triangle at each peak.
+      begin_block(p, s.label + ", clipped excursions along the top edge");
+      for (const Excursion& e : runs)
+        os << FormatDouble(e.x_first) << ' ' << FormatDouble(panel.y_max) << '\n'
+           << FormatDouble(e.x_last) << ' ' << FormatDouble(panel.y_max) << "\n\n";
       begin_block(p, s.label + ", clipped peaks (x, top edge)");
-      for (const auto& [x, y] : peaks) os << FormatDouble(x) << ' ' << FormatDouble(panel.y_max) << '\n';
+      for (const Excursion& e : runs)
+        os << FormatDouble(e.x_peak) << ' ' << FormatDouble(panel.y_max) << '\n';
     }
   }
   os << '\n';
@@ -280,7 +294,7 @@ std::string AxisCommands(const Figure& figure, const Panel& panel) {
 std::string KeyCommand(KeyPlacement k) {
   switch (k) {
     case KeyPlacement::kBelow:
-      return "set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque\n";
+      return "set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1\n";
     case KeyPlacement::kTopLeft:
       return "set key on inside left top vertical Left reverse noautotitle samplen 3 opaque box\n";
     case KeyPlacement::kTopRight:
@@ -335,17 +349,20 @@ std::string MakeBody(const Figure& figure, const std::string& data_path) {
       style += color;
       style += s.dashed ? " dashtype 2" : " dashtype 1";
       if (s.point_type > 0) style += " pointtype " + std::to_string(s.point_type);
-      const auto peaks = ClippedPeaks(s, panel);
+      const auto runs = ClippedPeaks(s, panel);
       std::string title = s.label;
-      if (!peaks.empty()) {
-        double peak = peaks.front().second;
-        for (const auto& q : peaks) peak = std::max(peak, q.second);
+      if (!runs.empty()) {
+        double peak = runs.front().peak;
+        for (const Excursion& e : runs) peak = std::max(peak, e.peak);
         title += " (clipped; peak " + ShortNumber(peak) + ")";
       }
       clauses.push_back(QuoteGnuplotString(data_path) + " index " + std::to_string(block) + style +
                         " title " + QuoteGnuplotString(title));
       ++block;
-      if (peaks.empty()) continue;
+      if (runs.empty()) continue;
+      clauses.push_back(QuoteGnuplotString(data_path) + " index " + std::to_string(block) +
+                        " using 1:2 with lines linewidth 4" + color + " notitle");
+      ++block;
       clauses.push_back(QuoteGnuplotString(data_path) + " index " + std::to_string(block) +
                         " using 1:2 with points pointtype 9 pointsize 1.4" + color + " notitle");
       ++block;

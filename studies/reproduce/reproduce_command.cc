@@ -135,7 +135,7 @@ plot::Panel ResidualPanel(const Case& c, const std::string& which, double scale,
   p.y_label = (heading ? "|R_psi| [" : "|R_V| [") + unit + "]";
   auto r = s.Column(rc);
   for (double& v : r) v = std::abs(v) * scale;
-  const auto adaptive = Scaled(s.Column(tc), scale);
+  const std::vector<double> adaptive = Scaled(s.Column(tc), scale);
   const auto fixed = Scaled(s.Column(sc), scale);
   p.series.push_back(Line("|R|", t, r, "#1f77b4"));
   p.series.push_back(Line("adaptive threshold", t, adaptive, "#d62728"));
@@ -144,7 +144,7 @@ plot::Panel ResidualPanel(const Case& c, const std::string& which, double scale,
   double static_level = 0.0, data_max = 0.0;
   for (double v : fixed)
     if (std::isfinite(v)) static_level = std::max(static_level, v);
-  for (const auto* column : {&r, &adaptive})
+  for (const std::vector<double>* column : {static_cast<const std::vector<double>*>(&r), &adaptive})
     for (double v : *column)
       if (std::isfinite(v)) data_max = std::max(data_max, v);
   if (static_level > 0.0 && data_max > kClipRatio * static_level) {

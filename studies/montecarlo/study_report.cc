@@ -275,7 +275,6 @@ void WriteStudyReport(const StudyReport& report, const std::string& dir, const s
       p.y_label = "detection rate";
       p.x_min = p.y_min = 0.0;
       p.x_max = p.y_max = 1.0;
-      p.key = plot::KeyPlacement::kBottomRight;
       const bool adaptive = c.kind == "adaptive";
       plot::Series s;
       s.label = c.kind + " (scale swept)";
@@ -320,6 +319,11 @@ void WriteStudyReport(const StudyReport& report, const std::string& dir, const s
       s.label = h.fault_type + " (" + std::to_string(h.runs) + " runs)";
       s.color = palette[i++ % 6];
       s.points = false;
+      s.steps = true;
+      if (!h.values.empty()) {  // the staircase starts at 0
+        s.x.push_back(h.values.front());
+        s.y.push_back(0.0);
+      }
       for (size_t j = 0; j < h.values.size(); ++j) {
         s.x.push_back(h.values[j]);
         s.y.push_back(double(j + 1) / double(h.values.size()));
@@ -357,7 +361,7 @@ void WriteStudyReport(const StudyReport& report, const std::string& dir, const s
         s.label = std::string(ToString(kind)) + (q ? " p90" : " median");
         s.color = adaptive ? palette[1] : palette[0];
         s.line = false;
-        s.point_size = 1.6;
+        s.point_size = q ? 2.4 : 1.4;  // an open p90 ring stays visible around an equal median
         s.point_type = adaptive ? (q ? 6 : 7) : (q ? 4 : 5);  // circles / squares, open = p90
         for (const ReportRow& r : report.rows)
           if (r.residual == "any" && r.mission == "all" && r.kind == ToString(kind) && r.fault_type != "none") {

@@ -341,10 +341,11 @@ std::string MakeBody(const Figure& figure, const std::string& data_path) {
     }
     for (const Series& s : panel.series) {
       if (PlottablePoints(s, panel) == 0) continue;
-      const char* with = s.line && s.points ? "linespoints" : (s.line ? "lines" : "points");
+      const char* with =
+          s.steps ? "steps" : (s.line && s.points ? "linespoints" : (s.line ? "lines" : "points"));
       const double point_size = s.point_size > 0 ? s.point_size : 0.8;
       std::string style = std::string(" using 1:2 with ") + with +
-                          (s.points ? " pointsize " + ShortNumber(point_size) : std::string());
+                          (s.points && !s.steps ? " pointsize " + ShortNumber(point_size) : std::string());
       const std::string color = IsHexColor(s.color) ? " linecolor rgb '" + s.color + "'" : "";
       style += color;
       style += s.dashed ? " dashtype 2" : " dashtype 1";
@@ -455,10 +456,10 @@ Ticks ChooseTicks(double lo, double hi, double length_px, bool horizontal) {
   const double px_per_unit = length_px / span;
   // Start one decade below the step that would give one tick per 4 px and walk up the
   // 1-2-2.5-5 ladder until the spacing fits the labels.
-  const double start = std::pow(10.0, std::floor(std::log10(4.0 / px_per_unit)) - 1.0);
+  const double first_exponent = std::floor(std::log10(4.0 / px_per_unit)) - 1.0;
   static const double kMantissa[] = {1.0, 2.0, 2.5, 5.0};
   for (int decade = 0; decade < 40; ++decade) {
-    const double base = start * std::pow(10.0, decade);
+    const double base = std::pow(10.0, first_exponent + decade);
     for (double m : kMantissa) {
       Ticks c;
       c.step = m * base;

@@ -52,6 +52,7 @@ struct Series {
   bool line = true;          // draw the connecting line
   bool points = true;        // draw point markers (off for dense time series)
   double point_size = 0.8;   // gnuplot pointsize, > 0
+  bool steps = false;        // staircase (y_i holds until x_{i+1}: empirical CDFs), no points
 };
 
 // Where a panel's key (legend) goes: below the plot (the default: it never covers data), inside

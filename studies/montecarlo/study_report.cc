@@ -273,8 +273,9 @@ void WriteStudyReport(const StudyReport& report, const std::string& dir, const s
       p.title = c.fault_type;
       p.x_label = "false-alarm rate";
       p.y_label = "detection rate";
-      p.x_min = p.y_min = 0.0;
-      p.x_max = p.y_max = 1.0;
+      // A little beyond [0, 1] so that points on the bounds (rates 0 and 1) show whole.
+      p.x_min = p.y_min = -0.02;
+      p.x_max = p.y_max = 1.02;
       const bool adaptive = c.kind == "adaptive";
       plot::Series s;
       s.label = c.kind + " (scale swept)";
@@ -349,7 +350,6 @@ void WriteStudyReport(const StudyReport& report, const std::string& dir, const s
     p.title = "median (filled) and p90 (open) over the detected runs";
     p.x_label = "fault type";
     p.y_label = "detection delay [s]";
-    p.y_min = 0.0;
     p.x_min = -0.5;
     p.x_max = std::max<double>(0.5, static_cast<double>(fault_types.size()) - 0.5);
     for (size_t i = 0; i < fault_types.size(); ++i) p.x_tick_labels.push_back({double(i), fault_types[i]});
@@ -377,8 +377,14 @@ void WriteStudyReport(const StudyReport& report, const std::string& dir, const s
     if (missing) p.notes.push_back("no point: no run of that fault type detected");
     fig.title = title + ": detection delay (either residual, all missions)";
     bool any_delay = false;
+    double max_delay = 0.0;
     for (const plot::Series& s : p.series)
-      for (double y : s.y) any_delay = any_delay || std::isfinite(y);
+      for (double y : s.y)
+        if (std::isfinite(y)) {
+          any_delay = true;
+          max_delay = std::max(max_delay, y);
+        }
+    p.y_min = -0.04 * std::max(max_delay, 1.0);  // delays of 0 s show whole above the axis
     if (fault_types.empty())
       fig.title += " - no data: the study has no faulty runs";
     else if (!any_delay)

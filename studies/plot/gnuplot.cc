@@ -111,6 +111,21 @@ std::vector<Excursion> ClippedPeaks(const Series& s, const Panel& p) {
   return runs;
 }
 
+// Vertical offset between the clipped-excursion bars of successive series, as a fraction of
+// the y range (a 4 px bar on a ~350 px axis: 0.015 keeps neighbours just apart).
+constexpr double kClipBarStep = 0.015;
+
+// The lower end of a panel's y range, as far as the data file needs it (clip bars): the fixed
+// y_min, else the smallest plottable y.
+double AxisLow(const Panel& p) {
+  if (std::isfinite(p.y_min)) return p.y_min;
+  double low = INFINITY;
+  for (const Series& s : p.series)
+    for (double y : s.y)
+      if (Plottable(y, p.log_y)) low = std::min(low, y);
+  return std::isfinite(low) && low < p.y_max ? low : p.y_max - 1.0;
+}
+
 // The data file: per panel, its raster (if any) then, per series that has plottable points,
 // one index block and, when the series is clipped, one block of its clipped peaks (x, y_max).
 std::string MakeData(const Figure& figure) {
@@ -135,6 +150,7 @@ std::string MakeData(const Figure& figure) {
         os << '\n';
       }
     }
+    int clipped = 0;
     for (const Series& s : panel.series) {
       if (PlottablePoints(s, panel) == 0) continue;
       begin_block(p, s.label);
@@ -144,13 +160,15 @@ std::string MakeData(const Figure& figure) {
       const auto runs = ClippedPeaks(s, panel);
       if (runs.empty()) continue;
       // Where the series is above the top edge: a bar along it, and a triangle at each peak.
-      begin_block(p, s.label + ", clipped excursions along the top edge");
+      // The k-th clipped series of the panel sits k bar widths lower, so bars do not hide
+      // each other.
+      const double level = panel.y_max - kClipBarStep * clipped++ * (panel.y_max - AxisLow(panel));
+      begin_block(p, s.label + ", clipped excursions below the top edge");
       for (const Excursion& e : runs)
-        os << FormatDouble(e.x_first) << ' ' << FormatDouble(panel.y_max) << '\n'
-           << FormatDouble(e.x_last) << ' ' << FormatDouble(panel.y_max) << "\n\n";
-      begin_block(p, s.label + ", clipped peaks (x, top edge)");
-      for (const Excursion& e : runs)
-        os << FormatDouble(e.x_peak) << ' ' << FormatDouble(panel.y_max) << '\n';
+        os << FormatDouble(e.x_first) << ' ' << FormatDouble(level) << '\n'
+           << FormatDouble(e.x_last) << ' ' << FormatDouble(level) << "\n\n";
+      begin_block(p, s.label + ", clipped peaks");
+      for (const Excursion& e : runs) os << FormatDouble(e.x_peak) << ' ' << FormatDouble(level) << '\n';
     }
   }
   os << '\n';

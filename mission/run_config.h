@@ -2,33 +2,17 @@
 // single source of truth read from YAML (and overridden by command-line flags in studies/),
 // written back in resolved form into every summary so any run can be replayed.
 //
-// YAML layout (every key optional; unknown keys are rejected with the list of valid ones):
-//   seed: 1                 # noise seed (Monte Carlo: the study seed)
-//   run_index: 0            # Monte Carlo run index (noise streams derive from seed+index)
-//   mission:   {kind: straight|serpentine|waypoints, duration_s, stop_when_complete,
-//               start: {x_m, y_m, heading_deg}, waypoints: [[x_m, y_m], ...]}
-//   terrain:   {source: synthetic|<DTM path>, synthetic: {seed, size_x_m, size_y_m,
-//               spacing_m, fbm_rms_m, crater_count, rock_count},
-//               dtm: {band, crop_m: [x_min, x_max, y_min, y_max], no_data_fill: none|nearest|laplace}}
-//   rover:     {preset: default|glasgow-motor, mass_kg, gravity_m_s2, wheel_radius_m,
-//               peak_friction_coefficient, motor: {resistance_ohm, inductance_H,
-//               torque_constant_Nm_per_A, back_emf_constant_Vs_per_rad, viscous_friction_Nms_per_rad}}
-//   observer:  {mode: closed_loop|open_loop|none (no observer, no monitor), mismatch: {mass_scale, motor_resistance_scale,
-//               motor_torque_scale, friction_scale}}     # observer model error, 1 = exact
-//   sensors:   {sample_period_s, heading_noise_rad, yaw_rate_noise_rad_s,
-//               forward_accel_noise_m_s2, position_noise_m, speed_noise_m_s,
-//               wheel_speed_noise_rad_s, heading_bias_rad, yaw_rate_bias_rad_s,
-//               forward_accel_bias_m_s2}
-//   faults:    [{type: none|gyro-offset|gyro-drift|motor-failure|motor-degradation|friction,
-//                onset_s, magnitude (SI) or magnitude_deg (gyro faults),
-//                wheel: front-left|middle-left|rear-left|front-right|middle-right|rear-right}]
-//   guidance:  {mode: direct|lookahead, acceptance_radius_m, lookahead_m, cruise_speed_m_s}
-//   control:   {heading: {kp, ki, kd, derivative_filter_s}, speed: {kp, ki, kd,
-//               derivative_filter_s}, speed_feedforward_V_per_m_s, heading_prefilter_wn_rad_s}
-//   monitor:   see core/monitor/monitor_yaml.h
-//   integrator: {method: cvode-bdf|dormand-prince|rk4, rtol, atol_scale,
-//               linear_solver: dense|band|klu, jacobian: auto|analytic|dq, max_step_s,
-//               max_steps, initial_step_s}
+// YAML layout: sections mission, terrain, rover, observer, sensors, faults, guidance, control,
+// monitor, integrator; every key optional, unknown keys rejected with the list of valid ones,
+// errors name file:line:col and the key. The complete key list (type, unit, range, default,
+// meaning) is docs/config_keys.md, printed by `roverhm run --list-keys` from the one field table
+// in run_config.cc that also drives ReadRunConfig and WriteRunConfig.
+//
+// Layers: a file read with ReadRunConfig changes only the keys it names, on top of the
+// configuration it is given (defaults, an earlier file, a study's base). Two keys reset their
+// section first: mission.kind (a different kind brings its own start, waypoints and duration;
+// kind waypoints then needs a waypoints list) and rover.preset (rover, guidance and control
+// defaults). `faults:` replaces the whole fault list.
 #pragma once
 
 #include <string>
@@ -64,6 +48,10 @@ struct ObserverMismatch {
   bool IsExact() const;
 };
 
+// Largest number of samples (mission.duration_s / sensors.sample_period_s) of one run: the
+// time series keeps a row per sample (1e6 rows ≈ 5.5 h at the default 50 Hz).
+constexpr double kMaxSampleCount = 1e6;
+
 struct RunConfig {
   uint64_t seed = 1;
   uint64_t run_index = 0;
@@ -85,6 +73,11 @@ struct RunConfig {
 
   // The solver configuration chosen by measurement (see `roverhm bench`).
   static IntegratorOptions DefaultMissionIntegratorOptions();
+  // Every key on its own (ranges, fault fields); throws std::invalid_argument naming the key.
+  void ValidateFields() const;
+  // ValidateFields() and the conditions between keys of a complete configuration: every fault
+  // onset before mission.duration_s ("faults[0].onset_s = 70 is at or after the end of the
+  // mission ..."), at most kMaxSampleCount samples.
   void Validate() const;
   // The fault with the earliest onset (type none ignored), or nullptr when fault-free.
   const FaultSpec* FirstFault() const;
@@ -92,11 +85,27 @@ struct RunConfig {
   double FirstFaultOnset() const;
 };
 
-// Reads a YAML file (or an already loaded map) into `config` on top of its current values.
-void ReadRunConfig(YamlMap& root, RunConfig& config);
+// Reads a YAML file (or an already loaded map) into `config` on top of its current values,
+// then validates (`complete`: Validate(); a layer that later layers or sampled values complete:
+// ValidateFields()). Throws ConfigError with file:line:col of the offending key.
+void ReadRunConfig(YamlMap& root, RunConfig& config, bool complete = true);
 RunConfig LoadRunConfig(const std::string& path);
 // Resolved configuration as YAML text (round-trips through ReadRunConfig).
 std::string WriteRunConfig(const RunConfig& config);
+
+// One documented key of the run configuration (a row of docs/config_keys.md).
+struct RunConfigKey {
+  std::string path;           // dotted YAML path; "faults[].onset_s" for the items of a list
+  std::string type;           // number, integer, true|false, text, "a|b|c", a list shape
+  std::string unit;           // SI unit, empty if dimensionless
+  std::string range;          // allowed values as checked by the reader
+  std::string default_value;  // as written by WriteRunConfig for RunConfig{}
+  std::string doc;
+};
+// Every key, in file order, including monitor.* (core/monitor/monitor_yaml.h) and faults[].*.
+std::vector<RunConfigKey> RunConfigKeys();
+// RunConfigKeys() as the Markdown document docs/config_keys.md.
+std::string RunConfigKeysMarkdown();
 
 // Applies a rover preset by name ("default", "glasgow-motor"); throws listing the valid names.
 RoverParameters RoverPreset(const std::string& name);

@@ -5,12 +5,17 @@
 
 namespace roverhm {
 
-void ThrowInvalidField(const std::string& prefix, const std::string& field, double value,
-                       const std::string& allowed) {
+std::string InvalidFieldText(const std::string& prefix, const std::string& field, double value,
+                             const std::string& allowed) {
   std::ostringstream os;
   if (!prefix.empty()) os << prefix << ".";
   os << field << " = " << value << " is invalid (allowed: " << allowed << ")";
-  throw std::invalid_argument(os.str());
+  return os.str();
+}
+
+void ThrowInvalidField(const std::string& prefix, const std::string& field, double value,
+                       const std::string& allowed) {
+  throw std::invalid_argument(InvalidFieldText(prefix, field, value, allowed));
 }
 
 }  // namespace roverhm

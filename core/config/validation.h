@@ -7,6 +7,9 @@
 
 namespace roverhm {
 
+// The message in the format above.
+std::string InvalidFieldText(const std::string& prefix, const std::string& field, double value,
+                             const std::string& allowed);
 // Throws std::invalid_argument in the format above (no "<prefix>." when prefix is empty).
 [[noreturn]] void ThrowInvalidField(const std::string& prefix, const std::string& field,
                                     double value, const std::string& allowed);

@@ -1,17 +1,38 @@
 #include "core/config/yaml_reader.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "core/config/number_text.h"
+
 namespace roverhm {
 
-YamlMap YamlMap::LoadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open file");
+std::string ReadConfigFileText(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw ConfigError(path + ": no such file");
+  if (fs::is_directory(st)) throw ConfigError(path + ": is a directory, expected a YAML file");
+  if (!fs::is_regular_file(st))
+    throw ConfigError(path + ": is not a regular file (a device, FIFO or socket), expected a YAML file");
+  const uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw ConfigError(path + ": cannot read the file size: " + ec.message());
+  if (size > kMaxConfigFileBytes)
+    throw ConfigError(path + ": " + std::to_string(size) + " bytes is larger than the limit of " +
+                      std::to_string(kMaxConfigFileBytes) + " bytes for a config file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open the file for reading");
   std::stringstream ss;
   ss << in.rdbuf();
-  return LoadString(ss.str(), path);
+  if (in.bad()) throw ConfigError(path + ": read error");
+  return ss.str();
+}
+
+YamlMap YamlMap::LoadFile(const std::string& path) {
+  return LoadString(ReadConfigFileText(path), path);
 }
 
 YamlMap YamlMap::LoadString(const std::string& text, const std::string& source) {
@@ -43,6 +64,37 @@ std::string YamlMap::Where(const YAML::Node& n) const {
   if (m.line >= 0) os << file_ << ":" << m.line + 1 << ":" << m.column + 1;
   else os << file_;
   return os.str();
+}
+
+std::string YamlMap::WhereKey(const std::string& dotted) const {
+  // Node::reset rebinds a handle; operator= would overwrite the node in the parsed tree.
+  YAML::Node n;
+  n.reset(node_);
+  std::string rest = dotted;
+  while (!rest.empty() && n.IsDefined() && n.IsMap()) {
+    const size_t dot = rest.find('.');
+    std::string part = rest.substr(0, dot);
+    rest = dot == std::string::npos ? "" : rest.substr(dot + 1);
+    long index = -1;
+    const size_t bracket = part.find('[');
+    if (bracket != std::string::npos && part.back() == ']') {
+      index = std::strtol(part.c_str() + bracket + 1, nullptr, 10);
+      part = part.substr(0, bracket);
+    }
+    const YAML::Node& parent = n;
+    YAML::Node child = parent[part];
+    if (!child.IsDefined() || child.IsNull()) break;
+    if (index >= 0) {
+      if (!child.IsSequence() || static_cast<size_t>(index) >= child.size()) {
+        n.reset(child);
+        break;
+      }
+      const YAML::Node& list = child;
+      child.reset(list[static_cast<size_t>(index)]);
+    }
+    n.reset(child);
+  }
+  return Where(n);
 }
 
 void YamlMap::Fail(const std::string& key, const std::string& what) const {
@@ -93,6 +145,16 @@ void YamlMap::Read(const std::string& key, long& out, long min, long max) {
     Fail(key, os.str());
   }
   out = v;
+}
+
+void YamlMap::Read(const std::string& key, uint64_t& out) {
+  if (!Has(key)) return;
+  const YAML::Node n = node_[key];
+  const std::optional<uint64_t> v = n.IsScalar() ? ParseUint64(n.Scalar()) : std::nullopt;
+  if (!v)
+    Fail(key, "expected " + Uint64RangeText() + ", got '" +
+                  (n.IsScalar() ? n.Scalar() : std::string("<non-scalar>")) + "'");
+  out = *v;
 }
 
 void YamlMap::Read(const std::string& key, int& out, int min, int max) {

@@ -5,10 +5,14 @@
 // A mapping read through a YamlMap must consume every key it contains; Finish() rejects
 // leftovers with the list of valid keys ("unknown key 'sigmaa' in monitor.health (valid:
 // sigma_accel, sigma_heading_rate, ...)").
+//
+// Files are checked before they are read: a config or study path must name a regular file
+// (not a directory, device such as /dev/zero, or FIFO) of at most kMaxConfigFileBytes.
 #pragma once
 
 #include <functional>
 #include <memory>
+#include <cstdint>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -22,6 +26,13 @@ class ConfigError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// Largest config or study file read (1 MiB; the shipped files are a few kB).
+constexpr uintmax_t kMaxConfigFileBytes = 1u << 20;
+
+// The contents of a config or study file; throws ConfigError "<path>: <reason>" when the path
+// is not a regular readable file or is larger than kMaxConfigFileBytes.
+std::string ReadConfigFileText(const std::string& path);
 
 class YamlMap {
  public:
@@ -37,6 +48,8 @@ class YamlMap {
             bool min_exclusive = false);
   void Read(const std::string& key, int& out, int min = -2147483647, int max = 2147483647);
   void Read(const std::string& key, long& out, long min, long max);
+  // Seeds and indices: 0 … 2^64 − 1, decimal digits only (core/config/number_text.h).
+  void Read(const std::string& key, uint64_t& out);
   void Read(const std::string& key, bool& out);
   void Read(const std::string& key, std::string& out, const std::vector<std::string>& allowed = {});
   void Read(const std::string& key, std::vector<double>& out);
@@ -52,6 +65,9 @@ class YamlMap {
 
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const;
   std::string Where(const YAML::Node& n) const;
+  // file:line:col of the dotted key `dotted` below this map ("faults[0].onset_s"); of its
+  // deepest present prefix (or of this map) when the key itself is absent.
+  std::string WhereKey(const std::string& dotted) const;
   const std::string& path() const { return path_; }
   const std::string& file() const { return file_; }
   bool defined() const { return node_.IsDefined() && !node_.IsNull(); }

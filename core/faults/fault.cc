@@ -45,15 +45,22 @@ bool IsWheelFault(FaultType t) {
   return t == FaultType::kMotorFailure || t == FaultType::kMotorDegradation || t == FaultType::kFriction;
 }
 
-void FaultSpec::Validate() const {
-  if (type == FaultType::kNone) return;
-  if (!(onset_s >= 0) || !std::isfinite(onset_s)) ThrowInvalidField("fault", "onset_s", onset_s, "finite >= 0");
-  if (!std::isfinite(magnitude)) ThrowInvalidField("fault", "magnitude", magnitude, "finite");
+std::optional<FieldProblem> FaultSpec::Check(const std::string& prefix) const {
+  auto problem = [&](const char* field, double value, const std::string& allowed) {
+    return std::optional<FieldProblem>(FieldProblem{field, InvalidFieldText(prefix, field, value, allowed)});
+  };
+  if (type == FaultType::kNone) return std::nullopt;
+  if (!(onset_s >= 0) || !std::isfinite(onset_s)) return problem("onset_s", onset_s, "finite >= 0");
+  if (!std::isfinite(magnitude)) return problem("magnitude", magnitude, "finite");
   if (type == FaultType::kMotorDegradation && !(magnitude >= 0 && magnitude < 1))
-    ThrowInvalidField("fault", "magnitude", magnitude, "[0, 1) for motor-degradation (fraction of torque lost)");
+    return problem("magnitude", magnitude, "[0, 1) for motor-degradation (fraction of torque lost)");
   if (type == FaultType::kFriction && !(magnitude >= 0))
-    ThrowInvalidField("fault", "magnitude", magnitude, ">= 0 for friction (fractional increase of wheel friction)");
-  if (IsWheelFault(type) && (wheel < 0 || wheel > 5)) ThrowInvalidField("fault", "wheel", wheel, "0..5");
+    return problem("magnitude", magnitude, ">= 0 for friction (fractional increase of wheel friction)");
+  return std::nullopt;
+}
+
+void FaultSpec::Validate() const {
+  if (const auto p = Check()) throw std::invalid_argument(p->message);
 }
 
 void ApplySensorFaults(const std::vector<FaultSpec>& faults, double t, Measurement& m) {

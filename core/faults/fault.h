@@ -11,9 +11,11 @@
 // lands exactly on its time. Several faults may be active at once.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/plant/rover_state.h"
 #include "core/sensors/sensor_model.h"
 
 namespace roverhm {
@@ -26,12 +28,21 @@ std::string FaultTypeList();
 bool IsSensorFault(FaultType t);
 bool IsWheelFault(FaultType t);
 
+// A field of a value that is out of its range: which one (its key) and why.
+struct FieldProblem {
+  std::string field;    // "onset_s", "magnitude"
+  std::string message;  // "fault.magnitude = 1.5 is invalid (allowed: ...)"
+};
+
 struct FaultSpec {
   FaultType type = FaultType::kNone;
   double onset_s = 5.0;   // ≥ 0
   double magnitude = 0.0; // SI, see table above
-  int wheel = 0;          // 0..5 in the plant's wheel order (wheel faults only)
-  void Validate() const;  // names fault.onset_s / fault.magnitude / fault.wheel
+  Wheel wheel = Wheel::kFrontLeft;  // wheel faults only
+  // The first out-of-range field, or nullopt (type none is always valid); the message names
+  // the field as "<prefix>.<field>".
+  std::optional<FieldProblem> Check(const std::string& prefix = "fault") const;
+  void Validate() const;  // throws std::invalid_argument with Check()'s message
   bool active(double t) const { return type != FaultType::kNone && t >= onset_s; }
 };
 

@@ -132,14 +132,14 @@ void RoverAgent::OnFaultOnset(int index, Eigen::Ref<Eigen::VectorXd> x_full) {
   const FaultSpec& f = config_.faults.at(index);
   switch (f.type) {
     case FaultType::kMotorFailure:
-      plant_faults_.motor_torque_scale[f.wheel] = 0.0;
-      plant_faults_.wheel_locked[f.wheel] = true;
+      plant_faults_.motor_torque_scale[Index(f.wheel)] = 0.0;
+      plant_faults_.wheel_locked[Index(f.wheel)] = true;
       break;
     case FaultType::kMotorDegradation:
-      plant_faults_.motor_torque_scale[f.wheel] *= (1.0 - f.magnitude);
+      plant_faults_.motor_torque_scale[Index(f.wheel)] *= (1.0 - f.magnitude);
       break;
     case FaultType::kFriction:
-      plant_faults_.friction_scale[f.wheel] *= (1.0 + f.magnitude);
+      plant_faults_.friction_scale[Index(f.wheel)] *= (1.0 + f.magnitude);
       break;
     default:
       return;  // sensor faults act in OnSample

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <cctype>
 #include <set>
@@ -202,7 +201,15 @@ std::map<std::string, Distribution> ParseVary(YamlMap& parent) {
 void ReadConfigOverrides(YamlMap& parent, RunConfig& config) {
   if (!parent.Has("config")) return;
   YamlMap c = parent.Child("config");
-  ReadRunConfig(c, config);
+  ReadRunConfig(c, config, /*complete=*/false);  // later layers and samples complete it
+}
+
+// A group's configuration is complete when nothing sampled can change the conditions between
+// its keys (fault onset before the end of the mission); otherwise each run is checked when it
+// is made (MakeStudyRun) and an invalid one becomes an error record.
+void CheckGroupConfig(const StudyGroup& g) {
+  if (g.vary.count("fault.onset_s") || g.vary.count("fault.type")) g.config.ValidateFields();
+  else g.config.Validate();
 }
 
 FaultSpec& FirstFault(RunConfig& c) {
@@ -237,7 +244,7 @@ void Apply(const std::string& key, const SampledValue& v, RunConfig& c) {
   } else if (key == "fault.magnitude_deg") {
     FirstFault(c).magnitude = DegToRad(x);
   } else if (key == "fault.wheel") {
-    FirstFault(c).wheel = Index(ParseWheel(v.text));
+    FirstFault(c).wheel = ParseWheel(v.text);
   } else if (key == "mismatch.mass_scale") {
     c.mismatch.mass_scale = x;
   } else if (key == "mismatch.motor_resistance_scale") {
@@ -400,9 +407,7 @@ StudySpec ParseStudySpec(const std::string& yaml_text, const std::string& source
   YamlMap root = YamlMap::LoadString(yaml_text, source_name);
   StudySpec spec;
   spec.source = source_name;
-  long seed = 1;
-  root.Read("seed", seed, 0, std::numeric_limits<long>::max());
-  spec.seed = static_cast<uint64_t>(seed);
+  root.Read("seed", spec.seed);
   root.Read("quick_runs", spec.quick_runs, 1, 1000000);
   RunConfig base;
   if (root.Has("base")) {
@@ -410,7 +415,14 @@ StudySpec ParseStudySpec(const std::string& yaml_text, const std::string& source
     root.Read("base", path);
     std::filesystem::path p(path);
     if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-    base = LoadRunConfig(p.string());
+    std::string text;
+    try {
+      text = ReadConfigFileText(p.string());
+    } catch (const ConfigError& e) {
+      root.Fail("base", e.what());
+    }
+    YamlMap base_map = YamlMap::LoadString(text, p.string());
+    ReadRunConfig(base_map, base, /*complete=*/false);
   }
   ReadConfigOverrides(root, base);
   if (root.Has("roc_scales")) {
@@ -449,9 +461,11 @@ StudySpec ParseStudySpec(const std::string& yaml_text, const std::string& source
     for (auto& [k, d] : ParseVary(g)) group.vary[k] = d;
     g.Finish();
     try {
-      group.config.Validate();
+      CheckGroupConfig(group);
     } catch (const std::invalid_argument& e) {
-      throw ConfigError(g.Where(gn) + ": group '" + group.name + "': " + e.what());
+      const std::string what = e.what();
+      throw ConfigError(g.WhereKey("config." + what.substr(0, what.find_first_of(" :="))) +
+                        ": group '" + group.name + "': " + what);
     }
     spec.groups.push_back(std::move(group));
   }
@@ -460,19 +474,32 @@ StudySpec ParseStudySpec(const std::string& yaml_text, const std::string& source
 }
 
 StudySpec LoadStudySpec(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the study file");
-  std::stringstream ss;
-  ss << in.rdbuf();
   const std::filesystem::path p(path);
-  return ParseStudySpec(ss.str(), path, p.has_parent_path() ? p.parent_path().string() : ".");
+  return ParseStudySpec(ReadConfigFileText(path), path,
+                        p.has_parent_path() ? p.parent_path().string() : ".");
+}
+
+bool StudyGroup::FaultFree() const {
+  return config.FirstFault() == nullptr && vary.count("fault.type") == 0;
 }
 
 void ApplyConfigFile(StudySpec& spec, const std::string& path) {
+  YamlMap overlay = YamlMap::LoadFile(path);
   for (StudyGroup& g : spec.groups) {
-    YamlMap m = YamlMap::LoadFile(path);
-    ReadRunConfig(m, g.config);
-    g.config.Validate();
+    const bool fault_free = g.FaultFree();
+    try {
+      ReadRunConfig(overlay, g.config, /*complete=*/false);
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string(e.what()) + " (--config applied over group '" + g.name + "')");
+    }
+    // The study decides which groups are fault-free: an overlay's faults (a rover file that
+    // holds one) apply to the faulty groups only.
+    if (fault_free) g.config.faults.clear();
+    try {
+      CheckGroupConfig(g);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(path + ": " + e.what() + " (--config applied over group '" + g.name + "')");
+    }
   }
 }
 

@@ -4,7 +4,8 @@
 // file:line:col):
 //
 //   seed: 2024             # study seed. Run i's randomness = f(seed, i, stream name) only
-//   base: run.yaml         # RunConfig file every run starts from (path relative to the study file)
+//   base: run.yaml         # RunConfig file every run starts from (path relative to the study
+//                          # file; a regular file of at most kMaxConfigFileBytes)
 //   config: {...}          # inline RunConfig overrides on top of `base` (RunConfig YAML layout,
 //                          # mission/run_config.h)
 //   quick_runs: 3          # runs per group with --quick (CI size)
@@ -15,6 +16,14 @@
 //       runs: 500          # ≥ 1 (--runs N overrides every group's count)
 //       config: {...}      # RunConfig overrides for this group
 //       vary: {KEY: DIST}  # the group's own distributions (a key here wins over the top level)
+//
+// Precedence (each layer changes only the keys it names, docs/config_keys.md):
+//   defaults < base < top-level config < the group's config < --config overlay < vary samples
+// with one exception: a fault-free group (no fault after its own config, and no fault.type
+// among its vary keys) stays fault-free under an overlay that holds faults; the overlay's
+// `faults:` replaces the faults of the other groups (vary fault.* keys still apply on top).
+// A sampled configuration that is invalid (e.g. fault.onset_s at or after mission.duration_s)
+// makes that run an error record, not a failed study.
 //
 // Because a run's index does not depend on the group sizes, a --quick study is a prefix of the
 // full one, and raising `runs` later with --resume only adds runs.
@@ -83,6 +92,8 @@ struct StudyGroup {
   long runs = 1;
   RunConfig config;                              // base + top config + group config
   std::map<std::string, Distribution> vary;      // top-level merged with the group's
+  // No fault after the study's own layers and no fault.type among the vary keys.
+  bool FaultFree() const;
 };
 
 constexpr uint64_t kRunsPerGroupStride = 1000000;  // run index = group · stride + j
@@ -116,7 +127,8 @@ StudySpec ParseStudySpec(const std::string& yaml_text, const std::string& source
                          const std::string& base_dir);
 
 // Reads a RunConfig YAML file (e.g. a calibration.yaml) over every group's configuration
-// (--config of montecarlo, calibrate and tune). Throws ConfigError naming file:line:col.
+// (--config of montecarlo, calibrate and tune), keeping fault-free groups fault-free (see the
+// precedence above). Throws ConfigError naming file:line:col.
 void ApplyConfigFile(StudySpec& spec, const std::string& path);
 
 // Applies --runs (per group, when > 0) and --quick (min(runs, quick_runs)).

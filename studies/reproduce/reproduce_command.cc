@@ -54,7 +54,7 @@ std::vector<Case> MakeCases(const RunConfig& base) {
         k.name = "C";
         k.label = "C: front-left motor failure at 5 s";
         f.type = FaultType::kMotorFailure;
-        f.wheel = Index(Wheel::kFrontLeft);
+        f.wheel = Wheel::kFrontLeft;
         k.config.faults.push_back(f);
       }
       cases.push_back(std::move(k));

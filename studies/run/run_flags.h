@@ -1,9 +1,18 @@
-// Command-line flags shared by `simulate` and `run`; each overrides one RunConfig key after
-// the YAML file (if any) is read. Unset flags leave the config untouched.
+// Command-line flags shared by `simulate` and `run`.
+//
+// Precedence (each layer changes only the keys it names): defaults < CONFIG files in the
+// order given < flags. The --fault-* flags act on the first fault of the configuration
+// (faults[0]): --fault TYPE sets its type (a new fault with onset 5 s, wheel front-left if
+// there is none; a changed type brings that type's default magnitude), --fault-onset,
+// --fault-magnitude and --fault-wheel set one field each, --fault none removes every fault.
+// Contradictory combinations are refused (--fault-magnitude or --fault-onset with --fault
+// none or with a fault-free config, --fault-magnitude with motor-failure, --fault-wheel with a
+// gyro fault).
 #pragma once
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -12,16 +21,17 @@
 namespace roverhm {
 
 struct RunFlags {
-  std::string config_path;
-  std::optional<std::string> scenario, fault, fault_wheel, terrain, observer, linear_solver;
+  std::vector<std::string> config_paths;  // applied in order
+  std::optional<std::string> scenario, fault, fault_wheel, terrain, observer, linear_solver, seed;
   std::optional<double> fault_onset_s, fault_magnitude, duration_s, rtol;
-  std::optional<long> seed;
   std::string out_dir = "out/run";
   bool force = false;
   bool quiet = false;
 
+  // Adds the flags, and --list-keys (prints docs/config_keys.md and exits).
   void Register(CLI::App* cmd);
-  // config file (if given) + flags → resolved configuration.
+  // config files (in order) + flags → resolved, validated configuration. Throws ConfigError
+  // (file:line:col) or std::invalid_argument naming the flag.
   RunConfig Resolve() const;
 };
 

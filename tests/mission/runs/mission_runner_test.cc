@@ -128,7 +128,7 @@ TEST(MissionRunner, MotorFailureLowersHealthAtOnsetAndLocksTheWheel) {
     FaultSpec f;
     f.type = FaultType::kMotorFailure;
     f.onset_s = 5.0;
-    f.wheel = Index(w);
+    f.wheel = w;
     c.faults = {f};
     const RunResult r = Simulate(c);
     ASSERT_TRUE(r.ok()) << r.BriefReport();

@@ -636,7 +636,10 @@ const std::vector<Field<RunConfig>>& RunConfigTable() {
                           "constant forward acceleration bias"));
     // faults
     Field<C> faults = Custom<C>("faults", "list", "", "", "injected faults", ReadFaults, WriteFaults);
-    faults.children = [] { return KeysOf(FaultTable(), FaultSpec{}, "faults[]."); };
+    faults.children = [] {
+      static const FaultSpec defaults;
+      return KeysOf(FaultTable(), defaults, "faults[].");
+    };
     t.push_back(faults);
     // guidance
     t.push_back(Choice<C>("guidance.mode", [](auto& c) -> auto& { return c.guidance.mode; }, {"direct", "lookahead"},
@@ -724,7 +727,10 @@ std::string WriteRunConfig(const RunConfig& c) {
   return WriteFields(RunConfigTable(), c, FlowSections(), 0);
 }
 
-std::vector<RunConfigKey> RunConfigKeys() { return KeysOf(RunConfigTable(), RunConfig{}, ""); }
+std::vector<RunConfigKey> RunConfigKeys() {
+  static const RunConfig defaults;
+  return KeysOf(RunConfigTable(), defaults, "");
+}
 
 std::string RunConfigKeysMarkdown() {
   std::ostringstream os;

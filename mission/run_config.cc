@@ -383,7 +383,8 @@ void ReadFaults(YamlMap& root, const std::string& key, RunConfig& c) {
   if (!list.IsSequence()) root.Fail(key, "expected a list of faults");
   std::vector<FaultSpec> faults;
   for (const YAML::Node& n : list) {
-    YamlMap f(n, root.file(), key + "[" + std::to_string(faults.size()) + "]");
+    YamlMap f(n, root.file(),
+              (root.path().empty() ? "" : root.path() + ".") + key + "[" + std::to_string(faults.size()) + "]");
     if (!n.IsMap()) throw ConfigError(f.Where(n) + ": " + f.path() + ": each fault must be a mapping");
     FaultSpec spec;
     ReadFields(FaultTable(), f, spec);

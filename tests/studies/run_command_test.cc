@@ -64,7 +64,7 @@ TEST(RunConfigFile, ResolvedConfigurationRoundTrips) {
   FaultSpec f;
   f.type = FaultType::kMotorDegradation;
   f.magnitude = 0.3;
-  f.wheel = 4;
+  f.wheel = Wheel::kMiddleRight;
   c.faults = {f};
   c.monitor.heading_threshold.c = 0.05;
   c.integrator.rtol = 3e-5;
@@ -72,13 +72,13 @@ TEST(RunConfigFile, ResolvedConfigurationRoundTrips) {
   const RunConfig back = LoadRunConfig(WriteFile("roundtrip.yaml", text));
   EXPECT_EQ(WriteRunConfig(back), text);
   EXPECT_EQ(back.faults.size(), 1u);
-  EXPECT_EQ(back.faults[0].wheel, 4);
+  EXPECT_EQ(back.faults[0].wheel, Wheel::kMiddleRight);
   EXPECT_TRUE(back.monitor == c.monitor);
 }
 
 TEST(RunFlags, FlagsOverrideTheConfigFile) {
   RunFlags flags;
-  flags.config_path = WriteFile("base.yaml", "seed: 3\nmission: {kind: serpentine}\n");
+  flags.config_paths = {WriteFile("base.yaml", "seed: 3\nmission: {kind: serpentine}\n")};
   flags.fault = "gyro-offset";
   flags.fault_magnitude = 12.0;  // degrees on the command line
   flags.fault_onset_s = 7.0;

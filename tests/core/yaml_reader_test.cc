@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
+#include "core/config/number_text.h"
+
 namespace roverhm {
 namespace {
 
@@ -66,6 +70,25 @@ TEST(YamlMap, TypeErrorsNameTheKey) {
     m.Read("rtol", r, 0, 1, true);
   });
   EXPECT_NE(e.find("c.yaml:1:7: rtol: expected a number, got 'fast'"), std::string::npos) << e;
+}
+
+TEST(ParseUint64, AcceptsExactlyTheDecimalIntegersOfTheType) {
+  EXPECT_EQ(ParseUint64("0"), 0u);
+  EXPECT_EQ(ParseUint64("18446744073709551615"), std::numeric_limits<uint64_t>::max());
+  for (const char* bad : {"", "-1", "+1", "18446744073709551616", "1.0", "1e3", " 1", "0x10", "1 "})
+    EXPECT_FALSE(ParseUint64(bad).has_value()) << "'" << bad << "'";
+}
+
+TEST(YamlMap, Uint64ReaderAndKeyLocations) {
+  YamlMap m = YamlMap::LoadString("seed: 18446744073709551615\nbad: -4\nlist:\n  - {x: 1}\n  - {x: 2, y: 3}\n", "u.yaml");
+  uint64_t v = 0;
+  m.Read("seed", v);
+  EXPECT_EQ(v, std::numeric_limits<uint64_t>::max());
+  EXPECT_EQ(ErrorOf([&] { m.Read("bad", v); }),
+            "u.yaml:2:6: bad: expected an integer in 0 .. 18446744073709551615, got '-4'");
+  EXPECT_EQ(m.WhereKey("list[1].y"), "u.yaml:5:15");
+  EXPECT_EQ(m.WhereKey("list[1].z"), "u.yaml:5:5");  // deepest present prefix
+  EXPECT_EQ(m.WhereKey("nothing"), "u.yaml:1:1");
 }
 
 }  // namespace

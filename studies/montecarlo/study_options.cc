@@ -19,7 +19,8 @@ int StudySelection::Threads() const {
 void AddStudySelectionOptions(CLI::App* cmd, StudySelection& s, const std::string& study_help) {
   cmd->add_option("study", s.study_path, study_help)->required()->check(CLI::ExistingFile);
   cmd->add_option("--config", s.config_path,
-                  "Run-config YAML applied over every group (e.g. a calibration.yaml or tuned.yaml)")
+                  "Run-config YAML applied over every group's config, before the vary samples (e.g. a "
+                  "calibration.yaml or tuned.yaml); fault-free groups stay fault-free")
       ->check(CLI::ExistingFile);
   cmd->add_option("--runs", s.runs, "Runs per group (overrides the study file)")->check(CLI::Range(1L, 1000000L));
   cmd->add_option("--threads", s.threads, "Worker threads per process (default: all cores)")->check(CLI::Range(1, 256));

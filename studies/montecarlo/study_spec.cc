@@ -498,7 +498,9 @@ void ApplyConfigFile(StudySpec& spec, const std::string& path) {
     try {
       CheckGroupConfig(g);
     } catch (const std::invalid_argument& e) {
-      throw ConfigError(path + ": " + e.what() + " (--config applied over group '" + g.name + "')");
+      const std::string what = e.what();
+      throw ConfigError(overlay.WhereKey(what.substr(0, what.find_first_of(" :="))) + ": " + what +
+                        " (--config applied over group '" + g.name + "')");
     }
   }
 }

@@ -3,7 +3,7 @@
 // Study file (YAML; every key optional except `groups`; unknown keys rejected, errors name
 // file:line:col):
 //
-//   seed: 2024             # study seed. Run i's randomness = f(seed, i, stream name) only
+//   seed: 2024             # study seed, 0 … 2^64−1. Run i's randomness = f(seed, i, stream name) only
 //   base: run.yaml         # RunConfig file every run starts from (path relative to the study
 //                          # file; a regular file of at most kMaxConfigFileBytes)
 //   config: {...}          # inline RunConfig overrides on top of `base` (RunConfig YAML layout,

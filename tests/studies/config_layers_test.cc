@@ -255,6 +255,14 @@ TEST(StudyLayers, FaultFreeGroupsStayFaultFreeUnderAFaultyOverlay) {
   EXPECT_LE(gyro.config.faults[0].onset_s, 10);
 }
 
+TEST(StudyLayers, AnOverlayThatMakesAGroupInvalidNamesItsKeyAndTheGroup) {
+  StudySpec s = Study("ov.yaml", "seed: 3\ngroups:\n  - {name: g, runs: 1, config: {faults: [{type: gyro-offset}]}}\n");
+  const std::string overlay = WriteFile("short_overlay.yaml", "seed: 1\nmission:\n  duration_s: 4\n");
+  EXPECT_THAT(ErrorOf([&] { ApplyConfigFile(s, overlay); }),
+              HasSubstr("short_overlay.yaml:1:1: faults[0].onset_s = 5 is at or after the end of the mission"));
+  EXPECT_THAT(ErrorOf([&] { ApplyConfigFile(s, overlay); }), HasSubstr("group 'g'"));
+}
+
 TEST(StudyLayers, StudySelectionAppliesTheOverlay) {
   StudySelection sel;
   sel.study_path = WriteFile("sel.yaml", "seed: 3\ngroups:\n  - {name: none, runs: 4}\n");

@@ -132,7 +132,6 @@ struct Range {
 };
 constexpr Range kAny{};
 constexpr Range kNonNegative{0, 1e300, false};
-constexpr Range kPositive{0, 1e300, true};
 Range Between(double lo, double hi, bool lo_exclusive = false) { return {lo, hi, lo_exclusive}; }
 
 std::string RangeText(const Range& r) {

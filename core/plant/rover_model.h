@@ -76,11 +76,13 @@
 #include <Eigen/SparseCore>
 #include <array>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "core/plant/rover_parameters.h"
 #include "core/plant/rover_state.h"
+#include "core/sim/run_status.h"
 #include "core/system/ode_system.h"
 #include "terrain/terrain.h"
 
@@ -92,6 +94,10 @@ struct RoverInputs {
   std::array<double, kWheelCount> motor_voltage_V{};
   static RoverInputs Uniform(double voltage_V);
   static RoverInputs Sides(double left_V, double right_V);
+  // The drive voltage of the left / right side: skid steering drives every wheel of a side
+  // with the same voltage (Sides), read at the side's front wheel.
+  double LeftVoltage_V() const { return motor_voltage_V[Index(Wheel::kFrontLeft)]; }
+  double RightVoltage_V() const { return motor_voltage_V[Index(Wheel::kFrontRight)]; }
 };
 
 // Actuator-side faults of the plant, per wheel (Wheel order).
@@ -241,6 +247,15 @@ class RoverModel {
   // Root functions g (dim kRootCount) at x; see kRootCount.
   void CalcRoots(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> g) const;
   static std::string RootName(int i);  // "tip-over (roll)", "tip-over (pitch)", "left terrain"
+  // How a run ends when root i fires (the one mapping of witnesses to run statuses):
+  // tip-over-roll, tip-over-pitch, left-terrain; std::out_of_range outside 0..kRootCount-1.
+  static constexpr RunStatus RootStatus(int i) {
+    return i == 0   ? RunStatus::kTipOverRoll
+           : i == 1 ? RunStatus::kTipOverPitch
+           : i == 2 ? RunStatus::kLeftTerrain
+                    : throw std::out_of_range("RoverModel::RootStatus: root index " +
+                                              std::to_string(i) + " outside 0..2");
+  }
 
   // Structural nonzeros (row, col) of the 24 x 24 Jacobian, shifted by `offset` on both axes.
   static std::vector<Eigen::Triplet<double>> JacobianPattern(int offset = 0);

@@ -27,10 +27,10 @@ Wheel ParseWheel(const std::string& name) {
 }
 
 std::vector<std::string> RoverState::StateNames(const std::string& prefix) {
-  std::vector<std::string> names = {"x_m",   "y_m",   "z_m",   "roll_rad", "pitch_rad", "yaw_rad",
-                                    "u_m_s", "v_m_s", "w_m_s", "p_rad_s",  "q_rad_s",   "r_rad_s"};
-  for (const char* w : kWheelNames) names.push_back(std::string("omega_") + w + "_rad_s");
-  for (const char* w : kWheelNames) names.push_back(std::string("current_") + w + "_A");
+  std::vector<std::string> names = {"x", "y", "z", "roll", "pitch", "yaw",
+                                    "u", "v", "w", "p",    "q",     "r"};
+  for (const char* w : kWheelNames) names.push_back(std::string("omega_") + w);
+  for (const char* w : kWheelNames) names.push_back(std::string("current_") + w);
   for (auto& n : names) n = prefix + n;
   return names;
 }

@@ -74,8 +74,10 @@ struct RoverState {
   // 10·scale for wheel speeds (~4 rad/s) and motor currents (~1 A).
   static std::vector<double> AbsoluteTolerances(double scale);
 
-  // CSV column names (dim kSize), e.g. "x_m", "roll_rad", "u_m_s", "omega_front-left_rad_s",
-  // "current_front-left_A"; `prefix` is prepended to each ("observer." -> "observer.x_m").
+  // Component names (dim kSize), the timeseries.csv column names of the states it records
+  // (core/sim/signals.h; the unit is in the CSV header, not the name): "x", "roll", "u",
+  // "omega_front-left", "current_front-left"; `prefix` is prepended to each
+  // ("observer." -> "observer.x").
   static std::vector<std::string> StateNames(const std::string& prefix = "");
   // SI unit of each state (dim kSize): "m", "rad", "m/s", "rad/s", "A".
   static std::vector<std::string> StateUnits();

@@ -26,32 +26,13 @@ ObserverMode ParseObserverMode(const std::string& s, const std::string& option) 
                               "' (allowed: none|closed_loop|open_loop)");
 }
 
-struct MissionSystem::Columns {
-  int t, x, y, z, roll, pitch, yaw, u, v, r;
-  int heading_meas, speed_meas, yaw_rate_meas, accel_meas, x_meas, y_meas;
-  int v_left, v_right, heading_cmd, target, distance;
-  int omega[kWheelCount], current[kWheelCount];
-  int contacts_valid;
-  int obs_x = -1, obs_y = -1, obs_yaw = -1, obs_u = -1, obs_v_left = -1, obs_v_right = -1,
-      obs_target = -1;
-  int signal_accel = -1, signal_distance = -1, signal_heading = -1, signal_voltage = -1;
-  int heading_command = -1, velocity_command = -1;
-  int vital_accel = -1, vital_distance = -1, vital_heading = -1, vital_voltage = -1;
-  int probability = -1, health_raw = -1, health = -1;
-  int r_psi = -1, tol_psi = -1, static_psi = -1, alarm_psi = -1, static_alarm_psi = -1;
-  int r_v = -1, tol_v = -1, static_v = -1, alarm_v = -1, static_alarm_v = -1;
-  int thd_psi = -1, thl_psi = -1, thd_v = -1, thl_v = -1;
-  int monitor_active = -1;
-};
-
 MissionSystem::MissionSystem(std::shared_ptr<const RoverModel> real_model,
                              std::shared_ptr<const RoverModel> observer_model,
                              const MissionSpec& mission, const RoverAgentConfig& real,
                              const RoverAgentConfig& observer, const MissionSystemOptions& options)
     : mission_(mission),
       options_(options),
-      real_(std::move(real_model), mission, real, 0),
-      cols_(std::make_shared<Columns>()) {
+      real_(std::move(real_model), mission, real, 0) {
   n_ = RoverState::kSize;
   if (options_.observer != ObserverMode::kNone) {
     if (!observer_model) throw std::invalid_argument("MissionSystem: observer model is null");
@@ -152,12 +133,20 @@ DiscreteOutcome MissionSystem::OnEvent(int index, double, Eigen::Ref<Eigen::Vect
   return DiscreteOutcome::Continue();
 }
 
+DiscreteOutcome MissionSystem::Stop(RunStatus status, std::string reason) {
+  outcome_.stop_status = status;
+  outcome_.stop_reason = std::move(reason);
+  return DiscreteOutcome::Stop(outcome_.stop_reason);
+}
+
 DiscreteOutcome MissionSystem::OnRoot(const std::vector<int>& roots, double t,
                                       Eigen::Ref<Eigen::VectorXd>) {
   for (size_t i = 0; i < roots.size(); ++i) {
     if (roots[i] == 0) continue;
-    outcome_.stop_reason = RootName(static_cast<int>(i));
-    return DiscreteOutcome::Stop(outcome_.stop_reason);
+    const int root = static_cast<int>(i);
+    std::ostringstream os;
+    os << RootName(root) << " at t = " << t << " s";
+    return Stop(RoverModel::RootStatus(root % RoverModel::kRootCount), os.str());
   }
   return DiscreteOutcome::Continue();
 }
@@ -179,8 +168,8 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
     in.target_index = rs.guidance.target_index;
     in.heading_rad = rs.measurement.heading_rad;
     in.yaw_rate_rad_s = rs.measurement.yaw_rate_rad_s;
-    in.v_left_V = real_.inputs().motor_voltage_V[0];
-    in.v_right_V = real_.inputs().motor_voltage_V[3];
+    in.v_left_V = real_.inputs().LeftVoltage_V();
+    in.v_right_V = real_.inputs().RightVoltage_V();
     in.heading_residual_rad = WrapAngle(rs.measurement.heading_rad - os.measurement.heading_rad);
     in.velocity_residual_m_s = rs.measurement.speed_m_s - os.measurement.speed_m_s;
     in.heading_command_rad = rs.control.heading_cmd_filtered_rad;
@@ -198,163 +187,105 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
   if (!rs.contacts_valid) {
     std::ostringstream os;
     os << "rover left the terrain (a wheel has no valid terrain data) at t = " << t << " s";
-    outcome_.stop_reason = os.str();
-    return DiscreteOutcome::Stop(outcome_.stop_reason);
+    return Stop(RunStatus::kLeftTerrain, os.str());
   }
   if (rs.guidance.complete && !outcome_.completed) {
     outcome_.completed = true;
     outcome_.completion_time_s = t;
     if (options_.stop_when_complete) {
-      outcome_.stop_reason = "mission complete";
-      return DiscreteOutcome::Stop(outcome_.stop_reason);
+      std::ostringstream os;
+      os << "mission complete at t = " << t << " s";
+      return Stop(RunStatus::kCompleted, os.str());
     }
   }
   return DiscreteOutcome::Continue();
 }
 
 void MissionSystem::DeclareColumns() {
-  Columns& c = *cols_;
-  TimeSeries& s = series_;
-  c.t = s.AddColumn("t", "s");
-  c.x = s.AddColumn("x", "m");
-  c.y = s.AddColumn("y", "m");
-  c.z = s.AddColumn("z", "m");
-  c.roll = s.AddColumn("roll", "rad");
-  c.pitch = s.AddColumn("pitch", "rad");
-  c.yaw = s.AddColumn("yaw", "rad");
-  c.u = s.AddColumn("u", "m/s");
-  c.v = s.AddColumn("v", "m/s");
-  c.r = s.AddColumn("r", "rad/s");
-  c.heading_meas = s.AddColumn("heading_meas", "rad");
-  c.speed_meas = s.AddColumn("speed_meas", "m/s");
-  c.yaw_rate_meas = s.AddColumn("yaw_rate_meas", "rad/s");
-  c.accel_meas = s.AddColumn("accel_meas", "m/s^2");
-  c.x_meas = s.AddColumn("x_meas", "m");
-  c.y_meas = s.AddColumn("y_meas", "m");
-  c.v_left = s.AddColumn("v_left", "V");
-  c.v_right = s.AddColumn("v_right", "V");
-  c.heading_cmd = s.AddColumn("heading_cmd", "rad");
-  c.target = s.AddColumn("target_index", "");
-  c.distance = s.AddColumn("distance_to_target", "m");
-  for (int w = 0; w < kWheelCount; ++w)
-    c.omega[w] = s.AddColumn(std::string("omega_") + WheelName(w), "rad/s");
-  for (int w = 0; w < kWheelCount; ++w)
-    c.current[w] = s.AddColumn(std::string("current_") + WheelName(w), "A");
-  c.contacts_valid = s.AddColumn("contacts_valid", "");
-  if (observer_) {
-    c.obs_x = s.AddColumn("observer.x", "m");
-    c.obs_y = s.AddColumn("observer.y", "m");
-    c.obs_yaw = s.AddColumn("observer.yaw", "rad");
-    c.obs_u = s.AddColumn("observer.u", "m/s");
-    c.obs_v_left = s.AddColumn("observer.v_left", "V");
-    c.obs_v_right = s.AddColumn("observer.v_right", "V");
-    c.obs_target = s.AddColumn("observer.target_index", "");
-  }
-  if (monitor_) {
-    c.signal_accel = s.AddColumn("signal_accel", "m/s^2");
-    c.signal_distance = s.AddColumn("signal_distance_rate", "m/s");
-    c.signal_heading = s.AddColumn("signal_heading_rate", "rad/s");
-    c.signal_voltage = s.AddColumn("signal_voltage_rate", "V/s");
-    c.heading_command = s.AddColumn("heading_command", "rad");
-    c.velocity_command = s.AddColumn("velocity_command", "m/s");
-    c.vital_accel = s.AddColumn("vital_accel", "");
-    c.vital_distance = s.AddColumn("vital_distance_rate", "");
-    c.vital_heading = s.AddColumn("vital_heading_rate", "");
-    c.vital_voltage = s.AddColumn("vital_voltage_rate", "");
-    c.probability = s.AddColumn("P", "");
-    c.health_raw = s.AddColumn("H_raw", "");
-    c.health = s.AddColumn("H", "");
-    c.r_psi = s.AddColumn("R_psi", "rad");
-    c.tol_psi = s.AddColumn("threshold_psi", "rad");
-    c.thd_psi = s.AddColumn("th_d_psi", "rad");
-    c.thl_psi = s.AddColumn("th_l_psi", "rad");
-    c.static_psi = s.AddColumn("static_threshold_psi", "rad");
-    c.alarm_psi = s.AddColumn("alarm_psi", "");
-    c.static_alarm_psi = s.AddColumn("static_alarm_psi", "");
-    c.r_v = s.AddColumn("R_V", "m/s");
-    c.tol_v = s.AddColumn("threshold_V", "m/s");
-    c.thd_v = s.AddColumn("th_d_V", "m/s");
-    c.thl_v = s.AddColumn("th_l_V", "m/s");
-    c.static_v = s.AddColumn("static_threshold_V", "m/s");
-    c.alarm_v = s.AddColumn("alarm_V", "");
-    c.static_alarm_v = s.AddColumn("static_alarm_V", "");
-    c.monitor_active = s.AddColumn("monitor_active", "");
-  }
+  columns_ = SignalColumns(observer_ != nullptr, monitor_ != nullptr);
+  for (const SignalColumn& c : columns_) series_.AddColumn(c.name, c.unit);
 }
 
 void MissionSystem::Record(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
-  const Columns& c = *cols_;
-  const AgentSample& a = real_.last_sample();
   double* row = series_.AppendRow();
-  row[c.t] = t;
-  row[c.x] = a.truth.x_m;
-  row[c.y] = a.truth.y_m;
-  row[c.yaw] = a.truth.heading_rad;
-  row[c.u] = a.truth.speed_m_s;
-  row[c.heading_meas] = a.measurement.heading_rad;
-  row[c.speed_meas] = a.measurement.speed_m_s;
-  row[c.yaw_rate_meas] = a.measurement.yaw_rate_rad_s;
-  row[c.accel_meas] = a.measurement.forward_accel_m_s2;
-  row[c.x_meas] = a.measurement.x_m;
-  row[c.y_meas] = a.measurement.y_m;
-  row[c.v_left] = real_.inputs().motor_voltage_V[0];
-  row[c.v_right] = real_.inputs().motor_voltage_V[3];
-  row[c.heading_cmd] = a.control.heading_cmd_filtered_rad;
-  row[c.target] = a.guidance.target_index;
-  row[c.distance] = a.guidance.distance_to_target_m;
-  row[c.contacts_valid] = a.contacts_valid ? 1 : 0;
-  const int o0 = real_.offset();
-  row[c.z] = x[o0 + RoverState::kZ];
-  row[c.roll] = x[o0 + RoverState::kRoll];
-  row[c.pitch] = x[o0 + RoverState::kPitch];
-  row[c.v] = x[o0 + RoverState::kV];
-  row[c.r] = x[o0 + RoverState::kR];
-  for (int w = 0; w < kWheelCount; ++w) row[c.current[w]] = x[o0 + RoverState::MotorCurrent(w)];
-  for (int w = 0; w < kWheelCount; ++w) row[c.omega[w]] = a.truth.wheel_speed_rad_s[w];
-  if (observer_) {
-    const AgentSample& o = observer_->last_sample();
-    row[c.obs_x] = o.truth.x_m;
-    row[c.obs_y] = o.truth.y_m;
-    row[c.obs_yaw] = o.truth.heading_rad;
-    row[c.obs_u] = o.truth.speed_m_s;
-    row[c.obs_v_left] = observer_->inputs().motor_voltage_V[0];
-    row[c.obs_v_right] = observer_->inputs().motor_voltage_V[3];
-    row[c.obs_target] = o.guidance.target_index;
-  }
-  if (monitor_) {
-    const MonitorSample& m = monitor_sample_;
-    row[c.signal_accel] = m.signals.forward_accel_m_s2;
-    row[c.signal_distance] = m.signals.distance_rate_m_s;
-    row[c.signal_heading] = m.signals.heading_rate_rad_s;
-    row[c.signal_voltage] = m.signals.voltage_rate_V_s;
-    row[c.heading_command] = monitor_inputs_.heading_command_rad;
-    row[c.velocity_command] = monitor_inputs_.velocity_command_m_s;
-    row[c.vital_accel] = m.vitals.forward_accel;
-    row[c.vital_distance] = m.vitals.distance_rate;
-    row[c.vital_heading] = m.vitals.heading_rate;
-    row[c.vital_voltage] = m.vitals.voltage_rate;
-    row[c.probability] = m.probability;
-    row[c.health_raw] = m.health_raw;
-    row[c.health] = m.health_filtered;
-    row[c.r_psi] = m.heading.adaptive.residual;
-    row[c.tol_psi] = m.heading.adaptive.tolerance;
-    row[c.thd_psi] = m.heading.adaptive.th_d;
-    row[c.thl_psi] = m.heading.adaptive.th_l;
-    row[c.static_psi] = m.heading.static_threshold;
-    row[c.alarm_psi] = m.heading.adaptive.alarm ? 1 : 0;
-    row[c.static_alarm_psi] = m.heading.static_alarm ? 1 : 0;
-    row[c.r_v] = m.velocity.adaptive.residual;
-    row[c.tol_v] = m.velocity.adaptive.tolerance;
-    row[c.thd_v] = m.velocity.adaptive.th_d;
-    row[c.thl_v] = m.velocity.adaptive.th_l;
-    row[c.static_v] = m.velocity.static_threshold;
-    row[c.alarm_v] = m.velocity.adaptive.alarm ? 1 : 0;
-    row[c.static_alarm_v] = m.velocity.static_alarm ? 1 : 0;
+  for (size_t i = 0; i < columns_.size(); ++i)
+    row[i] = SignalValue(columns_[i].signal, columns_[i].wheel, t, x);
+}
+
+double MissionSystem::SignalValue(Signal signal, int wheel, double t,
+                                  const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  const AgentSample& a = real_.last_sample();
+  const RoverStateLayout rover{real_.offset()};
+  auto flag = [](bool b) { return b ? 1.0 : 0.0; };
+  // Only called for the blocks present: observer_ (monitor_) is non-null for their signals.
+  const AgentSample* o = observer_ ? &observer_->last_sample() : nullptr;
+  const MonitorSample& m = monitor_sample_;
+  switch (signal) {
+    case Signal::kTime: return t;
+    case Signal::kX: return a.truth.x_m;
+    case Signal::kY: return a.truth.y_m;
+    case Signal::kZ: return x[rover.Z()];
+    case Signal::kRoll: return x[rover.Roll()];
+    case Signal::kPitch: return x[rover.Pitch()];
+    case Signal::kYaw: return a.truth.heading_rad;
+    case Signal::kU: return a.truth.speed_m_s;
+    case Signal::kV: return x[rover.V()];
+    case Signal::kR: return x[rover.R()];
+    case Signal::kHeadingMeasured: return a.measurement.heading_rad;
+    case Signal::kSpeedMeasured: return a.measurement.speed_m_s;
+    case Signal::kYawRateMeasured: return a.measurement.yaw_rate_rad_s;
+    case Signal::kAccelMeasured: return a.measurement.forward_accel_m_s2;
+    case Signal::kXMeasured: return a.measurement.x_m;
+    case Signal::kYMeasured: return a.measurement.y_m;
+    case Signal::kLeftVoltage: return real_.inputs().LeftVoltage_V();
+    case Signal::kRightVoltage: return real_.inputs().RightVoltage_V();
+    case Signal::kHeadingCommandFiltered: return a.control.heading_cmd_filtered_rad;
+    case Signal::kTargetIndex: return a.guidance.target_index;
+    case Signal::kDistanceToTarget: return a.guidance.distance_to_target_m;
+    case Signal::kWheelSpeed: return a.truth.wheel_speed_rad_s[static_cast<size_t>(wheel)];
+    case Signal::kMotorCurrent: return x[rover.MotorCurrent(wheel)];
+    case Signal::kContactsValid: return flag(a.contacts_valid);
+    case Signal::kObserverX: return o->truth.x_m;
+    case Signal::kObserverY: return o->truth.y_m;
+    case Signal::kObserverYaw: return o->truth.heading_rad;
+    case Signal::kObserverU: return o->truth.speed_m_s;
+    case Signal::kObserverLeftVoltage: return observer_->inputs().LeftVoltage_V();
+    case Signal::kObserverRightVoltage: return observer_->inputs().RightVoltage_V();
+    case Signal::kObserverTargetIndex: return o->guidance.target_index;
+    case Signal::kSignalAccel: return m.signals.forward_accel_m_s2;
+    case Signal::kSignalDistanceRate: return m.signals.distance_rate_m_s;
+    case Signal::kSignalHeadingRate: return m.signals.heading_rate_rad_s;
+    case Signal::kSignalVoltageRate: return m.signals.voltage_rate_V_s;
+    case Signal::kHeadingCommand: return monitor_inputs_.heading_command_rad;
+    case Signal::kVelocityCommand: return monitor_inputs_.velocity_command_m_s;
+    case Signal::kVitalAccel: return m.vitals.forward_accel;
+    case Signal::kVitalDistanceRate: return m.vitals.distance_rate;
+    case Signal::kVitalHeadingRate: return m.vitals.heading_rate;
+    case Signal::kVitalVoltageRate: return m.vitals.voltage_rate;
+    case Signal::kProbability: return m.probability;
+    case Signal::kHealthRaw: return m.health_raw;
+    case Signal::kHealth: return m.health_filtered;
+    case Signal::kHeadingResidual: return m.heading.adaptive.residual;
+    case Signal::kHeadingThreshold: return m.heading.adaptive.tolerance;
+    case Signal::kHeadingThresholdDemand: return m.heading.adaptive.th_d;
+    case Signal::kHeadingThresholdLevel: return m.heading.adaptive.th_l;
+    case Signal::kHeadingStaticThreshold: return m.heading.static_threshold;
+    case Signal::kHeadingAlarm: return flag(m.heading.adaptive.alarm);
+    case Signal::kHeadingStaticAlarm: return flag(m.heading.static_alarm);
+    case Signal::kVelocityResidual: return m.velocity.adaptive.residual;
+    case Signal::kVelocityThreshold: return m.velocity.adaptive.tolerance;
+    case Signal::kVelocityThresholdDemand: return m.velocity.adaptive.th_d;
+    case Signal::kVelocityThresholdLevel: return m.velocity.adaptive.th_l;
+    case Signal::kVelocityStaticThreshold: return m.velocity.static_threshold;
+    case Signal::kVelocityAlarm: return flag(m.velocity.adaptive.alarm);
+    case Signal::kVelocityStaticAlarm: return flag(m.velocity.static_alarm);
     // Residuals compare against the observer's mission: once the observer has collected its
     // last waypoint (and stops) there is no reference left, so detection is scored only
     // while it is still under way.
-    row[c.monitor_active] = observer_->last_sample().guidance.complete ? 0 : 1;
+    case Signal::kMonitorActive: return flag(!o->guidance.complete);
+    case Signal::kCount: break;
   }
+  throw std::logic_error("MissionSystem::SignalValue: Signal::kCount is not a signal");
 }
 
 std::vector<std::string> MissionSystem::StateNames() const {

@@ -11,17 +11,22 @@
 // At each sample t_k = k T_s: both rovers sample their sensors; the real rover's GNC runs on
 // its (noisy, possibly faulty) measurements; the observer runs its own GNC on ideal
 // measurements of itself (closed loop) or takes the real rover's voltages (open loop); one
-// row is recorded. Fault onsets are scheduled events. Roots: tip-over (roll, pitch) and
-// "left terrain" of either rover end the run with a status; the mission ends when the real
-// rover has collected its last waypoint.
+// row is recorded: the columns of the signal schema (core/sim/signals.h) for the blocks
+// present. Fault onsets are scheduled events. Roots: tip-over (roll, pitch) and "left
+// terrain" of either rover end the run with their RunStatus (RoverModel::RootStatus), as does
+// a wheel without valid terrain data at a sample; the mission ends when the real rover has
+// collected its last waypoint.
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/monitor/health_monitor.h"
 #include "core/sim/rover_agent.h"
+#include "core/sim/run_status.h"
+#include "core/sim/signals.h"
 #include "core/sim/time_series.h"
 #include "core/system/hybrid_system.h"
 
@@ -41,7 +46,10 @@ struct MissionSystemOptions {
 struct MissionOutcome {
   bool completed = false;          // real rover collected every waypoint
   double completion_time_s = -1;   // when (−1 if not)
-  std::string stop_reason;         // why the run ended early, if it did
+  // Set when the system stopped the run: completed (stop_when_complete), tip-over-roll,
+  // tip-over-pitch or left-terrain; empty when it ran until the driver stopped it.
+  std::optional<RunStatus> stop_status;
+  std::string stop_reason;         // why, with who and when ("observer left terrain at t = ...")
 };
 
 class MissionSystem final : public HybridSystem {
@@ -92,6 +100,10 @@ class MissionSystem final : public HybridSystem {
  private:
   void DeclareColumns();
   void Record(double t, const Eigen::Ref<const Eigen::VectorXd>& x);
+  // Value of `signal` (of wheel `wheel` for per-wheel signals) at sample time t.
+  double SignalValue(Signal signal, int wheel, double t,
+                     const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  DiscreteOutcome Stop(RunStatus status, std::string reason);
 
   MissionSpec mission_;
   MissionSystemOptions options_;
@@ -105,9 +117,8 @@ class MissionSystem final : public HybridSystem {
   int n_ = 0;
   std::vector<int> event_fault_index_;  // EventTimes()[j] -> index into real faults
   TimeSeries series_;
+  std::vector<SignalColumn> columns_;  // series_ layout, in column order
   MissionOutcome outcome_;
-  struct Columns;
-  std::shared_ptr<Columns> cols_;
 };
 
 }  // namespace roverhm

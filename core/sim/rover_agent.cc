@@ -118,8 +118,8 @@ const AgentSample& RoverAgent::OnSample(long k, double t,
   if (forced) {
     inputs_ = *forced;
     sample_.control = ControlOutput{};
-    sample_.control.v_left_V = forced->motor_voltage_V[0];
-    sample_.control.v_right_V = forced->motor_voltage_V[3];
+    sample_.control.v_left_V = forced->LeftVoltage_V();
+    sample_.control.v_right_V = forced->RightVoltage_V();
   } else {
     sample_.control = controller_.Update(sample_.guidance, m.heading_rad, m.speed_m_s,
                                          config_.sample_period_s);

@@ -1,6 +1,6 @@
 #include "core/sim/time_series.h"
 
-#include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -48,9 +48,7 @@ std::string TimeSeries::ToCsv() const {
   for (long r = 0; r < RowCount(); ++r) {
     for (size_t c = 0; c < cols(); ++c) {
       if (c) s += ',';
-      const double v = At(r, static_cast<int>(c));
-      if (std::isnan(v)) continue;
-      std::snprintf(buf, sizeof buf, "%.9g", v);
+      std::snprintf(buf, sizeof buf, "%.9g", At(r, static_cast<int>(c)));
       s += buf;
     }
     s += '\n';
@@ -58,49 +56,74 @@ std::string TimeSeries::ToCsv() const {
   return s;
 }
 
+namespace {
+
+// Fields of one CSV line, spaces around each trimmed, '\r' dropped.
+std::vector<std::string> SplitFields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string cur;
+  auto push = [&] {
+    const size_t b = cur.find_first_not_of(' ');
+    const size_t e = cur.find_last_not_of(' ');
+    fields.push_back(b == std::string::npos ? std::string() : cur.substr(b, e - b + 1));
+    cur.clear();
+  };
+  for (char ch : line) {
+    if (ch == ',') push();
+    else if (ch != '\r') cur += ch;
+  }
+  push();
+  return fields;
+}
+
+std::string Where(const std::string& source, long line) {
+  return source + ": line " + std::to_string(line);
+}
+
+}  // namespace
+
 TimeSeries TimeSeries::FromCsv(const std::string& text, const std::string& source) {
   std::istringstream in(text);
   std::string line;
   TimeSeries ts;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> f;
-    std::string cur;
-    for (char ch : l) {
-      if (ch == ',') {
-        f.push_back(cur);
-        cur.clear();
-      } else if (ch != '\r') {
-        cur += ch;
-      }
-    }
-    f.push_back(cur);
-    return f;
-  };
-  if (!std::getline(in, line) || line.empty())
-    throw std::invalid_argument(source + ": empty file (expected a CSV header)");
-  for (const std::string& h : split(line)) {
+  if (!std::getline(in, line) || SplitFields(line) == std::vector<std::string>{""})
+    throw std::invalid_argument(source + ": empty file (expected a CSV header \"name [unit],...\")");
+  const std::vector<std::string> header = SplitFields(line);
+  for (size_t i = 0; i < header.size(); ++i) {
+    const std::string& h = header[i];
     const size_t b = h.find(" [");
-    if (b != std::string::npos && !h.empty() && h.back() == ']')
-      ts.AddColumn(h.substr(0, b), h.substr(b + 2, h.size() - b - 3));
-    else
-      ts.AddColumn(h, "");
+    const bool has_unit = b != std::string::npos && h.back() == ']';
+    const std::string name = has_unit ? h.substr(0, b) : h;
+    if (name.empty())
+      throw std::invalid_argument(Where(source, 1) + ", column " + std::to_string(i + 1) +
+                                  ": empty column name (expected \"name [unit]\" or \"name\")");
+    if (ts.Find(name) >= 0)
+      throw std::invalid_argument(Where(source, 1) + ": duplicate column '" + name + "'");
+    ts.AddColumn(name, has_unit ? h.substr(b + 2, h.size() - b - 3) : "");
   }
   long n = 1;
   while (std::getline(in, line)) {
     ++n;
     if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> f = split(line);
-    if (static_cast<int>(f.size()) != ts.ColumnCount())
-      throw std::invalid_argument(source + ":" + std::to_string(n) + ": " + std::to_string(f.size()) +
-                                  " fields, the header has " + std::to_string(ts.ColumnCount()));
+    const std::vector<std::string> f = SplitFields(line);
+    if (static_cast<int>(f.size()) != ts.ColumnCount()) {
+      const size_t first = std::min(f.size(), static_cast<size_t>(ts.ColumnCount()));
+      const std::string what = f.size() < static_cast<size_t>(ts.ColumnCount())
+                                   ? "missing from column '" + ts.names()[first] + "' on"
+                                   : "extra after the last column '" + ts.names().back() + "'";
+      throw std::invalid_argument(Where(source, n) + ": " + std::to_string(f.size()) +
+                                  " fields, the header has " + std::to_string(ts.ColumnCount()) +
+                                  " (" + what + ")");
+    }
     double* row = ts.AppendRow();
     for (size_t i = 0; i < f.size(); ++i) {
-      if (f[i].empty()) continue;
+      const std::string at = Where(source, n) + ", column '" + ts.names()[i] + "'";
+      if (f[i].empty())
+        throw std::invalid_argument(at + ": empty cell (expected a number; nan marks a missing value)");
       char* end = nullptr;
       row[i] = std::strtod(f[i].c_str(), &end);
       if (end == f[i].c_str() || *end != '\0')
-        throw std::invalid_argument(source + ":" + std::to_string(n) + ": column " + ts.names()[i] +
-                                    ": not a number: '" + f[i] + "'");
+        throw std::invalid_argument(at + ": '" + f[i] + "' is not a number");
     }
   }
   return ts;

@@ -15,12 +15,12 @@ TEST(RoverState, NamesAndUnitsCoverEveryStateOnce) {
   ASSERT_EQ(static_cast<int>(names.size()), RoverState::kSize);
   ASSERT_EQ(static_cast<int>(units.size()), RoverState::kSize);
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());
-  EXPECT_EQ(names[RoverState::kYaw], "yaw_rad");
-  EXPECT_EQ(names[RoverState::WheelSpeed(Wheel::kFrontLeft)], "omega_front-left_rad_s");
-  EXPECT_EQ(names[RoverState::MotorCurrent(Wheel::kRearRight)], "current_rear-right_A");
+  EXPECT_EQ(names[RoverState::kYaw], "yaw");
+  EXPECT_EQ(names[RoverState::WheelSpeed(Wheel::kFrontLeft)], "omega_front-left");
+  EXPECT_EQ(names[RoverState::MotorCurrent(Wheel::kRearRight)], "current_rear-right");
   EXPECT_EQ(units[RoverState::kU], "m/s");
   EXPECT_EQ(units[RoverState::MotorCurrent(0)], "A");
-  EXPECT_EQ(RoverState::StateNames("observer.")[0], "observer.x_m");
+  EXPECT_EQ(RoverState::StateNames("observer.")[0], "observer.x");
 }
 
 TEST(RoverState, WheelNamesRoundTrip) {

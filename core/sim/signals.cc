@@ -1,0 +1,58 @@
+#include "core/sim/signals.h"
+
+#include <stdexcept>
+
+namespace roverhm {
+
+const char* ToString(SignalBlock block) {
+  switch (block) {
+    case SignalBlock::kRover: return "rover";
+    case SignalBlock::kObserver: return "observer";
+    case SignalBlock::kMonitor: return "monitor";
+  }
+  return "?";
+}
+
+std::string ColumnName(Signal s) {
+  const SignalSpec& spec = Spec(s);
+  if (spec.per_wheel)
+    throw std::logic_error(std::string("ColumnName: signal '") + spec.name +
+                           "' is per wheel; name the wheel");
+  return spec.name;
+}
+
+std::string ColumnName(Signal s, int wheel_index) {
+  const SignalSpec& spec = Spec(s);
+  if (!spec.per_wheel)
+    throw std::logic_error(std::string("ColumnName: signal '") + spec.name +
+                           "' is not per wheel");
+  return std::string(spec.name) + "_" + WheelName(wheel_index);
+}
+
+std::vector<SignalColumn> SignalColumns(bool observer, bool monitor) {
+  std::vector<SignalColumn> cols;
+  for (const SignalSpec& spec : kSignals) {
+    if ((spec.block == SignalBlock::kObserver && !observer) ||
+        (spec.block == SignalBlock::kMonitor && !monitor))
+      continue;
+    if (spec.per_wheel) {
+      for (int w = 0; w < kWheelCount; ++w)
+        cols.push_back({spec.id, w, ColumnName(spec.id, w), spec.unit});
+    } else {
+      cols.push_back({spec.id, -1, spec.name, spec.unit});
+    }
+  }
+  return cols;
+}
+
+std::string SignalTableMarkdown() {
+  std::string s = "| column | unit | block | meaning |\n|---|---|---|---|\n";
+  for (const SignalSpec& spec : kSignals) {
+    const std::string name = spec.per_wheel ? std::string(spec.name) + "_<wheel>" : spec.name;
+    const std::string unit = *spec.unit ? spec.unit : "–";
+    s += "| `" + name + "` | " + unit + " | " + ToString(spec.block) + " | " + spec.meaning + " |\n";
+  }
+  return s;
+}
+
+}  // namespace roverhm

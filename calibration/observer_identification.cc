@@ -119,14 +119,17 @@ double Rms(const std::vector<double>& a, const std::vector<double>& b) {
 void DriveLog::Validate() const {
   const size_t n = t_s.size();
   if (n < 2) throw std::invalid_argument("drive log: needs at least 2 samples, got " + std::to_string(n));
-  for (auto [name, v] : {std::pair<const char*, const std::vector<double>*>{"v_left", &v_left_V},
-                         {"v_right", &v_right_V}, {"speed_meas", &speed_m_s}, {"yaw_rate_meas", &yaw_rate_rad_s}}) {
+  for (auto [signal, v] : {std::pair<Signal, const std::vector<double>*>{Signal::kLeftVoltage, &v_left_V},
+                           {Signal::kRightVoltage, &v_right_V},
+                           {Signal::kSpeedMeasured, &speed_m_s},
+                           {Signal::kYawRateMeasured, &yaw_rate_rad_s}}) {
+    const std::string name = ColumnName(signal);
     if (v->size() != n)
-      throw std::invalid_argument(std::string("drive log: column ") + name + " has " + std::to_string(v->size()) +
-                                  " samples, t has " + std::to_string(n));
+      throw std::invalid_argument("drive log: column " + name + " has " + std::to_string(v->size()) +
+                                  " samples, " + ColumnName(Signal::kTime) + " has " + std::to_string(n));
     for (size_t k = 0; k < n; ++k)
       if (!std::isfinite((*v)[k]))
-        throw std::invalid_argument(std::string("drive log: column ") + name + " is not finite at sample " +
+        throw std::invalid_argument("drive log: column " + name + " is not finite at sample " +
                                     std::to_string(k));
   }
   if (!(sample_period_s > 0) || !std::isfinite(sample_period_s))
@@ -138,12 +141,13 @@ void DriveLog::Validate() const {
 }
 
 DriveLog DriveLogFromSeries(const TimeSeries& s, double sample_period_s, double duration_s) {
-  for (const char* c : {"t", "v_left", "v_right", "speed_meas", "yaw_rate_meas"})
-    if (s.Find(c) < 0) throw std::invalid_argument(std::string("telemetry log has no column '") + c + "'");
+  for (Signal c : kDriveLogSignals)
+    if (s.Find(c) < 0) throw std::invalid_argument("telemetry log has no column '" + ColumnName(c) + "'");
   DriveLog log;
   log.sample_period_s = sample_period_s;
-  const std::vector<double> t = s.Column("t"), vl = s.Column("v_left"), vr = s.Column("v_right"),
-                            v = s.Column("speed_meas"), r = s.Column("yaw_rate_meas");
+  const std::vector<double> t = s.Column(Signal::kTime), vl = s.Column(Signal::kLeftVoltage),
+                            vr = s.Column(Signal::kRightVoltage), v = s.Column(Signal::kSpeedMeasured),
+                            r = s.Column(Signal::kYawRateMeasured);
   for (size_t k = 0; k < t.size(); ++k) {
     if (duration_s > 0 && t[k] >= t[0] + duration_s - 1e-9) break;
     log.t_s.push_back(t[k]);
@@ -152,10 +156,11 @@ DriveLog DriveLogFromSeries(const TimeSeries& s, double sample_period_s, double 
     log.speed_m_s.push_back(v[k]);
     log.yaw_rate_rad_s.push_back(r[k]);
   }
-  if (s.Find("x") >= 0 && s.Find("y") >= 0 && s.Find("yaw") >= 0 && s.RowCount() > 0) {
-    log.start_x_m = s.At(0, s.Find("x"));
-    log.start_y_m = s.At(0, s.Find("y"));
-    log.start_heading_rad = s.At(0, s.Find("yaw"));
+  const int x = s.Find(Signal::kX), y = s.Find(Signal::kY), yaw = s.Find(Signal::kYaw);
+  if (x >= 0 && y >= 0 && yaw >= 0 && s.RowCount() > 0) {
+    log.start_x_m = s.At(0, x);
+    log.start_y_m = s.At(0, y);
+    log.start_heading_rad = s.At(0, yaw);
   }
   log.Validate();
   return log;

@@ -41,8 +41,13 @@ struct DriveLog {
   void Validate() const;
 };
 
-// Columns t, v_left, v_right, speed_meas, yaw_rate_meas (timeseries.csv names); the start pose
-// is the first row's x, y, yaw when present, else `start`. duration_s > 0 keeps t < t_0 + duration.
+// The columns a drive log needs (core/sim/signals.h): t, v_left, v_right, speed_meas,
+// yaw_rate_meas.
+inline constexpr Signal kDriveLogSignals[] = {Signal::kTime, Signal::kLeftVoltage,
+                                              Signal::kRightVoltage, Signal::kSpeedMeasured,
+                                              Signal::kYawRateMeasured};
+// The kDriveLogSignals columns of `series`; the start pose is the first row's x, y, yaw when
+// present, else `start`. duration_s > 0 keeps t < t_0 + duration.
 DriveLog DriveLogFromSeries(const TimeSeries& series, double sample_period_s, double duration_s = 0.0);
 
 struct ObserverIdentificationOptions {

@@ -124,16 +124,16 @@ RunTrace RunTraceFromSeries(const TimeSeries& series, double onset_s, double sam
   RunTrace r;
   r.onset_s = onset_s;
   r.sample_period_s = sample_period_s;
-  r.t_s = series.Column("t");
-  for (double a : series.Column("monitor_active")) r.active.push_back(a > 0.5 ? 1 : 0);
-  r.accel = series.Column("signal_accel");
-  r.distance_rate = series.Column("signal_distance_rate");
-  r.heading_rate = series.Column("signal_heading_rate");
-  r.voltage_rate = series.Column("signal_voltage_rate");
-  r.heading_residual = series.Column("R_psi");
-  r.velocity_residual = series.Column("R_V");
-  r.heading_command = series.Column("heading_command");
-  r.velocity_command = series.Column("velocity_command");
+  r.t_s = series.Column(Signal::kTime);
+  for (double a : series.Column(Signal::kMonitorActive)) r.active.push_back(a > 0.5 ? 1 : 0);
+  r.accel = series.Column(Signal::kSignalAccel);
+  r.distance_rate = series.Column(Signal::kSignalDistanceRate);
+  r.heading_rate = series.Column(Signal::kSignalHeadingRate);
+  r.voltage_rate = series.Column(Signal::kSignalVoltageRate);
+  r.heading_residual = series.Column(Signal::kHeadingResidual);
+  r.velocity_residual = series.Column(Signal::kVelocityResidual);
+  r.heading_command = series.Column(Signal::kHeadingCommand);
+  r.velocity_command = series.Column(Signal::kVelocityCommand);
   r.Validate("RunTraceFromSeries");
   return r;
 }

@@ -5,19 +5,19 @@
 // parameters: the thresholds never feed back into the plant before an alarm, and the vital
 // signals are the differentiator's output, which no calibrated parameter changes.
 //
-// Columns (one entry per sample, all of length n ≥ 1), with the timeseries.csv column each is
-// read from by RunTraceFromSeries:
-//   t_s                 sample times t_k = t_0 + k·T [s]                          `t`
-//   active              1 where the monitor is active (the observer is still on   `monitor_active`
+// Columns (one entry per sample, all of length n ≥ 1), with the signal (core/sim/signals.h)
+// each is read from by RunTraceFromSeries:
+//   t_s                 sample times t_k = t_0 + k·T [s]                          kTime
+//   active              1 where the monitor is active (the observer is still on   kMonitorActive
 //                       its mission), 0 elsewhere; detection is scored on active samples only
-//   accel               a_x   [m/s²]  vital input signals (VitalInputs,           `signal_accel`
-//   distance_rate       ḋ_t   [m/s]   after smoothing)                            `signal_distance_rate`
-//   heading_rate        ψ̇     [rad/s]                                             `signal_heading_rate`
-//   voltage_rate        V̇_c   [V/s]                                               `signal_voltage_rate`
-//   heading_residual    R_ψ   [rad]                                               `R_psi`
-//   velocity_residual   R_V   [m/s]                                               `R_V`
-//   heading_command     U_ψ   [rad]   HPF input for ThresholdInput::kCommand      `heading_command`
-//   velocity_command    U_V   [m/s]                                               `velocity_command`
+//   accel               a_x   [m/s²]  vital input signals (VitalInputs,           kSignalAccel
+//   distance_rate       ḋ_t   [m/s]   after smoothing)                            kSignalDistanceRate
+//   heading_rate        ψ̇     [rad/s]                                             kSignalHeadingRate
+//   voltage_rate        V̇_c   [V/s]                                               kSignalVoltageRate
+//   heading_residual    R_ψ   [rad]                                               kHeadingResidual
+//   velocity_residual   R_V   [m/s]                                               kVelocityResidual
+//   heading_command     U_ψ   [rad]   HPF input for ThresholdInput::kCommand      kHeadingCommand
+//   velocity_command    U_V   [m/s]                                               kVelocityCommand
 // Scalars: onset_s, the first fault onset [s] (NaN: fault-free run); sample_period_s, T [s].
 //
 // Nominal samples of a run are its active samples with t_k < onset_s (all active samples of a

@@ -37,8 +37,10 @@ std::string FlagName(int flag) {
   return s;
 }
 
+// Every CVODE call but CVode itself: a negative flag is a broken setup or a misuse (never an
+// outcome of the integration), thrown with the call and the flag name.
 void Check(int flag, const char* what) {
-  if (flag < 0) throw std::runtime_error(std::string("CVODE setup failed in ") + what + ": " +
+  if (flag < 0) throw std::runtime_error(std::string("CVODE call ") + what + " failed: " +
                                          FlagName(flag));
 }
 
@@ -357,33 +359,17 @@ struct CvodeIntegrator::Impl {
   // Counters since (Re)Init, read from CVODE.
   IntegratorStats ReadCounters() const {
     IntegratorStats s;
-    long v = 0;
-    CVodeGetNumSteps(mem, &v); s.steps = v;
-    CVodeGetNumRhsEvals(mem, &v); s.rhs_evals = v;
-    CVodeGetNumLinRhsEvals(mem, &v); s.rhs_evals_jacobian = v + dq_rhs_evals;
-    CVodeGetNumJacEvals(mem, &v); s.jac_evals = v;
-    CVodeGetNumLinSolvSetups(mem, &v); s.linear_setups = v;
-    CVodeGetNumErrTestFails(mem, &v); s.error_test_failures = v;
-    long nni = 0, ncf = 0;
-    CVodeGetNonlinSolvStats(mem, &nni, &ncf);
-    s.nonlinear_iterations = nni;
-    s.nonlinear_conv_failures = ncf;
-    if (system.RootCount() > 0) { CVodeGetNumGEvals(mem, &v); s.root_evals = v; }
+    Check(CVodeGetNumSteps(mem, &s.steps), "CVodeGetNumSteps");
+    Check(CVodeGetNumRhsEvals(mem, &s.rhs_evals), "CVodeGetNumRhsEvals");
+    Check(CVodeGetNumLinRhsEvals(mem, &s.rhs_evals_jacobian), "CVodeGetNumLinRhsEvals");
+    s.rhs_evals_jacobian += dq_rhs_evals;
+    Check(CVodeGetNumJacEvals(mem, &s.jac_evals), "CVodeGetNumJacEvals");
+    Check(CVodeGetNumLinSolvSetups(mem, &s.linear_setups), "CVodeGetNumLinSolvSetups");
+    Check(CVodeGetNumErrTestFails(mem, &s.error_test_failures), "CVodeGetNumErrTestFails");
+    Check(CVodeGetNonlinSolvStats(mem, &s.nonlinear_iterations, &s.nonlinear_conv_failures),
+          "CVodeGetNonlinSolvStats");
+    if (system.RootCount() > 0) Check(CVodeGetNumGEvals(mem, &s.root_evals), "CVodeGetNumGEvals");
     return s;
-  }
-
-  static IntegratorStats Diff(const IntegratorStats& a, const IntegratorStats& b) {
-    IntegratorStats d;
-    d.steps = a.steps - b.steps;
-    d.rhs_evals = a.rhs_evals - b.rhs_evals;
-    d.rhs_evals_jacobian = a.rhs_evals_jacobian - b.rhs_evals_jacobian;
-    d.jac_evals = a.jac_evals - b.jac_evals;
-    d.linear_setups = a.linear_setups - b.linear_setups;
-    d.error_test_failures = a.error_test_failures - b.error_test_failures;
-    d.nonlinear_iterations = a.nonlinear_iterations - b.nonlinear_iterations;
-    d.nonlinear_conv_failures = a.nonlinear_conv_failures - b.nonlinear_conv_failures;
-    d.root_evals = a.root_evals - b.root_evals;
-    return d;
   }
 };
 
@@ -438,11 +424,11 @@ AdvanceResult CvodeIntegrator::AdvanceTo(double t_stop) {
   } else if (flag == CV_ROOT_RETURN) {
     r.status = AdvanceStatus::kRootFound;
     r.roots.assign(s.system.RootCount(), 0);
-    CVodeGetRootInfo(s.mem, r.roots.data());
+    Check(CVodeGetRootInfo(s.mem, r.roots.data()), "CVodeGetRootInfo");
   } else {
     r.status = AdvanceStatus::kFailure;
     // On failure y holds the solution at the last successful time.
-    CVodeGetCurrentTime(s.mem, &t_reached);
+    Check(CVodeGetCurrentTime(s.mem, &t_reached), "CVodeGetCurrentTime");
     std::ostringstream os;
     os << "CVODE failed with " << r.flag_name << " at t = " << t_reached;
     if (!s.callback_error.empty()) os << ": " << s.callback_error;
@@ -455,7 +441,7 @@ AdvanceResult CvodeIntegrator::AdvanceTo(double t_stop) {
   s.state = s.Vec(s.y);
 
   const IntegratorStats now = s.ReadCounters();
-  r.stats = Impl::Diff(now, s.since_init);
+  r.stats = now - s.since_init;
   s.since_init = now;
   s.cumulative += r.stats;
   return r;
@@ -468,7 +454,7 @@ const IntegratorOptions& CvodeIntegrator::options() const { return impl_->option
 
 double CvodeIntegrator::last_step_s() const {
   realtype h = 0.0;
-  CVodeGetLastStep(impl_->mem, &h);
+  Check(CVodeGetLastStep(impl_->mem, &h), "CVodeGetLastStep");
   return h;
 }
 

@@ -54,16 +54,7 @@ HybridReport RunHybrid(HybridSystem& system, Integrator& integrator, Eigen::Vect
     report.status = status;
     report.t_end_s = t;
     report.message = std::move(message);
-    report.stats = integrator.cumulative_stats();
-    IntegratorStats d = report.stats;
-    // Counters over this run only.
-    d.steps -= stats0.steps; d.rhs_evals -= stats0.rhs_evals;
-    d.rhs_evals_jacobian -= stats0.rhs_evals_jacobian; d.jac_evals -= stats0.jac_evals;
-    d.linear_setups -= stats0.linear_setups; d.error_test_failures -= stats0.error_test_failures;
-    d.nonlinear_iterations -= stats0.nonlinear_iterations;
-    d.nonlinear_conv_failures -= stats0.nonlinear_conv_failures;
-    d.root_evals -= stats0.root_evals; d.restarts -= stats0.restarts;
-    report.stats = d;
+    report.stats = integrator.cumulative_stats() - stats0;  // counters over this run only
     report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return report;
   };

@@ -113,6 +113,20 @@ IntegratorStats& IntegratorStats::operator+=(const IntegratorStats& o) {
   return *this;
 }
 
+IntegratorStats operator-(IntegratorStats later, const IntegratorStats& earlier) {
+  later.steps -= earlier.steps;
+  later.rhs_evals -= earlier.rhs_evals;
+  later.rhs_evals_jacobian -= earlier.rhs_evals_jacobian;
+  later.jac_evals -= earlier.jac_evals;
+  later.linear_setups -= earlier.linear_setups;
+  later.error_test_failures -= earlier.error_test_failures;
+  later.nonlinear_iterations -= earlier.nonlinear_iterations;
+  later.nonlinear_conv_failures -= earlier.nonlinear_conv_failures;
+  later.root_evals -= earlier.root_evals;
+  later.restarts -= earlier.restarts;
+  return later;
+}
+
 std::string IntegratorStats::BriefReport() const {
   std::ostringstream os;
   os << "steps=" << steps << " rhs=" << rhs_evals << " rhs(jac)=" << rhs_evals_jacobian

@@ -69,6 +69,8 @@ struct IntegratorStats {
   long root_evals = 0;
   long restarts = 0;             // Reset() calls after the first initialisation
   IntegratorStats& operator+=(const IntegratorStats& o);
+  // Counters accumulated between two readings: later - earlier, field by field.
+  friend IntegratorStats operator-(IntegratorStats later, const IntegratorStats& earlier);
   std::string BriefReport() const;     // one line, for logs
 };
 

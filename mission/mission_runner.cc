@@ -27,17 +27,22 @@ RoverParameters ObserverParameters(const RunConfig& c) {
 
 std::string RunResult::BriefReport() const {
   std::ostringstream os;
-  os << ToString(report.status);
+  os << ToString(status);
   if (!report.message.empty()) os << ": " << report.message;
   return os.str();
 }
 
+RunStatus RunStatusOf(const HybridReport& report, const MissionOutcome& outcome) {
+  if (report.status == HybridStatus::kSolverFailure) return RunStatus::kSolverFailure;
+  if (outcome.stop_status) return *outcome.stop_status;
+  return outcome.completed ? RunStatus::kCompleted : RunStatus::kTimeLimit;
+}
+
 namespace {
-ResidualDetection Score(const TimeSeries& s, const std::string& alarm_col,
-                        const std::string& static_col, std::optional<double> onset,
-                        const DetectionParams& p) {
-  const std::vector<double> t = s.Column("t");
-  const std::vector<double> active = s.Column("monitor_active");
+ResidualDetection Score(const TimeSeries& s, Signal alarm_col, Signal static_col,
+                        std::optional<double> onset, const DetectionParams& p) {
+  const std::vector<double> t = s.Column(Signal::kTime);
+  const std::vector<double> active = s.Column(Signal::kMonitorActive);
   auto to_bool = [&](const std::vector<double>& v) {
     std::vector<bool> b(v.size());
     for (size_t i = 0; i < v.size(); ++i) b[i] = v[i] > 0.5 && active[i] > 0.5;
@@ -90,16 +95,19 @@ RunResult RunMission(const RunConfig& config, const RunOptions& options) {
     ho.on_sample = [&](long, double t, const Eigen::VectorXd&) { options.progress(t, ho.t_final_s); };
   result.report = RunHybrid(system, *integrator, x, ho);
   result.outcome = system.outcome();
+  result.status = RunStatusOf(result.report, result.outcome);
   result.series = system.series();
   result.monitored = system.monitor() != nullptr;
   const double onset = config.FirstFaultOnset();
   if (onset >= 0) result.fault_onset_s = onset;
   if (result.monitored && result.series.RowCount() > 0) {
     const DetectionParams& dp = config.monitor.detection;
-    result.heading = Score(result.series, "alarm_psi", "static_alarm_psi", result.fault_onset_s, dp);
-    result.velocity = Score(result.series, "alarm_V", "static_alarm_V", result.fault_onset_s, dp);
-    const auto h = result.series.Column("H");
-    const auto t = result.series.Column("t");
+    result.heading = Score(result.series, Signal::kHeadingAlarm, Signal::kHeadingStaticAlarm,
+                           result.fault_onset_s, dp);
+    result.velocity = Score(result.series, Signal::kVelocityAlarm, Signal::kVelocityStaticAlarm,
+                            result.fault_onset_s, dp);
+    const auto h = result.series.Column(Signal::kHealth);
+    const auto t = result.series.Column(Signal::kTime);
     result.health_min = std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < h.size(); ++i) {
       if (h[i] < result.health_min) {

@@ -31,7 +31,10 @@ struct ResidualDetection {
 };
 
 struct RunResult {
-  HybridReport report;        // status, time reached, solver statistics, wall time
+  // How the run ended: the system's stop (completed, tip-over-roll/-pitch, left-terrain), a
+  // solver failure, or time-limit / completed when it reached the mission's duration.
+  RunStatus status = RunStatus::kCompleted;
+  HybridReport report;        // driver status, time reached, solver statistics, wall time
   MissionOutcome outcome;     // completed, completion time, stop reason
   TimeSeries series;          // one row per sample
   bool monitored = false;
@@ -44,7 +47,8 @@ struct RunResult {
   std::optional<double> fault_onset_s;
   std::string terrain_description;
   bool ok() const { return report.ok(); }
-  // "completed", "stopped: mission complete", "solver-failure: CV_CONV_FAILURE at t = ..."
+  // "completed: mission complete at t = 48.3 s", "time-limit: reached t_final",
+  // "solver-failure: CVODE failed with CV_CONV_FAILURE at t = ..."
   std::string BriefReport() const;
 };
 
@@ -56,6 +60,9 @@ struct RunOptions {
 };
 
 RunResult RunMission(const RunConfig& config, const RunOptions& options = {});
+
+// The RunResult::status of a run from the driver's report and the mission's outcome.
+RunStatus RunStatusOf(const HybridReport& report, const MissionOutcome& outcome);
 
 // The observer's rover parameters: the plant's with config.mismatch applied.
 RoverParameters ObserverParameters(const RunConfig& config);

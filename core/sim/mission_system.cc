@@ -139,14 +139,13 @@ DiscreteOutcome MissionSystem::Stop(RunStatus status, std::string reason) {
   return DiscreteOutcome::Stop(outcome_.stop_reason);
 }
 
-DiscreteOutcome MissionSystem::OnRoot(const std::vector<int>& roots, double t,
+DiscreteOutcome MissionSystem::OnRoot(const std::vector<int>& roots, double,
                                       Eigen::Ref<Eigen::VectorXd>) {
+  // The driver appends the time to the report's message.
   for (size_t i = 0; i < roots.size(); ++i) {
     if (roots[i] == 0) continue;
     const int root = static_cast<int>(i);
-    std::ostringstream os;
-    os << RootName(root) << " at t = " << t << " s";
-    return Stop(RoverModel::RootStatus(root % RoverModel::kRootCount), os.str());
+    return Stop(RoverModel::RootStatus(root % RoverModel::kRootCount), RootName(root));
   }
   return DiscreteOutcome::Continue();
 }

@@ -49,7 +49,7 @@ struct MissionOutcome {
   // Set when the system stopped the run: completed (stop_when_complete), tip-over-roll,
   // tip-over-pitch or left-terrain; empty when it ran until the driver stopped it.
   std::optional<RunStatus> stop_status;
-  std::string stop_reason;         // why, with who and when ("observer left terrain at t = ...")
+  std::string stop_reason;         // why and who ("observer left terrain")
 };
 
 class MissionSystem final : public HybridSystem {

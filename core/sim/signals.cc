@@ -50,7 +50,10 @@ std::string SignalTableMarkdown() {
   for (const SignalSpec& spec : kSignals) {
     const std::string name = spec.per_wheel ? std::string(spec.name) + "_<wheel>" : spec.name;
     const std::string unit = *spec.unit ? spec.unit : "–";
-    s += "| `" + name + "` | " + unit + " | " + ToString(spec.block) + " | " + spec.meaning + " |\n";
+    std::string meaning;  // a '|' inside a cell must be escaped
+    for (const char* c = spec.meaning; *c; ++c)
+      meaning += *c == '|' ? std::string("\\|") : std::string(1, *c);
+    s += "| `" + name + "` | " + unit + " | " + ToString(spec.block) + " | " + meaning + " |\n";
   }
   return s;
 }

@@ -51,7 +51,7 @@ struct Variant {
   bool ideal_sensors = false;
 };
 
-double MaxAbsDifference(const TimeSeries& a, const TimeSeries& b, const std::string& column) {
+double MaxAbsDifference(const TimeSeries& a, const TimeSeries& b, Signal column) {
   const auto u = a.Column(column), v = b.Column(column);
   double e = 0;
   for (size_t i = 0; i < std::min(u.size(), v.size()); ++i) e = std::max(e, std::abs(u[i] - v[i]));
@@ -99,7 +99,7 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
       c.integrator.jacobian = v.jk;
       if (v.rtol > 0) c.integrator.rtol = v.rtol;
       if (v.atol_scale > 0) c.atol_scale = v.atol_scale;
-      const auto rx = ref->series.Column("x"), ry = ref->series.Column("y");
+      const auto rx = ref->series.Column(Signal::kX), ry = ref->series.Column(Signal::kY);
       MissionBenchRow best;
       best.wall_s = 1e300;
       for (int k = 0; k < repeat; ++k) {
@@ -119,15 +119,15 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
         best.rhs_time_s = (s.rhs_evals + s.rhs_evals_jacobian) * rovers * rhs_unit;
         best.jac_time_s = v.jk == JacobianKind::kAnalytic ? s.jac_evals * rovers * jac_unit : 0.0;
         best.status = r.BriefReport();
-        const auto x = r.series.Column("x"), y = r.series.Column("y");
+        const auto x = r.series.Column(Signal::kX), y = r.series.Column(Signal::kY);
         best.max_position_error_m = 0;
         for (size_t i = 0; i < std::min(x.size(), rx.size()); ++i)
           best.max_position_error_m =
               std::max(best.max_position_error_m, std::hypot(x[i] - rx[i], y[i] - ry[i]));
         if (r.monitored) {
-          best.max_heading_residual_error_rad = MaxAbsDifference(r.series, ref->series, "R_psi");
-          best.max_velocity_residual_error_m_s = MaxAbsDifference(r.series, ref->series, "R_V");
-          best.max_health_error = MaxAbsDifference(r.series, ref->series, "H");
+          best.max_heading_residual_error_rad = MaxAbsDifference(r.series, ref->series, Signal::kHeadingResidual);
+          best.max_velocity_residual_error_m_s = MaxAbsDifference(r.series, ref->series, Signal::kVelocityResidual);
+          best.max_health_error = MaxAbsDifference(r.series, ref->series, Signal::kHealth);
         }
       }
       rows.push_back(best);

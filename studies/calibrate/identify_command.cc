@@ -101,8 +101,11 @@ void AddIdentifyCommand(CLI::App& app) {
       "identify",
       "Observer identification: fit the observer's model-error factors (mass, motor R, Kt, friction) to "
       "a nominal telemetry log with Ceres; writes an observer.yaml overlay");
-  cmd->add_option("log", o->log_path, "Telemetry CSV (timeseries.csv layout: t, v_left, v_right, speed_meas, "
-                  "yaw_rate_meas; x, y, yaw of the first row give the start pose)")
+  std::string columns;
+  for (Signal c : kDriveLogSignals) columns += (columns.empty() ? "" : ", ") + ColumnName(c);
+  cmd->add_option("log", o->log_path, "Telemetry CSV (timeseries.csv layout: " + columns + "; " +
+                  ColumnName(Signal::kX) + ", " + ColumnName(Signal::kY) + ", " +
+                  ColumnName(Signal::kYaw) + " of the first row give the start pose)")
       ->required()->check(CLI::ExistingFile);
   cmd->add_option("config", o->config_path, "Run config of the logged rover: terrain, rover, the observer's current mismatch")
       ->check(CLI::ExistingFile);

@@ -13,7 +13,7 @@ std::string FormatNumber(double value, const char* format) {
 }
 
 nlohmann::json JsonNumber(double value) {
-  return std::isnan(value) ? nlohmann::json() : nlohmann::json(value);
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
 }
 
 }  // namespace roverhm

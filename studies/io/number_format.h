@@ -1,5 +1,5 @@
 // Numbers in reports: printf-formatted text with "–" for a missing value (NaN), and JSON
-// numbers with null for NaN (JSON has no NaN).
+// numbers with null for a non-finite value (JSON has no NaN or infinity).
 #pragma once
 
 #include <string>
@@ -10,7 +10,7 @@ namespace roverhm {
 
 // printf format `format` (one double conversion), or "–" for NaN.
 std::string FormatNumber(double value, const char* format = "%.4g");
-// value, or null for NaN.
+// value, or null for NaN and ±infinity.
 nlohmann::json JsonNumber(double value);
 
 }  // namespace roverhm

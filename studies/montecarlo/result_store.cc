@@ -15,7 +15,7 @@ namespace roverhm {
 
 namespace {
 
-constexpr const char* kSchemaVersion = "1";
+constexpr const char* kSchemaVersion = "2";  // 2: status column holds RunStatus text
 
 enum class ColType { kInt, kReal, kText };
 struct Column {
@@ -100,7 +100,7 @@ std::vector<Value> ToValues(const RunRecord& r) {
   I(static_cast<int64_t>(r.run_index));
   S(r.group);
   I(static_cast<int64_t>(r.seed));
-  S(r.status);
+  S(ToString(r.status));
   S(r.reason);
   S(r.mission_kind);
   S(r.fault_type);
@@ -147,7 +147,7 @@ RunRecord FromStatement(sqlite3_stmt* st) {
   r.run_index = static_cast<uint64_t>(I());
   r.group = S();
   r.seed = static_cast<uint64_t>(I());
-  r.status = S();
+  r.status = ParseRunStatus(S(), "result store: run " + std::to_string(r.run_index) + " status");
   r.reason = S();
   r.mission_kind = S();
   r.fault_type = S();

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <exception>
+#include <stdexcept>
 
 #include "core/faults/fault.h"
 #include "core/plant/rover_state.h"
@@ -37,10 +38,10 @@ DetectionRecord FromResult(const DetectionResult& d) {
 }
 
 // Alarm series of a threshold scaled by each factor, scored like the run itself.
-RocRecord Roc(const TimeSeries& s, const std::string& residual_col, const std::string& tol_col,
+RocRecord Roc(const TimeSeries& s, Signal residual_col, Signal tol_col,
               std::optional<double> onset, const DetectionParams& p,
               const std::vector<double>& scales) {
-  const std::vector<double> t = s.Column("t"), active = s.Column("monitor_active"),
+  const std::vector<double> t = s.Column(Signal::kTime), active = s.Column(Signal::kMonitorActive),
                             r = s.Column(residual_col), tol = s.Column(tol_col);
   RocRecord roc;
   std::vector<bool> alarm(t.size());
@@ -52,6 +53,13 @@ RocRecord Roc(const TimeSeries& s, const std::string& residual_col, const std::s
     roc.delay_s.push_back(d.detected ? d.detection_delay_s : NAN);
   }
   return roc;
+}
+
+// The record of a run that threw: invalid-configuration for rejected input, error otherwise.
+void RecordException(const std::exception& e, RunRecord& rec) {
+  rec.status = dynamic_cast<const std::invalid_argument*>(&e) ? RunStatus::kInvalidConfiguration
+                                                              : RunStatus::kError;
+  rec.reason = e.what();
 }
 
 RunRecord BaseRecord(const StudyRun& run) {
@@ -94,24 +102,8 @@ RunRecord MakeRunRecord(const StudyRun& run, const RunResult& result,
                         const std::vector<double>& roc_scales) {
   RunRecord rec = BaseRecord(run);
   const HybridReport& rep = result.report;
-  switch (rep.status) {
-    case HybridStatus::kSolverFailure:
-      rec.status = "solver-failure";
-      rec.reason = rep.message;
-      break;
-    case HybridStatus::kStoppedByRoot:
-      rec.status = "tip-over";
-      rec.reason = result.outcome.stop_reason.empty() ? rep.message : result.outcome.stop_reason;
-      break;
-    case HybridStatus::kStoppedBySystem:
-      if (!result.outcome.completed) {
-        rec.status = "left-terrain";
-        rec.reason = result.outcome.stop_reason.empty() ? rep.message : result.outcome.stop_reason;
-      }
-      break;
-    case HybridStatus::kCompleted:
-      break;
-  }
+  rec.status = result.status;
+  if (!rec.ok()) rec.reason = rep.message;  // who stopped it and when, or the CVODE flag
   rec.completed = result.outcome.completed;
   rec.mission_time_s = rec.completed ? result.outcome.completion_time_s : rep.t_end_s;
   rec.simulated_s = rep.t_end_s;
@@ -124,9 +116,9 @@ RunRecord MakeRunRecord(const StudyRun& run, const RunResult& result,
     rec.health_min_time_s = result.health_min_time_s;
     rec.health_min_after_onset = result.health_min_after_onset;
     const ResidualDetection* det[2] = {&result.heading, &result.velocity};
-    const char* rcol[2] = {"R_psi", "R_V"};
-    const char* tcol[2][2] = {{"threshold_psi", "static_threshold_psi"},
-                              {"threshold_V", "static_threshold_V"}};
+    const Signal rcol[2] = {Signal::kHeadingResidual, Signal::kVelocityResidual};
+    const Signal tcol[2][2] = {{Signal::kHeadingThreshold, Signal::kHeadingStaticThreshold},
+                               {Signal::kVelocityThreshold, Signal::kVelocityStaticThreshold}};
     const DetectionParams& dp = run.config.monitor.detection;
     for (int r = 0; r < 2; ++r) {
       rec.detection[r][0] = FromResult(det[r]->adaptive);
@@ -151,8 +143,7 @@ RunRecord ExecuteStudyRun(const StudySpec& spec, uint64_t run_index,
       rec.group = spec.GroupOf(run_index).name;
     } catch (const std::exception&) {
     }
-    rec.status = "error";
-    rec.reason = e.what();
+    RecordException(e, rec);
     return rec;
   }
   try {
@@ -161,12 +152,20 @@ RunRecord ExecuteStudyRun(const StudySpec& spec, uint64_t run_index,
     RunOptions options;
     if (terrain) options.terrain = terrain(run.config);
     const RunResult result = RunMission(run.config, options);
-    if (sink) sink(run, result);
+    if (sink) {
+      try {
+        sink(run, result);
+      } catch (const std::exception& e) {  // the run was fine, what consumes it was not
+        RunRecord rec = BaseRecord(run);
+        rec.status = RunStatus::kError;
+        rec.reason = std::string("result sink: ") + e.what();
+        return rec;
+      }
+    }
     return MakeRunRecord(run, result, spec.roc_scales);
   } catch (const std::exception& e) {
     RunRecord rec = BaseRecord(run);
-    rec.status = "error";
-    rec.reason = e.what();
+    RecordException(e, rec);
     return rec;
   }
 }

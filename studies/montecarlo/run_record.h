@@ -1,13 +1,12 @@
 // RunRecord: what a Monte Carlo study keeps of one run — enough to report detection and health
 // statistics, draw ROC curves and replay the run alone with `roverhm run`.
 //
-// Status (never stops a study):
-//   ok              the mission ran to its end (completed or out of time)
-//   left-terrain    the rover left the terrain or reached no-data (reason says where/when)
-//   tip-over        a tip-over root stopped the run
-//   solver-failure  CVODE failed (reason: flag name and time)
-//   error           the run threw (e.g. an invalid sampled configuration)
-// Only ok runs enter rates and distributions; the others are counted per status.
+// Status (core/sim/run_status.h; never stops a study): the run's RunStatus — completed or
+// time-limit (the mission ran to its end), tip-over-roll, tip-over-pitch, left-terrain (the
+// reason says who and when), solver-failure (flag name and time), invalid-configuration (the
+// sampled configuration was rejected) or error (the run threw otherwise, e.g. its terrain
+// could not be built). Only runs that ran to their end (ok()) enter rates and distributions;
+// the others are counted per status.
 //
 // ROC data. A threshold scaled by s alarms where |R| > s·ΔR_tol (adaptive) or |R| > s·level
 // (static). Thresholds do not feed back into the plant before an alarm, so for each scale of
@@ -51,8 +50,8 @@ struct RunRecord {
   uint64_t run_index = 0;
   std::string group;
   uint64_t seed = 0;               // study seed (with run_index: every random stream of the run)
-  std::string status = "ok";
-  std::string reason;
+  RunStatus status = RunStatus::kCompleted;
+  std::string reason;              // the status's detail (message, flag name, exception text)
   std::string mission_kind;
   std::string fault_type = "none";
   std::string fault_wheel;         // wheel faults only
@@ -67,7 +66,7 @@ struct RunRecord {
   std::map<std::string, std::string> sampled;  // key → sampled value (text)
   std::string config_yaml;         // resolved RunConfig: `roverhm run FILE` replays the run
 
-  bool ok() const { return status == "ok"; }
+  bool ok() const { return RanToEnd(status); }
   DetectionRecord& at(Residual r, ThresholdKind k) { return detection[int(r)][int(k)]; }
   const DetectionRecord& at(Residual r, ThresholdKind k) const { return detection[int(r)][int(k)]; }
   // Equality of everything deterministic (all fields but wall_s).

@@ -185,7 +185,9 @@ StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vecto
 
 nlohmann::json StudyReport::ToJson() const {
   nlohmann::json j;
-  j["runs"] = {{"total", total_runs}, {"ok", ok_runs}, {"by_status", runs_by_status}};
+  nlohmann::json by_status = nlohmann::json::object();
+  for (const auto& [s, n] : runs_by_status) by_status[ToString(s)] = n;
+  j["runs"] = {{"total", total_runs}, {"ok", ok_runs}, {"by_status", by_status}};
   j["throughput"] = {{"wall_s_sum", wall_s_sum}, {"simulated_s_sum", simulated_s_sum}};
   for (const ReportRow& r : rows)
     j["detection"].push_back({{"fault_type", r.fault_type},
@@ -214,10 +216,13 @@ nlohmann::json StudyReport::ToJson() const {
 
 std::string StudyReport::ToMarkdown() const {
   std::ostringstream os;
-  os << "Runs: " << total_runs << " (ok " << ok_runs;
-  for (const auto& [s, n] : runs_by_status)
-    if (s != "ok") os << ", " << s << " " << n;
-  os << ")\n\n";
+  os << "Runs: " << total_runs << " (";
+  const char* sep = "";
+  for (const auto& [s, n] : runs_by_status) {
+    os << sep << ToString(s) << " " << n;
+    sep = ", ";
+  }
+  os << "); " << ok_runs << " ran to their end and enter the statistics below.\n\n";
   os << "| fault | mission | residual | threshold | runs | detection rate [Wilson 95%] | "
         "false-alarm rate [Wilson 95%] | missed | delay median / p90 / max [s] |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";

@@ -58,7 +58,7 @@ struct RocCurve {
 
 struct StudyReport {
   long total_runs = 0, ok_runs = 0;
-  std::map<std::string, long> runs_by_status;
+  std::map<RunStatus, long> runs_by_status;
   std::vector<ReportRow> rows;
   std::vector<HealthRow> health;
   std::vector<RocCurve> roc;

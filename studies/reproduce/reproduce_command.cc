@@ -83,15 +83,16 @@ std::vector<double> Scaled(std::vector<double> v, double k) {
 plot::Panel ResidualPanel(const Case& c, const std::string& which, double scale,
                           const std::string& unit) {
   const TimeSeries& s = c.result.series;
-  const auto t = s.Column("t");
-  const std::string rc = which == "psi" ? "R_psi" : "R_V";
-  const std::string tc = which == "psi" ? "threshold_psi" : "threshold_V";
-  const std::string sc = which == "psi" ? "static_threshold_psi" : "static_threshold_V";
+  const auto t = s.Column(Signal::kTime);
+  const bool heading = which == "psi";
+  const Signal rc = heading ? Signal::kHeadingResidual : Signal::kVelocityResidual;
+  const Signal tc = heading ? Signal::kHeadingThreshold : Signal::kVelocityThreshold;
+  const Signal sc = heading ? Signal::kHeadingStaticThreshold : Signal::kVelocityStaticThreshold;
   plot::Panel p;
-  p.title = "Test case " + c.name + ": " + (which == "psi" ? "heading" : "velocity") +
+  p.title = "Test case " + c.name + ": " + (heading ? "heading" : "velocity") +
             " residual (" + c.mission + ")";
   p.x_label = "t [s]";
-  p.y_label = (which == "psi" ? "R_psi [" : "R_V [") + unit + "]";
+  p.y_label = ColumnName(rc) + " [" + unit + "]";
   p.series.push_back(Line("|R|", t, Scaled(s.Column(rc), scale), "#1f77b4"));
   auto r = s.Column(rc);
   for (double& v : r) v = std::abs(v) * scale;
@@ -118,8 +119,8 @@ void RenderMissionFigure(const std::vector<Case>& cases, const std::string& miss
   path.x_label = "east y [m]";
   path.y_label = "north x [m]";
   for (size_t i = 0; i < mc.size(); ++i)
-    path.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column("y"),
-                               mc[i]->result.series.Column("x"), colors[i]));
+    path.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column(Signal::kY),
+                               mc[i]->result.series.Column(Signal::kX), colors[i]));
   plot::Series wp;
   wp.label = "waypoints";
   wp.color = "#000000";
@@ -137,10 +138,10 @@ void RenderMissionFigure(const std::vector<Case>& cases, const std::string& miss
   plot::Panel health;
   health.title = "Rover health H (" + mission + ")";
   health.x_label = "t [s]";
-  health.y_label = "H";
+  health.y_label = ColumnName(Signal::kHealth);
   for (size_t i = 0; i < mc.size(); ++i)
-    health.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column("t"),
-                                 mc[i]->result.series.Column("H"), colors[i]));
+    health.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column(Signal::kTime),
+                                 mc[i]->result.series.Column(Signal::kHealth), colors[i]));
   fig.panels.push_back(health);
   fig.panels.push_back(ResidualPanel(*mc[2], "psi", deg, "deg"));
   fig.panels.push_back(ResidualPanel(*mc[2], "V", 1.0, "m/s"));

@@ -40,7 +40,7 @@ RunResult Execute(const RunConfig& config, bool quiet, std::shared_ptr<const Ter
 // The path over a height map of the terrain around it (east right, north up).
 void RenderPathPlot(const RunResult& r, const RunConfig& c, const Terrain& terrain,
                     const std::string& stem) {
-  const auto x = r.series.Column("x"), y = r.series.Column("y");
+  const auto x = r.series.Column(Signal::kX), y = r.series.Column(Signal::kY);
   double x0 = c.mission.start.x_m, x1 = x0, y0 = c.mission.start.y_m, y1 = y0;
   auto grow = [&](double px, double py) {
     x0 = std::min(x0, px); x1 = std::max(x1, px); y0 = std::min(y0, py); y1 = std::max(y1, py);

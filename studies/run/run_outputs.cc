@@ -1,22 +1,20 @@
 #include "studies/run/run_outputs.h"
 
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
 
 #include "studies/io/atomic_file.h"
+#include "studies/io/number_format.h"
 #include "studies/io/yaml_json.h"
 
 namespace roverhm {
 
 namespace {
-nlohmann::json OrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
 nlohmann::json DetectionJson(const DetectionResult& d) {
   nlohmann::json j;
-  j["first_alarm_s"] = d.any_alarm ? OrNull(d.first_alarm_s) : nlohmann::json();
-  j["delay_s"] = (d.fault_present && d.detected) ? OrNull(d.detection_delay_s) : nlohmann::json();
+  j["first_alarm_s"] = d.any_alarm ? JsonNumber(d.first_alarm_s) : nlohmann::json();
+  j["delay_s"] = (d.fault_present && d.detected) ? JsonNumber(d.detection_delay_s) : nlohmann::json();
   j["false_alarm"] = d.false_alarm;
   j["detected"] = d.detected;
   j["missed_detection"] = d.missed_detection;
@@ -28,7 +26,7 @@ nlohmann::json DetectionJson(const DetectionResult& d) {
 
 nlohmann::json SummaryJson(const RunResult& r, const RunConfig& c) {
   nlohmann::json j;
-  j["status"] = ToString(r.report.status);
+  j["status"] = ToString(r.status);
   j["message"] = r.report.message;
   j["mission"]["kind"] = ToString(c.mission.kind);
   j["mission"]["completed"] = r.outcome.completed;
@@ -44,8 +42,8 @@ nlohmann::json SummaryJson(const RunResult& r, const RunConfig& c) {
     j["detection"]["velocity"]["static"] = DetectionJson(r.velocity.fixed);
     j["health"]["min"] = r.health_min;
     j["health"]["min_time_s"] = r.health_min_time_s;
-    j["health"]["min_after_onset"] = OrNull(r.health_min_after_onset);
-    j["health"]["min_after_onset_time_s"] = OrNull(r.health_min_after_onset_time_s);
+    j["health"]["min_after_onset"] = JsonNumber(r.health_min_after_onset);
+    j["health"]["min_after_onset_time_s"] = JsonNumber(r.health_min_after_onset_time_s);
   }
   const IntegratorStats& s = r.report.stats;
   j["solver"]["steps"] = s.steps;

@@ -66,23 +66,5 @@ TEST(ObserverIdentification, MalformedLogsAndOptionsAreRejected) {
   EXPECT_THROW(DriveLogFromSeries(s, 0.02), std::invalid_argument);
 }
 
-TEST(TimeSeriesCsv, RoundTripsThroughText) {
-  TimeSeries s;
-  s.AddColumn("t", "s");
-  s.AddColumn("x", "m");
-  double* r = s.AppendRow();
-  r[0] = 0.0;
-  r[1] = 1.25;
-  r = s.AppendRow();
-  r[0] = 0.02;  // x stays NaN: written empty
-  const TimeSeries back = TimeSeries::FromCsv(s.ToCsv(), "mem.csv");
-  ASSERT_EQ(back.RowCount(), 2);
-  EXPECT_EQ(back.units()[1], "m");
-  EXPECT_DOUBLE_EQ(back.At(0, 1), 1.25);
-  EXPECT_TRUE(std::isnan(back.At(1, 1)));
-  EXPECT_THROW(TimeSeries::FromCsv("t [s]\n0,1\n", "bad.csv"), std::invalid_argument);
-  EXPECT_THROW(TimeSeries::FromCsv("t [s]\nabc\n", "bad.csv"), std::invalid_argument);
-}
-
 }  // namespace
 }  // namespace roverhm

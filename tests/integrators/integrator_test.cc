@@ -110,6 +110,45 @@ TEST_P(IntegratorSuite, CumulativeStatsSurviveReset) {
   EXPECT_NEAR((integ->state() - DampedRotation::Exact(0.6)).norm(), 0.0, 1e-7);
 }
 
+// The per-call counters are differences of cumulative readings: every counter of a call is
+// cumulative-after minus cumulative-before, and summing the calls gives the total back.
+TEST_P(IntegratorSuite, CallStatsAreDifferencesOfCumulativeStats) {
+  DampedRotation sys;
+  auto integ = MakeIntegrator(sys, Options());
+  integ->Reset(0.0, DampedRotation::Exact(0.0));
+  const IntegratorStats before = integ->cumulative_stats();
+  const AdvanceResult a = integ->AdvanceTo(0.4);
+  const IntegratorStats after = integ->cumulative_stats();
+  const IntegratorStats d = after - before;
+  EXPECT_EQ(d.steps, a.stats.steps);
+  EXPECT_EQ(d.rhs_evals, a.stats.rhs_evals);
+  EXPECT_EQ(d.jac_evals, a.stats.jac_evals);
+  EXPECT_EQ(d.error_test_failures, a.stats.error_test_failures);
+  EXPECT_GT(d.steps, 0);
+  IntegratorStats sum = before;
+  sum += d;
+  EXPECT_EQ((sum - after).BriefReport(), IntegratorStats{}.BriefReport());
+}
+
+TEST(IntegratorStats, DifferenceSubtractsEveryCounter) {
+  IntegratorStats a, b;
+  long* fa[] = {&a.steps, &a.rhs_evals, &a.rhs_evals_jacobian, &a.jac_evals, &a.linear_setups,
+                &a.error_test_failures, &a.nonlinear_iterations, &a.nonlinear_conv_failures,
+                &a.root_evals, &a.restarts};
+  long* fb[] = {&b.steps, &b.rhs_evals, &b.rhs_evals_jacobian, &b.jac_evals, &b.linear_setups,
+                &b.error_test_failures, &b.nonlinear_iterations, &b.nonlinear_conv_failures,
+                &b.root_evals, &b.restarts};
+  for (int i = 0; i < 10; ++i) {
+    *fa[i] = 100 + 7 * i;
+    *fb[i] = 3 + i;
+  }
+  const IntegratorStats d = a - b;
+  const long* fd[] = {&d.steps, &d.rhs_evals, &d.rhs_evals_jacobian, &d.jac_evals, &d.linear_setups,
+                      &d.error_test_failures, &d.nonlinear_iterations, &d.nonlinear_conv_failures,
+                      &d.root_evals, &d.restarts};
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(*fd[i], 97 + 6 * i) << "counter " << i;
+}
+
 INSTANTIATE_TEST_SUITE_P(
     AllMethods, IntegratorSuite,
     ::testing::Values(

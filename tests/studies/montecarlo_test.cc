@@ -196,7 +196,7 @@ RunRecord SampleRecord() {
   r.run_index = 42;
   r.group = "g";
   r.seed = 9;
-  r.status = "ok";
+  r.status = RunStatus::kCompleted;
   r.mission_kind = "straight";
   r.fault_type = "gyro-offset";
   r.fault_onset_s = 5.0;
@@ -255,6 +255,25 @@ TEST(ResultStore, RoundTripsRecordsIncludingNaNAndRejectsDuplicates) {
   EXPECT_THAT(header, HasSubstr("heading_adaptive_delay_s"));
 }
 
+TEST(ResultStore, StoresEveryRunStatusAsItsText) {
+  const fs::path d = TempDir("status");
+  {
+    ResultStore store((d / "s.sqlite").string());
+    RunRecord r = SampleRecord();
+    for (RunStatus st : kRunStatuses) {
+      r.status = st;
+      store.Insert(r);
+      EXPECT_EQ(store.Load(r.run_index).status, st) << ToString(st);
+      ++r.run_index;
+    }
+    store.ExportCsv((d / "runs.csv").string());
+  }
+  std::ifstream in(d / "runs.csv");
+  const std::string csv((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(csv, HasSubstr(",left-terrain,"));
+  EXPECT_THAT(csv, HasSubstr(",tip-over-pitch,"));
+}
+
 StudyExecutionOptions Quiet(int threads, long stop_after = -1) {
   StudyExecutionOptions o;
   o.threads = threads;
@@ -280,7 +299,7 @@ TEST(StudyRunner, OneAndTwoThreadsGiveBitIdenticalResults) {
   // The gyro-offset runs are detected by the adaptive heading threshold, the nominal ones
   // raise no alarm (a sanity check that records carry real results).
   for (const RunRecord& r : one.LoadAll()) {
-    ASSERT_TRUE(r.ok()) << r.status << ": " << r.reason;
+    ASSERT_TRUE(r.ok()) << ToString(r.status) << ": " << r.reason;
     const DetectionRecord& h = r.at(Residual::kHeading, ThresholdKind::kAdaptive);
     if (r.fault_type == "none") EXPECT_FALSE(h.false_alarm) << r.run_index;
     else EXPECT_TRUE(h.detected) << r.run_index;
@@ -338,6 +357,28 @@ groups:
   const StudyReport rep = MakeStudyReport(store.LoadAll(), s.roc_scales);
   EXPECT_EQ(rep.ok_runs, 1);
   EXPECT_EQ(rep.runs_by_status.at(bad.status), 1);
+}
+
+TEST(StudyRunner, ARunThatLeavesTheTerrainIsRecordedAsLeftTerrain) {
+  // An 8 m gentle patch (no craters or rocks) and a target 20 m north: the rover drives off
+  // its edge within ~20 s; it must be "left-terrain", not a tip-over.
+  const StudySpec s = ParseStudySpec(R"(seed: 3
+config:
+  terrain: {synthetic: {size_x_m: 8, size_y_m: 8, crater_count: 0, rock_count: 0, fbm_rms_m: 0.03}}
+  mission: {kind: waypoints, waypoints: [[20, 0]], duration_s: 60}
+groups:
+  - name: off
+    runs: 1
+)", "edge.yaml", ".");
+  const RunRecord r = ExecuteStudyRun(s, 0);
+  EXPECT_EQ(r.status, RunStatus::kLeftTerrain) << ToString(r.status) << ": " << r.reason;
+  EXPECT_FALSE(r.ok());
+  EXPECT_THAT(r.reason, HasSubstr("terrain"));
+  EXPECT_LT(r.simulated_s, 60.0);
+  const StudyReport rep = MakeStudyReport({r}, s.roc_scales);
+  EXPECT_EQ(rep.runs_by_status.at(RunStatus::kLeftTerrain), 1);
+  EXPECT_THAT(rep.ToMarkdown(), HasSubstr("left-terrain 1"));
+  EXPECT_EQ(rep.ToJson()["runs"]["by_status"]["left-terrain"], 1);
 }
 
 TEST(StudyReport, CountsRatesDelaysAndWilsonIntervals) {

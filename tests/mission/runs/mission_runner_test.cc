@@ -47,8 +47,8 @@ FaultSpec GyroOffset(double onset_s, double deg) {
   return f;
 }
 
-double MeanOver(const RunResult& r, const std::string& col, double t0, double t1) {
-  const auto t = r.series.Column("t");
+double MeanOver(const RunResult& r, Signal col, double t0, double t1) {
+  const auto t = r.series.Column(Signal::kTime);
   const auto v = r.series.Column(col);
   double s = 0;
   int n = 0;
@@ -67,6 +67,7 @@ TEST(MissionRunner, FaultFreeRunsRaiseNoAdaptiveAlarm) {
   for (uint64_t seed : {1u, 2u, 3u}) {
     const RunResult r = Simulate(Straight(20.0, seed));
     ASSERT_TRUE(r.ok()) << r.BriefReport();
+    EXPECT_EQ(r.status, RunStatus::kTimeLimit) << r.BriefReport();  // 20 s of a ~50 s mission
     EXPECT_FALSE(r.heading.adaptive.any_alarm) << "seed " << seed << " at " << r.heading.adaptive.first_alarm_s;
     EXPECT_FALSE(r.velocity.adaptive.any_alarm) << "seed " << seed << " at " << r.velocity.adaptive.first_alarm_s;
     EXPECT_FALSE(r.heading.adaptive.false_alarm);
@@ -79,7 +80,7 @@ TEST(MissionRunner, SerpentineFaultFreeRaisesNoAdaptiveAlarm) {
   c.mission.duration_s = 45.0;  // through the first two planned turns (~41 s)
   const RunResult r = Simulate(c);
   ASSERT_TRUE(r.ok()) << r.BriefReport();
-  EXPECT_GE(r.series.Column("target_index").back(), 2);  // two waypoints collected
+  EXPECT_GE(r.series.Column(Signal::kTargetIndex).back(), 2);  // two waypoints collected
   EXPECT_FALSE(r.heading.adaptive.any_alarm) << r.heading.adaptive.first_alarm_s;
   EXPECT_FALSE(r.velocity.adaptive.any_alarm) << r.velocity.adaptive.first_alarm_s;
 }
@@ -115,8 +116,8 @@ TEST(MissionRunner, HealthRecoversAfterGyroOffsetIsCompensated) {
   c.faults = {GyroOffset(5.0, 10.0)};
   const RunResult r = Simulate(c);
   ASSERT_TRUE(r.ok()) << r.BriefReport();
-  const double before = MeanOver(r, "H", 3.0, 5.0);
-  const double after = MeanOver(r, "H", 20.0, 30.0);
+  const double before = MeanOver(r, Signal::kHealth, 3.0, 5.0);
+  const double after = MeanOver(r, Signal::kHealth, 20.0, 30.0);
   // "Returns near its pre-fault level": within 0.05 (the recovery band ε of MODEL.md §8) or
   // higher (the start-up turn still weighs on the pre-fault window).
   EXPECT_GT(after, before - 0.05) << "before " << before << " after " << after;
@@ -132,9 +133,9 @@ TEST(MissionRunner, MotorFailureLowersHealthAtOnsetAndLocksTheWheel) {
     c.faults = {f};
     const RunResult r = Simulate(c);
     ASSERT_TRUE(r.ok()) << r.BriefReport();
-    const double before = MeanOver(r, "H", 3.0, 5.0);
+    const double before = MeanOver(r, Signal::kHealth, 3.0, 5.0);
     const double dip = [&] {
-      const auto t = r.series.Column("t"), h = r.series.Column("H");
+      const auto t = r.series.Column(Signal::kTime), h = r.series.Column(Signal::kHealth);
       double m = 1;
       for (size_t i = 0; i < t.size(); ++i)
         if (t[i] >= 5.0 && t[i] <= 7.0) m = std::min(m, h[i]);
@@ -153,7 +154,7 @@ TEST(MissionRunner, OpenLoopObserverFollowsTheRoversCommands) {
   c.observer = ObserverMode::kOpenLoop;
   const RunResult r = Simulate(c);
   ASSERT_TRUE(r.ok()) << r.BriefReport();
-  const auto vl = r.series.Column("v_left"), ovl = r.series.Column("observer.v_left");
+  const auto vl = r.series.Column(Signal::kLeftVoltage), ovl = r.series.Column(Signal::kObserverLeftVoltage);
   for (size_t i = 0; i < vl.size(); ++i) ASSERT_EQ(vl[i], ovl[i]) << "row " << i;
   EXPECT_FALSE(r.heading.adaptive.any_alarm);
 }
@@ -169,6 +170,7 @@ TEST(MissionRunner, SameConfigGivesBitIdenticalSeries) {
 TEST(MissionRunner, MissionCompletesOnTheDefaultTerrain) {
   const RunResult r = Simulate(Straight(60.0, 1));
   ASSERT_TRUE(r.ok()) << r.BriefReport();
+  EXPECT_EQ(r.status, RunStatus::kCompleted) << r.BriefReport();
   EXPECT_TRUE(r.outcome.completed) << r.outcome.stop_reason;
   EXPECT_LT(r.outcome.completion_time_s, 60.0);
 }
@@ -180,8 +182,8 @@ TEST(MissionRunner, GyroOffsetTurnsTheTrueHeadingByTheOffset) {
   c.faults = {GyroOffset(5.0, 10.0)};
   const RunResult r = Simulate(c);
   ASSERT_TRUE(r.ok()) << r.BriefReport();
-  const auto t = r.series.Column("t"), yaw = r.series.Column("yaw"),
-             oyaw = r.series.Column("observer.yaw");
+  const auto t = r.series.Column(Signal::kTime), yaw = r.series.Column(Signal::kYaw),
+             oyaw = r.series.Column(Signal::kObserverYaw);
   for (size_t i = 0; i < t.size(); ++i) {
     if (t[i] < 13.0) continue;
     // 1.5°: 8 s after onset the loop has settled to within the heading noise and the small
@@ -220,13 +222,15 @@ TEST(MissionRunner, LeavingTheTerrainIsAReportedStatus) {
   c.terrain.synthetic.fbm_rms_m = 0.03;  // gentle: the run must end at the edge, not tip over
   c.mission.waypoints = {{20.0, 0.0}};  // beyond the 8 m patch
   const RunResult r = RunMission(c, RunOptions{});
+  EXPECT_EQ(r.status, RunStatus::kLeftTerrain) << r.BriefReport();
+  EXPECT_EQ(r.BriefReport().rfind("left-terrain: ", 0), 0u) << r.BriefReport();
   EXPECT_FALSE(r.outcome.completed);
   EXPECT_NE(r.report.status, HybridStatus::kCompleted);
   EXPECT_NE(r.report.status, HybridStatus::kSolverFailure) << r.BriefReport();
   EXPECT_NE(r.BriefReport().find("terrain"), std::string::npos) << r.BriefReport();
   EXPECT_NE(r.BriefReport().find("t = "), std::string::npos) << r.BriefReport();
   EXPECT_LT(r.report.t_end_s, 60.0);
-  for (double v : r.series.Column("x")) EXPECT_TRUE(std::isfinite(v));
+  for (double v : r.series.Column(Signal::kX)) EXPECT_TRUE(std::isfinite(v));
 }
 
 }  // namespace

@@ -73,11 +73,13 @@ TEST(RunTrace, ReplayFromLoggedSignalsReproducesTheMonitor) {
 
 TEST(RunTrace, ReadsTheMonitorColumnsOfATimeSeries) {
   TimeSeries ts;
-  const char* names[] = {"t",           "monitor_active",       "signal_accel",
-                         "signal_distance_rate", "signal_heading_rate", "signal_voltage_rate",
-                         "R_psi",       "R_V",                  "heading_command",
-                         "velocity_command",     "x"};
-  for (const char* n : names) ts.AddColumn(n, "");
+  const Signal signals[] = {Signal::kTime,           Signal::kMonitorActive,
+                            Signal::kSignalAccel,     Signal::kSignalDistanceRate,
+                            Signal::kSignalHeadingRate, Signal::kSignalVoltageRate,
+                            Signal::kHeadingResidual, Signal::kVelocityResidual,
+                            Signal::kHeadingCommand,  Signal::kVelocityCommand,
+                            Signal::kX};
+  for (Signal s : signals) ts.AddColumn(ColumnName(s), Spec(s).unit);
   for (int k = 0; k < 4; ++k) {
     double* row = ts.AppendRow();
     for (int c = 0; c < ts.ColumnCount(); ++c) row[c] = 10.0 * c + k;
@@ -103,8 +105,8 @@ TEST(RunTrace, ReadsTheMonitorColumnsOfATimeSeries) {
   ExpectInvalid([&] { RunTraceFromSeries(ts, NAN, 0.02); },
                 "RunTraceFromSeries.accel[4]: nan is not finite");
   TimeSeries missing;
-  missing.AddColumn("t", "s");
-  missing.AddColumn("monitor_active", "");
+  missing.AddColumn(ColumnName(Signal::kTime), "s");
+  missing.AddColumn(ColumnName(Signal::kMonitorActive), "");
   ExpectInvalid([&] { RunTraceFromSeries(missing, NAN, 0.02); }, "no column 'signal_accel'");
 }
 

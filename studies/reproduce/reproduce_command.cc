@@ -124,16 +124,16 @@ void MarkOnsetAndAlarms(const Case& c, const ResidualDetection& d, plot::Panel& 
 plot::Panel ResidualPanel(const Case& c, const std::string& which, double scale,
                           const std::string& unit) {
   const TimeSeries& s = c.result.series;
-  const auto t = s.Column("t");
+  const auto t = s.Column(Signal::kTime);
   const bool heading = which == "psi";
-  const std::string rc = heading ? "R_psi" : "R_V";
-  const std::string tc = heading ? "threshold_psi" : "threshold_V";
-  const std::string sc = heading ? "static_threshold_psi" : "static_threshold_V";
+  const Signal rc = heading ? Signal::kHeadingResidual : Signal::kVelocityResidual;
+  const Signal tc = heading ? Signal::kHeadingThreshold : Signal::kVelocityThreshold;
+  const Signal sc = heading ? Signal::kHeadingStaticThreshold : Signal::kVelocityStaticThreshold;
   plot::Panel p;
-  p.title = "Test case " + c.name + ": " + (heading ? "heading" : "velocity") + " residual (" +
-            c.mission + ")";
+  p.title = "Test case " + c.name + ": " + (heading ? "heading" : "velocity") +
+            " residual (" + c.mission + ")";
   p.x_label = "t [s]";
-  p.y_label = (heading ? "|R_psi| [" : "|R_V| [") + unit + "]";
+  p.y_label = ColumnName(rc) + " [" + unit + "]";
   auto r = s.Column(rc);
   for (double& v : r) v = std::abs(v) * scale;
   const std::vector<double> adaptive = Scaled(s.Column(tc), scale);
@@ -174,8 +174,8 @@ void RenderMissionFigure(const std::vector<Case>& cases, const std::string& miss
   path.y_label = "north x [m]";
   path.equal_axes = true;
   for (size_t i = 0; i < mc.size(); ++i)
-    path.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column("y"),
-                               mc[i]->result.series.Column("x"), colors[i]));
+    path.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column(Signal::kY),
+                               mc[i]->result.series.Column(Signal::kX), colors[i]));
   plot::Series wp;
   wp.label = "waypoints";
   wp.color = "#000000";
@@ -193,12 +193,12 @@ void RenderMissionFigure(const std::vector<Case>& cases, const std::string& miss
   plot::Panel health;
   health.title = "Rover health H (" + mission + ")";
   health.x_label = "t [s]";
-  health.y_label = "H";
+  health.y_label = ColumnName(Signal::kHealth);
   health.y_min = 0.0;
   health.y_max = 1.0;
   for (size_t i = 0; i < mc.size(); ++i)
-    health.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column("t"),
-                                 mc[i]->result.series.Column("H"), colors[i]));
+    health.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column(Signal::kTime),
+                                 mc[i]->result.series.Column(Signal::kHealth), colors[i]));
   if (mc[1]->result.fault_onset_s) {
     plot::Marker onset;
     onset.x = *mc[1]->result.fault_onset_s;

@@ -282,7 +282,7 @@ TEST(StudyLayers, SampledOnsetAfterTheMissionIsAnInvalidRunNotAFailedStudy) {
   EXPECT_THAT(ErrorOf([&] { MakeStudyRun(s, 0); }),
               HasSubstr("sampled configuration is invalid: faults[0].onset_s = 12 is at or after the end"));
   const RunRecord rec = ExecuteStudyRun(s, 0, nullptr);
-  EXPECT_EQ(rec.status, "error");
+  EXPECT_EQ(rec.status, RunStatus::kInvalidConfiguration);
   EXPECT_THAT(rec.reason, HasSubstr("faults[0].onset_s = 12"));
   // Without a varied onset the group's own configuration is checked when the study is read.
   EXPECT_THAT(ErrorOf([] {

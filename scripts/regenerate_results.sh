@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Regenerates every committed result under results/ with the code of the current checkout, in
+# dependency order, with the commands each results/*/README.md gives. Run it after a change that
+# alters the simulations, the reports or the figures, then read each README against the new
+# numbers. It needs the Release build (bash scripts/main.sh builds it). On the 2-core
+# development machine it takes about 45 minutes; `--only NAME[,NAME...]` runs a subset:
+# paper, accuracy, calibration, tuning, identification, montecarlo, motor_failure_1s, bench.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+R=./build/roverhm
+[ -x "$R" ] || { echo "regenerate_results: $R not built (run bash scripts/main.sh first)" >&2; exit 1; }
+only="${2:-}"
+[ "${1:-}" = "--only" ] || only="paper,accuracy,calibration,tuning,identification,montecarlo,motor_failure_1s,bench"
+want() { [[ ",$only," == *",$1,"* ]]; }
+step() { echo "== $1 ($(date +%H:%M:%S))"; }
+
+if want paper; then
+  step paper
+  "$R" reproduce --force --quiet
+fi
+if want accuracy; then
+  step accuracy
+  "$R" accuracy --out results/accuracy
+fi
+if want calibration; then
+  step calibration
+  "$R" calibrate studies/montecarlo/paper.yaml --runs 30 --quiet --force \
+      --out results/calibration/calibration.yaml --report results/calibration
+fi
+if want tuning; then
+  step tuning
+  "$R" tune studies/montecarlo/paper.yaml --runs 30 --config results/calibration/calibration.yaml \
+      --max-evals 150 --quiet --force --out results/tuning/tuned.yaml --report results/tuning
+fi
+if want identification; then
+  step identification
+  tmp=$(mktemp -d)
+  "$R" run studies/calibrate/mismatched_observer.yaml --duration 20 --out "$tmp/log" --quiet
+  "$R" identify "$tmp/log/timeseries.csv" studies/calibrate/mismatched_observer.yaml --force \
+      --out results/identification/observer.yaml --report results/identification
+  "$R" montecarlo studies/calibrate/identification.yaml --out "$tmp/id-before" --quiet
+  "$R" montecarlo studies/calibrate/identification.yaml --config results/identification/observer.yaml \
+      --out "$tmp/id-after" --quiet
+  cp "$tmp/id-before/summary.md" results/identification/false_alarms_before.md
+  cp "$tmp/id-after/summary.md" results/identification/false_alarms_after.md
+  rm -rf "$tmp"
+fi
+if want montecarlo; then
+  step montecarlo
+  "$R" montecarlo studies/montecarlo/paper.yaml --force --quiet
+  rm -f results/montecarlo/paper/study.sqlite* results/montecarlo/paper/*.lock
+fi
+if want motor_failure_1s; then
+  step motor_failure_1s
+  base=results/montecarlo/motor_failure_1s
+  "$R" montecarlo studies/montecarlo/motor_failure_1s.yaml --out "$base/defaults" --force --quiet
+  "$R" montecarlo studies/montecarlo/motor_failure_1s.yaml --out "$base/command_input" --force --quiet \
+      --config studies/montecarlo/thresholds_command_input.yaml
+  "$R" montecarlo studies/montecarlo/motor_failure_1s.yaml --out "$base/command_input_heading" --force \
+      --quiet --config studies/montecarlo/thresholds_command_input_heading.yaml
+  rm -f "$base"/*/study.sqlite* "$base"/*/*.lock
+fi
+if want bench; then
+  step bench
+  "$R" bench --repeat 5
+fi
+step done

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 
 #include <ceres/ceres.h>
@@ -19,6 +20,9 @@ namespace roverhm {
 namespace {
 
 constexpr int kFactors = 4;
+// |θ − ln bound| below which a fitted log-factor counts as at its bound: Ceres' projection puts
+// a bound-limited parameter exactly on it; 1e-6 in log space is a 1e-4 % factor difference.
+constexpr double kAtBoundTolerance = 1e-6;
 const char* const kFactorNames[kFactors] = {"mass_scale", "motor_resistance_scale",
                                             "motor_torque_scale", "friction_scale"};
 
@@ -64,13 +68,20 @@ RoverParameters Scaled(RoverParameters p, const double* f) {
   return p;
 }
 
-// Simulated (u, r) at the log's samples; false when the run fails or ends early.
+// Simulated (u, r) at the log's samples; false when the run fails or ends early, with the
+// cause in `why` (when given).
 bool Simulate(const DriveLog& log, const RoverParameters& p, std::shared_ptr<const Terrain> terrain,
-              double rtol, std::vector<double>& u, std::vector<double>& r) {
+              double rtol, std::vector<double>& u, std::vector<double>& r, std::string* why = nullptr) {
   auto model = std::make_shared<const RoverModel>(p, terrain);
   LoggedDrive drive(model, log);
   RoverWorkspace ws;
-  Eigen::VectorXd x = model->CalcRestingState(log.start_x_m, log.start_y_m, log.start_heading_rad, ws);
+  Eigen::VectorXd x;
+  try {
+    x = model->CalcRestingState(log.start_x_m, log.start_y_m, log.start_heading_rad, ws);
+  } catch (const std::exception& e) {
+    if (why) *why = std::string("no resting state at the start pose (the first row's x, y, yaw): ") + e.what();
+    return false;
+  }
   IntegratorOptions io;
   io.rtol = rtol;
   io.atol_vector = RoverState::AbsoluteTolerances(rtol * 0.1);
@@ -79,7 +90,15 @@ bool Simulate(const DriveLog& log, const RoverParameters& p, std::shared_ptr<con
   ho.t_start_s = log.t_s.front();
   ho.t_final_s = log.t_s.back();
   const HybridReport rep = RunHybrid(drive, *integ, x, ho);
-  if (!rep.ok() || drive.u.size() != log.t_s.size()) return false;
+  if (!rep.ok() || drive.u.size() != log.t_s.size()) {
+    if (why) {
+      std::ostringstream os;
+      os << ToString(rep.status) << (rep.message.empty() ? "" : ": " + rep.message) << " after "
+         << drive.u.size() << " of " << log.t_s.size() << " samples (t = " << rep.t_end_s << " s)";
+      *why = os.str();
+    }
+    return false;
+  }
   u = std::move(drive.u);
   r = std::move(drive.r);
   return true;
@@ -118,7 +137,17 @@ double Rms(const std::vector<double>& a, const std::vector<double>& b) {
 
 void DriveLog::Validate() const {
   const size_t n = t_s.size();
-  if (n < 2) throw std::invalid_argument("drive log: needs at least 2 samples, got " + std::to_string(n));
+  if (n < 2)
+    throw std::invalid_argument("drive log: column 't' has " + std::to_string(n) +
+                                " rows (after --duration), at least 2 samples are needed");
+  for (size_t k = 0; k < n; ++k)
+    if (!std::isfinite(t_s[k]))
+      throw std::invalid_argument("drive log: column 't' is not finite at sample " + std::to_string(k));
+  for (size_t k = 1; k < n; ++k)
+    if (!(t_s[k] > t_s[k - 1]))
+      throw std::invalid_argument("drive log: column 't' is not increasing at sample " + std::to_string(k) +
+                                  " (t = " + std::to_string(t_s[k]) + " s after " + std::to_string(t_s[k - 1]) +
+                                  " s): time must grow by one sample period per row");
   for (auto [name, v] : {std::pair<const char*, const std::vector<double>*>{"v_left", &v_left_V},
                          {"v_right", &v_right_V}, {"speed_meas", &speed_m_s}, {"yaw_rate_meas", &yaw_rate_rad_s}}) {
     if (v->size() != n)
@@ -133,13 +162,17 @@ void DriveLog::Validate() const {
     ThrowInvalidField("drive_log", "sample_period_s", sample_period_s, "finite > 0");
   for (size_t k = 0; k < n; ++k)
     if (std::abs(t_s[k] - (t_s[0] + static_cast<double>(k) * sample_period_s)) > 1e-6 * sample_period_s + 1e-9)
-      throw std::invalid_argument("drive log: sample " + std::to_string(k) + " at t = " + std::to_string(t_s[k]) +
-                                  " s is off the uniform grid of period " + std::to_string(sample_period_s) + " s");
+      throw std::invalid_argument("drive log: column 't': sample " + std::to_string(k) + " at t = " +
+                                  std::to_string(t_s[k]) + " s is off the uniform grid t_0 + k T of period T = " +
+                                  std::to_string(sample_period_s) + " s (the config's sample_period_s; the log's "
+                                  "first step is " + std::to_string(t_s[1] - t_s[0]) + " s)");
 }
 
 DriveLog DriveLogFromSeries(const TimeSeries& s, double sample_period_s, double duration_s) {
   for (const char* c : {"t", "v_left", "v_right", "speed_meas", "yaw_rate_meas"})
-    if (s.Find(c) < 0) throw std::invalid_argument(std::string("telemetry log has no column '") + c + "'");
+    if (s.Find(c) < 0)
+      throw std::invalid_argument(std::string("telemetry log has no column '") + c +
+                                  "' (needed: t, v_left, v_right, speed_meas, yaw_rate_meas)");
   DriveLog log;
   log.sample_period_s = sample_period_s;
   const std::vector<double> t = s.Column("t"), vl = s.Column("v_left"), vr = s.Column("v_right"),
@@ -178,6 +211,17 @@ ObserverIdentification IdentifyObserver(const DriveLog& log, const RunConfig& co
                                         const ObserverIdentificationOptions& o) {
   log.Validate();
   o.Validate();
+  // The logged voltages are what the controller applied after clipping to the supply: values
+  // beyond it are a wrong column, unit or rover config, and would drive the model out of range.
+  const double supply_V = config.rover.motor.supply_voltage_V;
+  for (auto [name, v] : {std::pair<const char*, const std::vector<double>*>{"v_left", &log.v_left_V},
+                         {"v_right", &log.v_right_V}})
+    for (size_t k = 0; k < v->size(); ++k)
+      if (std::abs((*v)[k]) > supply_V * (1 + 1e-9))
+        throw std::invalid_argument(std::string("drive log: column ") + name + " = " + std::to_string((*v)[k]) +
+                                    " V at sample " + std::to_string(k) + " (t = " + std::to_string(log.t_s[k]) +
+                                    " s) is beyond the supply voltage +-" + std::to_string(supply_V) +
+                                    " V (rover.motor.supply_voltage_V of the config)");
   const std::shared_ptr<const Terrain> terrain = BuildTerrain(config.terrain);
   DriveResidual res{&log, ObserverParameters(config), terrain, o.rtol, o.speed_noise_m_s,
                     o.yaw_rate_noise_rad_s, {o.fit_mass, o.fit_resistance, o.fit_torque, o.fit_friction},
@@ -191,8 +235,10 @@ ObserverIdentification IdentifyObserver(const DriveLog& log, const RunConfig& co
   out.samples = static_cast<long>(log.t_s.size());
   std::vector<double> u0, r0;
   const double ones[kFactors] = {1, 1, 1, 1};
-  if (!Simulate(log, Scaled(res.nominal, ones), terrain, o.rtol, u0, r0))
-    throw std::runtime_error("observer identification: the nominal observer model cannot be simulated on this log");
+  std::string why;
+  if (!Simulate(log, Scaled(res.nominal, ones), terrain, o.rtol, u0, r0, &why))
+    throw std::runtime_error("observer identification: the nominal observer model cannot be simulated on this log: " +
+                             why);
   out.rms_speed_before_m_s = Rms(u0, log.speed_m_s);
   out.rms_yaw_rate_before_rad_s = Rms(r0, log.yaw_rate_rad_s);
 
@@ -221,13 +267,14 @@ ObserverIdentification IdentifyObserver(const DriveLog& log, const RunConfig& co
   out.summary.usable = summary.IsSolutionUsable();
 
   std::vector<double> cov(static_cast<size_t>(m) * m, NAN);
+  bool covariance_ok = false;
   {
     ceres::Covariance::Options co;
     ceres::Covariance covariance(co);
     std::vector<std::pair<const double*, const double*>> blocks = {{theta.data(), theta.data()}};
-    if (covariance.Compute(blocks, &problem))
-      covariance.GetCovarianceBlock(theta.data(), theta.data(), cov.data());
-    else
+    covariance_ok = covariance.Compute(blocks, &problem) &&
+                    covariance.GetCovarianceBlock(theta.data(), theta.data(), cov.data());
+    if (!covariance_ok)
       out.summary.message = "covariance not available (parameters not identifiable from this log)";
   }
   const double z = NormalQuantile(0.5 + o.confidence / 2);
@@ -245,6 +292,8 @@ ObserverIdentification IdentifyObserver(const DriveLog& log, const RunConfig& co
       fac.uncertainty.std_error = fac.value * s;  // delta method on exp(θ)
       fac.uncertainty.lower = std::exp(theta[j] - z * s);
       fac.uncertainty.upper = std::exp(theta[j] + z * s);
+      fac.at_bound = std::abs(theta[j] - std::log(o.scale_lower)) <= kAtBoundTolerance ||
+                     std::abs(theta[j] - std::log(o.scale_upper)) <= kAtBoundTolerance;
       ++j;
     }
     f[i] = fac.value;
@@ -255,6 +304,25 @@ ObserverIdentification IdentifyObserver(const DriveLog& log, const RunConfig& co
   out.mismatch.motor_resistance_scale *= f[1];
   out.mismatch.motor_torque_scale *= f[2];
   out.mismatch.friction_scale *= f[3];
+  std::string at_bound;
+  bool any_inside = false;
+  for (const IdentifiedFactor& fac : out.factors) {
+    if (!fac.fitted) continue;
+    if (fac.at_bound) at_bound += (at_bound.empty() ? "" : ", ") + fac.name;
+    else any_inside = true;
+  }
+  if (!out.summary.usable)
+    out.verdict = "not identified: the solver found no usable solution (" + out.summary.termination + ")";
+  else if (!covariance_ok)
+    out.verdict = "not identified: no covariance (the log does not separate the fitted factors; fit fewer, "
+                  "or log a drive that excites them: accelerations, turns)";
+  else if (!any_inside)
+    out.verdict = "not identified: every fitted factor ended at a bound (" + at_bound +
+                  "): the log asks for factors outside [" + std::to_string(o.scale_lower) + ", " +
+                  std::to_string(o.scale_upper) + "] (--lower/--upper) or the config's rover is not the logged one";
+  else
+    out.verdict = at_bound.empty() ? "identified" : "identified (at a bound: " + at_bound + ")";
+  out.identified = out.summary.usable && covariance_ok && any_inside;
   std::vector<double> u1, r1;
   if (Simulate(log, Scaled(res.nominal, f), terrain, o.rtol, u1, r1)) {
     out.rms_speed_after_m_s = Rms(u1, log.speed_m_s);

@@ -21,6 +21,12 @@
 // identifiable from speed data where the log excites them: accelerations (the start) separate
 // mass from the steady-state balance of torque, resistance and friction; a log at constant
 // speed leaves them correlated, which the covariance reports.
+//
+// Verdict (ObserverIdentification::identified): the fit has identified its factors only if the
+// solver's solution is usable, the covariance exists (the log separates the fitted factors:
+// J^T J of full rank) and at least one fitted factor ended strictly inside its bounds; when every
+// fitted factor sits at lower or upper, the data ask for more than the bounds allow and the
+// values are the bounds, not estimates.
 #pragma once
 
 #include <string>
@@ -36,8 +42,8 @@ struct DriveLog {
   double sample_period_s = 0.02;
   std::vector<double> t_s, v_left_V, v_right_V, speed_m_s, yaw_rate_rad_s;
   double start_x_m = 0.0, start_y_m = 0.0, start_heading_rad = 0.0;
-  // Throws std::invalid_argument naming the column / sample: ≥ 2 samples, equal lengths,
-  // t_k = t_0 + k·T within 1e-6·T, finite values.
+  // Throws std::invalid_argument naming the column, the sample and the cause: ≥ 2 samples,
+  // equal lengths, finite values, t increasing, t_k = t_0 + k·T within 1e-6·T.
   void Validate() const;
 };
 
@@ -59,6 +65,7 @@ struct ObserverIdentificationOptions {
 struct IdentifiedFactor {
   std::string name;       // "mass_scale", "motor_resistance_scale", ...
   bool fitted = false;
+  bool at_bound = false;  // fitted and ended at scale_lower or scale_upper
   double value = 1.0;     // factor relative to the nominal parameters
   Uncertainty uncertainty;
 };
@@ -70,11 +77,15 @@ struct ObserverIdentification {
   double rms_yaw_rate_before_rad_s = 0, rms_yaw_rate_after_rad_s = 0;
   long samples = 0;
   FitSummary summary;
+  bool identified = false;  // the verdict of the file comment
+  std::string verdict;      // "identified" or why not (names the factors at a bound)
 };
 
 // config: the terrain, the rover (plant) parameters and the observer's current mismatch; the
 // observer model being identified is ObserverParameters(config). Throws std::invalid_argument on
-// invalid input, std::runtime_error if the nominal simulation itself fails.
+// invalid input (a voltage beyond ±config.rover.motor.supply_voltage_V names its column and
+// sample), std::runtime_error naming the cause and time if the nominal simulation itself fails
+// (e.g. the start pose off the terrain). An unidentifiable fit is a verdict, not an exception.
 ObserverIdentification IdentifyObserver(const DriveLog& log, const RunConfig& config,
                                         const ObserverIdentificationOptions& options = {});
 

@@ -1,5 +1,7 @@
 // roverhm: command-line entry. Each subcommand is a study in studies/; `roverhm --help` and
-// `roverhm SUBCOMMAND --help` document every option.
+// `roverhm SUBCOMMAND --help` document every option. The exit code says whether the work was
+// done (studies/io/exit_codes.h): 0 done, 1 bad usage or input, 2 the work ran but failed,
+// 3 refused to write (existing output without --force, or locked by another roverhm process).
 #include <cstdio>
 #include <exception>
 
@@ -10,12 +12,19 @@
 #include "studies/calibrate/calibrate_command.h"
 #include "studies/calibrate/identify_command.h"
 #include "studies/calibrate/tune_command.h"
+#include "studies/io/exit_codes.h"
 #include "studies/montecarlo/montecarlo_command.h"
 #include "studies/reproduce/reproduce_command.h"
 #include "studies/run/run_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"roverhm: rover health monitoring and fault detection toolkit"};
+  app.footer(
+      "Exit codes: 0 the work was done; 1 bad usage or input (flag, config, study, log, terrain, "
+      "unwritable output path); 2 the work ran but failed (solver failure, mission not started, "
+      "every run of a study failed, parameters not identifiable; outputs already written are "
+      "kept); 3 refused to write (output exists without --force, or another roverhm process is "
+      "writing it).");
   app.require_subcommand(1);
   roverhm::AddSimulateCommand(app);
   roverhm::AddRunCommand(app);
@@ -29,10 +38,19 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help (and --version) are successes; every other CLI11 error is bad usage, whatever
+    // CLI11's own numbering.
+    const int cli_code = app.exit(e);
+    return cli_code == static_cast<int>(CLI::ExitCodes::Success) ? roverhm::kExitDone
+                                                                 : roverhm::kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "roverhm: error: %s\n", e.what());
-    return 1;
+    const int code = roverhm::ExitCodeOf(e);
+    std::fprintf(stderr, "roverhm: %s: %s\n",
+                 code == roverhm::kExitWorkFailed ? "failed"
+                 : code == roverhm::kExitRefused  ? "refused"
+                                                  : "error",
+                 e.what());
+    return code;
   }
-  return 0;
+  return roverhm::kExitDone;
 }

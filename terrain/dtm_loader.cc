@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <limits>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -15,6 +14,7 @@
 #include <cpl_conv.h>
 #include <cpl_error.h>
 #include <cpl_string.h>
+#include <cpl_vsi.h>
 #include <gdal.h>
 #include <ogr_srs_api.h>
 
@@ -117,6 +117,45 @@ std::pair<double, double> ProjectedScale(const std::string& path, OGRSpatialRefe
     return radius * std::sqrt(east * east + north * north) / (2.0 * step);
   };
   return {arc(0, 1), arc(2, 3)};
+}
+
+// Drivers whose rasters are stored uncompressed: the file holds every claimed byte.
+bool IsUncompressedFormat(const std::string& driver, GDALDatasetH ds) {
+  for (const char* raw : {"PDS", "PDS4", "ISIS2", "ISIS3", "ENVI", "EHdr", "GenBin", "BT", "GS7BG"})
+    if (driver == raw) return true;
+  if (driver == "GTiff") {
+    const char* compression = GDALGetMetadataItem(ds, "COMPRESSION", "IMAGE_STRUCTURE");
+    return compression == nullptr || *compression == '\0';
+  }
+  return false;
+}
+
+// Refuses a raster whose claimed size cannot be in its files (see the header's resource bounds).
+void CheckClaimedSize(const std::string& path, GDALDatasetH ds, const std::string& driver,
+                      GDALDataType type) {
+  const int cols = GDALGetRasterXSize(ds), rows = GDALGetRasterYSize(ds);
+  if (cols <= 0 || rows <= 0)
+    FileError(path, "claims an empty " + std::to_string(cols) + "x" + std::to_string(rows) + " px raster");
+  const double claimed =
+      static_cast<double>(cols) * rows * static_cast<double>(GDALGetDataTypeSizeBytes(type));
+  double file_bytes = 0.0;
+  char** files = GDALGetFileList(ds);
+  for (char** f = files; f != nullptr && *f != nullptr; ++f) {
+    VSIStatBufL st;
+    if (VSIStatL(*f, &st) == 0 && VSI_ISREG(st.st_mode)) file_bytes += static_cast<double>(st.st_size);
+  }
+  CSLDestroy(files);
+  const bool uncompressed = IsUncompressedFormat(driver, ds);
+  const double capacity = uncompressed ? file_bytes : kDtmMaxCompressionRatio * file_bytes;
+  if (claimed > capacity) {
+    std::ostringstream os;
+    os.precision(15);
+    os << "claims a " << cols << "x" << rows << " px raster of " << GDALGetDataTypeName(type) << " ("
+       << claimed << " bytes), but its file(s) hold " << file_bytes << " bytes"
+       << (uncompressed ? "" : " (beyond any compression ratio up to kDtmMaxCompressionRatio)")
+       << ": truncated or corrupt file, or a wrong label/header";
+    FileError(path, os.str());
+  }
 }
 
 // Indices k in [0, n) with lo <= a + b (k + 1/2) <= hi (b != 0), as [first, last].
@@ -229,6 +268,7 @@ HeightField LoadDtm(const std::string& path, const DtmLoadOptions& options, DtmL
   if (!IsSupportedBandType(type))
     FileError(path, std::string("unsupported band type ") + GDALGetDataTypeName(type) +
                         " (expected a real integer or floating-point type)");
+  CheckClaimedSize(path, ds.get(), r.driver, type);
 
   // Geotransform and CRS.
   double gt[6];
@@ -314,9 +354,11 @@ HeightField LoadDtm(const std::string& path, const DtmLoadOptions& options, DtmL
   if (w.cols < 3 || w.rows < 3)
     FileError(path, "the crop keeps only " + std::to_string(w.cols) + "x" + std::to_string(w.rows) +
                         " px; at least 3x3 are needed");
-  if (static_cast<long long>(w.cols) * w.rows > std::numeric_limits<int>::max())
+  if (static_cast<long long>(w.cols) * w.rows > kDtmMaxWindowCells)
     FileError(path, "the window of " + std::to_string(w.cols) + "x" + std::to_string(w.rows) +
-                        " px is too large; crop it (crop_m or crop_pixels)");
+                        " px exceeds the limit of " + std::to_string(kDtmMaxWindowCells) +
+                        " samples (kDtmMaxWindowCells); crop it (terrain.dtm.crop_m, or "
+                        "DtmLoadOptions::crop_m / crop_pixels)");
 
   std::vector<double> raw(static_cast<std::size_t>(w.cols) * w.rows);
   if (GDALRasterIO(band, GF_Read, w.first_col, w.first_row, w.cols, w.rows, raw.data(), w.cols,

@@ -36,10 +36,17 @@
 // also catches the other PDS special constants, all near -3.4e38). The HeightField then fills
 // or keeps them per height_field.fill (see terrain/height_field.h).
 //
+// Resource bounds, checked before anything is allocated or read: the raster's claimed size
+// (RasterXSize x RasterYSize x bytes per sample) must fit the bytes of its file(s) (all of
+// GDALGetFileList): an uncompressed format (PDS3, ISIS, ENVI/EHdr, an uncompressed GeoTIFF) must
+// hold at least that many bytes, any other at least 1/kDtmMaxCompressionRatio of them, so a short
+// file whose label claims 100000 x 100000 floats is refused as truncated instead of allocating
+// 80 GB; and the window read may hold at most kDtmMaxWindowCells samples (crop a larger raster).
+//
 // Errors: bad options -> std::invalid_argument naming the field; anything about the file
-// (missing, unreadable, truncated, corrupt, unsupported band type, crop outside the raster,
-// fewer than 3x3 pixels, every sample no-data) -> std::runtime_error with the path and what
-// went wrong (including GDAL's own message).
+// (missing, unreadable, truncated, corrupt, claimed size beyond the file or the cell limit,
+// unsupported band type, crop outside the raster, fewer than 3x3 pixels, every sample no-data)
+// -> std::runtime_error with the path and what went wrong (including GDAL's own message).
 #pragma once
 
 #include <optional>
@@ -50,6 +57,13 @@
 #include "terrain/height_field.h"
 
 namespace roverhm {
+
+// Most samples LoadDtm reads at once: 2^26 (8192 x 8192), about 2.5 GB with the HeightField's
+// working arrays (~40 bytes per node); HiRISE DTMs above it are loaded through a crop.
+inline constexpr long long kDtmMaxWindowCells = 1LL << 26;
+// Largest claimed-to-file size ratio accepted for compressed or virtual formats (DEFLATE peaks
+// near 1000:1 on constant data; real DTMs compress 2-4:1).
+inline constexpr double kDtmMaxCompressionRatio = 1.0e4;
 
 // A window of raster pixels: columns (samples) from the west edge, rows (lines) from the top.
 struct DtmPixelWindow {

@@ -58,8 +58,7 @@ void Calibrate(CalibrateOptions o) {
   const bool quiet = o.study.quiet, quick = o.study.quick;
   const std::string& study_path = o.study.study_path;
   if (o.report_dir.empty()) o.report_dir = "results/calibration";
-  if (fs::exists(o.out_path) && !o.force)
-    throw std::runtime_error("--out " + o.out_path + " exists (use --force to overwrite)");
+  CheckOutputFile("--out", o.out_path, o.force);  // before the ensemble, not after it
   PrepareOutputDirectory(o.report_dir, o.force);
   const HealthMonitorParams start = spec.CommonMonitor("calibrate");
 

@@ -12,6 +12,7 @@
 
 #include "calibration/observer_identification.h"
 #include "studies/io/atomic_file.h"
+#include "studies/io/exit_codes.h"
 #include "studies/io/number_format.h"
 
 namespace roverhm {
@@ -32,8 +33,9 @@ struct IdentifyOptions {
 void Identify(IdentifyOptions o) {
   RunConfig config;
   if (!o.config_path.empty()) config = LoadRunConfig(o.config_path);
-  if (fs::exists(o.out_path) && !o.force)
-    throw std::runtime_error("--out " + o.out_path + " exists (use --force to overwrite)");
+  // Output paths first: a wrong --out must not wait for the fit.
+  CheckOutputFile("--out", o.out_path, o.force);
+  if (!o.report_path.empty()) CheckOutputDirectory("--report", o.report_path);
   o.id.fit_mass = o.id.fit_resistance = o.id.fit_torque = o.id.fit_friction = false;
   for (const std::string& f : o.fit) {
     if (f == "mass") o.id.fit_mass = true;
@@ -44,14 +46,28 @@ void Identify(IdentifyOptions o) {
   }
   o.id.speed_noise_m_s = config.sensors.speed_noise_m_s;
   o.id.yaw_rate_noise_rad_s = config.sensors.yaw_rate_noise_rad_s;
-  const DriveLog log = DriveLogFromSeries(TimeSeries::LoadCsv(o.log_path), config.sample_period_s, o.duration_s);
+  DriveLog log;
+  try {
+    log = DriveLogFromSeries(TimeSeries::LoadCsv(o.log_path), config.sample_period_s, o.duration_s);
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    // LoadCsv's messages start with the path already.
+    throw std::invalid_argument(what.rfind(o.log_path, 0) == 0 ? what : o.log_path + ": " + what);
+  }
   std::fprintf(stderr, "identify: %zu samples (%.1f s) from %s\n", log.t_s.size(),
                log.t_s.back() - log.t_s.front(), o.log_path.c_str());
-  const ObserverIdentification id = IdentifyObserver(log, config, o.id);
+  ObserverIdentification id;
+  try {
+    id = IdentifyObserver(log, config, o.id);
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    if (what.rfind("drive log", 0) != 0) throw;  // about the config or the options
+    throw std::invalid_argument(o.log_path + ": " + what);
+  }
 
   std::ostringstream md;
   md << "# Observer identification: " << o.log_path << "\n\n" << id.samples << " samples; "
-     << id.summary.BriefReport() << "\n\n| factor | identified (× current model) | 95% interval | observer mismatch after |\n"
+     << id.summary.BriefReport() << "\n\nVerdict: " << id.verdict << "\n\n| factor | identified (× current model) | 95% interval | observer mismatch after |\n"
      << "|---|---|---|---|\n";
   const double after[4] = {id.mismatch.mass_scale, id.mismatch.motor_resistance_scale,
                            id.mismatch.motor_torque_scale, id.mismatch.friction_scale};
@@ -71,6 +87,8 @@ void Identify(IdentifyOptions o) {
   js["rms"] = {{"speed_before_m_s", id.rms_speed_before_m_s}, {"speed_after_m_s", id.rms_speed_after_m_s},
                {"yaw_rate_before_rad_s", id.rms_yaw_rate_before_rad_s}, {"yaw_rate_after_rad_s", id.rms_yaw_rate_after_rad_s}};
   js["solver"] = id.summary.BriefReport();
+  js["identified"] = id.identified;
+  js["verdict"] = id.verdict;
 
   std::ostringstream y;
   y << "# roverhm identify " << o.log_path << (o.config_path.empty() ? "" : " " + o.config_path) << "\n";
@@ -78,7 +96,7 @@ void Identify(IdentifyOptions o) {
     if (f.fitted)
       y << "#   " << f.name << " x " << FormatNumber(f.value) << "  95% [" << FormatNumber(f.uncertainty.lower) << ", "
         << FormatNumber(f.uncertainty.upper) << "]\n";
-  y << "# " << id.summary.BriefReport() << "\n"
+  y << "# " << id.summary.BriefReport() << "\n# " << id.verdict << "\n"
     << "observer:\n  mismatch:\n    mass_scale: " << std::setprecision(17) << id.mismatch.mass_scale
     << "\n    motor_resistance_scale: " << id.mismatch.motor_resistance_scale
     << "\n    motor_torque_scale: " << id.mismatch.motor_torque_scale
@@ -91,6 +109,9 @@ void Identify(IdentifyOptions o) {
     WriteFileAtomically(o.report_path + "/summary.json", js.dump(2) + "\n");
   }
   std::cout << md.str() << "identify: wrote " << o.out_path << "\n";
+  if (!id.identified)
+    throw WorkFailedError("identify: " + o.log_path + ": " + id.verdict + " (" + o.out_path +
+                          " written for inspection, do not use it as a calibration)");
 }
 
 }  // namespace

@@ -114,8 +114,7 @@ void Tune(TuneOptions o) {
   const std::string& study_path = o.study.study_path;
   const std::string& config_path = o.study.config_path;
   if (o.report_dir.empty()) o.report_dir = "results/tuning";
-  if (fs::exists(o.out_path) && !o.force)
-    throw std::runtime_error("--out " + o.out_path + " exists (use --force to overwrite)");
+  CheckOutputFile("--out", o.out_path, o.force);  // before the ensemble, not after it
   PrepareOutputDirectory(o.report_dir, o.force);
   const DetectorKind detector = ParseDetectorKind(o.detector, "--detector");
   const HealthMonitorParams start = spec.CommonMonitor("tune");

@@ -1,11 +1,15 @@
 #include "studies/montecarlo/montecarlo_command.h"
 
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "studies/io/atomic_file.h"
+#include "studies/io/directory_lock.h"
+#include "studies/io/exit_codes.h"
 #include "studies/montecarlo/result_store.h"
 #include "studies/montecarlo/study_options.h"
 #include "studies/montecarlo/study_report.h"
@@ -42,27 +46,40 @@ std::vector<std::string> LeftoverShards(const std::string& dir) {
   return out;
 }
 
-// Rank 0: creates or reopens the store and checks it belongs to this study. Returns the store.
+// A stored study must have been written by this study definition (study file, base config,
+// --config overlay: the fingerprint), whatever reads it (`flag`: --resume, --report-only).
+void CheckFingerprint(const ResultStore& store, const StudySpec& spec, const std::string& flag) {
+  const std::string fp = store.GetMeta("fingerprint");
+  if (!fp.empty() && fp != spec.Fingerprint())
+    throw std::runtime_error(store.path() + " was written by a different study definition (fingerprint " +
+                             fp + ", this study " + spec.Fingerprint() + "): " + flag +
+                             " needs the same study file, base config and --config; use another --out" +
+                             (flag == "--resume" ? " or --force" : ""));
+}
+
+// Rank 0, holding the directory lock: creates or reopens the store and checks it belongs to
+// this study. Returns the store.
 std::unique_ptr<ResultStore> PrepareStore(const MonteCarloOptions& o, const StudySpec& spec) {
   const std::string store_path = StorePath(o.out_dir);
   const bool exists = fs::exists(store_path);
   if (exists && !o.resume) {
     if (!o.force)
-      throw std::runtime_error("--out " + o.out_dir +
+      throw OutputRefusedError("--out " + o.out_dir +
                                " already holds a study (use --resume to continue it, --force to start over)");
     for (const std::string& s : LeftoverShards(o.out_dir))
       for (const char* suf : {"", "-wal", "-shm"}) fs::remove(s + suf);
     for (const char* suf : {"", "-wal", "-shm"}) fs::remove(store_path + suf);
   }
-  // Creates the directory or checks it is writable; a directory without a store may hold an
-  // earlier report (e.g. the committed results/montecarlo/paper/), which the new one replaces.
+  // A directory without a store may hold an earlier report (e.g. the committed
+  // results/montecarlo/paper/) or anything else: only --force lets the study write there.
+  if (!exists && !o.force && DirectoryHoldsOutputs(o.out_dir))
+    throw OutputRefusedError("--out " + o.out_dir +
+                             " is not empty and holds no study (use --force to write the study there, "
+                             "replacing its report files, or another --out)");
+  // Checks the directory is writable (the lock has created it).
   if (!fs::exists(store_path)) PrepareOutputDirectory(o.out_dir, true);
   auto store = std::make_unique<ResultStore>(store_path);
-  const std::string fp = store->GetMeta("fingerprint");
-  if (!fp.empty() && fp != spec.Fingerprint())
-    throw std::runtime_error(store_path + " was written by a different study definition (fingerprint " +
-                             fp + ", this study " + spec.Fingerprint() +
-                             "): --resume needs the same study file and base config; use another --out or --force");
+  CheckFingerprint(*store, spec, "--resume");
   store->SetMeta("fingerprint", spec.Fingerprint());
   store->SetMeta("source", spec.source);
   store->SetMeta("seed", std::to_string(spec.seed));
@@ -74,6 +91,7 @@ std::unique_ptr<ResultStore> PrepareStore(const MonteCarloOptions& o, const Stud
   return store;
 }
 
+// Writes the report; then a study none of whose stored runs is ok did not do its work (exit 2).
 void WriteReport(const ResultStore& store, const StudySpec& spec, const std::string& dir,
                  bool quiet) {
   const std::vector<RunRecord> runs = store.LoadAll();
@@ -83,9 +101,20 @@ void WriteReport(const ResultStore& store, const StudySpec& spec, const std::str
   if (!quiet) std::cout << report.ToMarkdown();
   std::cout << "montecarlo: report in " << dir << "/ (summary.md, summary.csv, summary.json, runs.csv, "
             << "roc, health, delay plots); store " << StorePath(dir) << "\n";
+  std::map<std::string, long> statuses;
+  for (const RunRecord& r : runs) ++statuses[r.status];
+  if (runs.empty() || statuses.count("ok")) return;
+  std::string counts;
+  for (const auto& [status, n] : statuses) counts += (counts.empty() ? "" : ", ") + status + " " + std::to_string(n);
+  throw WorkFailedError("montecarlo: every one of the " + std::to_string(runs.size()) +
+                        " stored runs failed or was invalid (" + counts + "); see " + dir +
+                        "/runs.csv for each run's reason");
 }
 
 void MonteCarlo(MonteCarloOptions o) {
+  if (o.resume && o.force)
+    throw std::invalid_argument("--resume and --force contradict each other: --resume continues the "
+                                "study stored in --out, --force discards it; give one");
   const StudySpec spec = o.study.Load();
   if (o.config_of >= 0) {
     std::cout << WriteRunConfig(MakeStudyRun(spec, static_cast<uint64_t>(o.config_of)).config);
@@ -96,23 +125,29 @@ void MonteCarlo(MonteCarloOptions o) {
   const bool quiet = o.study.quiet;
   if (o.report_only) {
     if (!fs::exists(StorePath(o.out_dir))) throw std::runtime_error("--report-only: no study in " + o.out_dir);
+    const DirectoryLock lock("--out", o.out_dir);
+    RemoveStaleTemporaries(o.out_dir);
     ResultStore store(StorePath(o.out_dir));
+    CheckFingerprint(store, spec, "--report-only");
     WriteReport(store, spec, o.out_dir, quiet);
     return;
   }
 
   MpiWorld world;
+  std::unique_ptr<DirectoryLock> lock;  // rank 0 writes the directory for the whole command
   std::unique_ptr<ResultStore> main_store;
-  std::string error;
+  std::exception_ptr prepare_error;  // rethrown as is: its type carries the exit code
   if (world.rank() == 0) {
     try {
+      lock = std::make_unique<DirectoryLock>("--out", o.out_dir);
+      RemoveStaleTemporaries(o.out_dir);
       main_store = PrepareStore(o, spec);
-    } catch (const std::exception& e) {
-      error = e.what();
+    } catch (const std::exception&) {
+      prepare_error = std::current_exception();
     }
   }
-  if (!world.AllOk(error.empty())) {
-    if (!error.empty()) throw std::runtime_error(error);
+  if (!world.AllOk(prepare_error == nullptr)) {
+    if (prepare_error) std::rethrow_exception(prepare_error);
     throw std::runtime_error("rank 0 could not prepare the result store");
   }
   if (!main_store) main_store = std::make_unique<ResultStore>(StorePath(o.out_dir));
@@ -128,7 +163,7 @@ void MonteCarlo(MonteCarloOptions o) {
   eo.progress = !quiet && world.rank() == 0;
   eo.label = world.size() > 1 ? "montecarlo rank 0" : "montecarlo";
   StudyExecution ex;
-  error.clear();
+  std::string error;
   try {
     if (world.size() > 1) {
       ResultStore shard(ShardPath(o.out_dir, world.rank()));
@@ -172,9 +207,13 @@ void AddMonteCarloCommand(CLI::App& app) {
       "`mpirun -np N` the runs are split across ranks.");
   AddStudySelectionOptions(cmd, o->study, "Study file (YAML; see README 'Monte Carlo studies')");
   cmd->add_option("--out", o->out_dir, "Study directory (default results/montecarlo/<study name>)");
-  cmd->add_flag("--resume", o->resume, "Continue the study stored in --out: run only the missing runs");
-  cmd->add_flag("--force", o->force, "Discard a study already stored in --out and start over");
-  cmd->add_flag("--report-only", o->report_only, "Only (re)write the report from the stored runs");
+  cmd->add_flag("--resume", o->resume,
+                "Continue the study stored in --out (same study definition): run only the missing runs");
+  cmd->add_flag("--force", o->force,
+                "Discard a study already stored in --out and start over, or write into a non-empty "
+                "--out that holds no study (not with --resume)");
+  cmd->add_flag("--report-only", o->report_only,
+                "Only (re)write the report from the runs stored in --out (same study definition)");
   cmd->add_option("--config-of", o->config_of,
                   "Print the resolved run configuration of run INDEX (YAML for `roverhm run`) and exit")
       ->check(CLI::NonNegativeNumber);

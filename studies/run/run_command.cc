@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <memory>
 
+#include "studies/io/atomic_file.h"
+#include "studies/io/directory_lock.h"
+#include "studies/io/exit_codes.h"
 #include "studies/io/progress.h"
 #include "studies/plot/gnuplot.h"
 #include "studies/run/run_flags.h"
@@ -109,6 +112,27 @@ void Report(const RunResult& r, const std::string& out) {
   std::printf("wrote %s/timeseries.csv and %s/summary.json\n", out.c_str(), out.c_str());
 }
 
+// The exit-code decision (studies/io/exit_codes.h), taken after the outputs are written (the
+// timeseries of a failed run shows where it failed): a solver failure, or a mission stopped at
+// its first sample (it could not start, e.g. a start pose off the terrain), fails the command.
+void ThrowIfWorkFailed(const char* command, const RunResult& r, const std::string& out) {
+  if (!r.ok())
+    throw WorkFailedError(std::string(command) + ": the solver failed (" + r.BriefReport() +
+                          "); " + out + "/ holds the run up to the failure");
+  if (r.report.status != HybridStatus::kCompleted && r.series.RowCount() <= 1)
+    throw WorkFailedError(std::string(command) + ": the mission could not start (" +
+                          r.BriefReport() + ")");
+}
+
+// Locks --out for this process (studies/io/directory_lock.h), drops temporaries left by a
+// killed run, then applies the usual non-empty / --force rule.
+std::unique_ptr<DirectoryLock> LockOutputDirectory(const RunFlags& flags) {
+  auto lock = std::make_unique<DirectoryLock>("--out", flags.out_dir);
+  RemoveStaleTemporaries(flags.out_dir);
+  PrepareOutputDirectory(flags.out_dir, flags.force);
+  return lock;
+}
+
 }  // namespace
 
 void AddRunCommand(CLI::App& app) {
@@ -121,10 +145,11 @@ void AddRunCommand(CLI::App& app) {
     if (config.observer == ObserverMode::kNone)
       throw std::invalid_argument("--observer none: `run` needs an observer (use `simulate` "
                                   "for the plant alone)");
-    PrepareOutputDirectory(flags->out_dir, flags->force);
+    const auto lock = LockOutputDirectory(*flags);
     RunResult r = Execute(config, flags->quiet, nullptr);
     WriteRunOutputs(r, config, flags->out_dir);
     Report(r, flags->out_dir);
+    ThrowIfWorkFailed("run", r, flags->out_dir);
   });
 }
 
@@ -136,13 +161,14 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->callback([flags]() {
     RunConfig config = flags->Resolve();
     config.observer = ObserverMode::kNone;
-    PrepareOutputDirectory(flags->out_dir, flags->force);
+    const auto lock = LockOutputDirectory(*flags);
     const std::shared_ptr<const Terrain> terrain = BuildTerrain(config.terrain);
     RunResult r = Execute(config, flags->quiet, terrain);
     WriteRunOutputs(r, config, flags->out_dir);
     RenderPathPlot(r, config, *terrain, flags->out_dir + "/path");
     Report(r, flags->out_dir);
     std::printf("wrote %s/path.png and %s/path.svg\n", flags->out_dir.c_str(), flags->out_dir.c_str());
+    ThrowIfWorkFailed("simulate", r, flags->out_dir);
   });
 }
 

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "studies/io/atomic_file.h"
+#include "studies/io/exit_codes.h"
 #include "studies/io/yaml_json.h"
 
 namespace roverhm {
@@ -76,8 +77,8 @@ void PrepareOutputDirectory(const std::string& dir, bool force) {
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec))
       throw std::runtime_error("--out " + dir + ": exists and is not a directory");
-    if (!fs::is_empty(dir, ec) && !force)
-      throw std::runtime_error("--out " + dir +
+    if (DirectoryHoldsOutputs(dir) && !force)
+      throw OutputRefusedError("--out " + dir +
                                ": directory exists and is not empty (use --force to overwrite)");
   } else {
     fs::create_directories(dir, ec);

@@ -15,10 +15,20 @@ endif()
 option(ROVERHM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ROVERHM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(ROVERHM_WERROR "Treat compiler warnings as errors" ON)
+option(ROVERHM_FUZZ "Build the libFuzzer targets tests/fuzz/*_fuzzer.cc (clang only)" OFF)
 
 if(ROVERHM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Fuzzing: every layer instrumented for coverage and ASan, the targets linked with libFuzzer.
+if(ROVERHM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ROVERHM_FUZZ needs clang (libFuzzer): CC=clang-14 CXX=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -34,6 +44,9 @@ find_package(Threads REQUIRED)
 
 # Warnings for our own targets only.
 set(ROVERHM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")  # the fuzz build: -Wshadow=local is GCC's spelling
+  list(REMOVE_ITEM ROVERHM_WARNINGS -Wshadow=local)
+endif()
 if(ROVERHM_WERROR)
   list(APPEND ROVERHM_WARNINGS -Werror)
 endif()

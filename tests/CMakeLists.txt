@@ -34,6 +34,8 @@ roverhm_test(integrators integrators LABELS integrators LIBS roverhm_integrators
 roverhm_test(mission mission LABELS mission EXCLUDE runs LIBS roverhm_mission)
 roverhm_test(calibration calibration LABELS calibration LIBS roverhm_calibration)
 roverhm_test(studies studies LABELS studies LIBS roverhm_studies)
+# The seeded mutation loop over the YAML and DTM readers (tests/fuzz/*_test.cc).
+roverhm_test(fuzz fuzz LABELS fuzz LIBS roverhm_studies)
 # Whole missions and the command line as a process (kill/resume, mpirun: needs the roverhm
 # executable) run in the release build only: under the sanitizers they take minutes and the
 # mpirun test cannot run, so the asan build does not define them at all.
@@ -41,4 +43,16 @@ if(NOT ROVERHM_SANITIZE)
   roverhm_test(simulation mission/runs LABELS simulation LIBS roverhm_mission)
   roverhm_test(cli cli LABELS cli LIBS roverhm_studies)
   add_dependencies(roverhm_cli_test roverhm)
+endif()
+
+# libFuzzer targets (README "Fuzzing"): -DROVERHM_FUZZ=ON with clang, which instruments every
+# layer with -fsanitize=fuzzer-no-link,address (top-level CMakeLists.txt).
+if(ROVERHM_FUZZ)
+  foreach(_reader yaml_reader dtm_reader)
+    add_executable(roverhm_${_reader}_fuzzer fuzz/${_reader}_fuzzer.cc)
+    target_compile_options(roverhm_${_reader}_fuzzer PRIVATE ${ROVERHM_WARNINGS} -fsanitize=fuzzer)
+    target_link_options(roverhm_${_reader}_fuzzer PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(roverhm_${_reader}_fuzzer PRIVATE roverhm_studies)
+    set_target_properties(roverhm_${_reader}_fuzzer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  endforeach()
 endif()

@@ -250,6 +250,44 @@ TEST_F(DtmLoaderTest, TruncatedPds3GivesClearError) {
   ExpectRuntimeError([&] { LoadDtm(path); }, {path, "truncated or corrupt"});
 }
 
+TEST_F(DtmLoaderTest, ClaimedSizeBeyondTheFileIsRefusedBeforeAllocation) {
+  // The label claims 100000 x 100000 float32 samples (40 GB); the file holds 10 bytes of data.
+  Pds3Image image;
+  image.lines = image.samples = 100000;
+  image.bits = {Bits(1.0f), Bits(2.0f), Bits(3.0f)};
+  image.data_bytes_to_write = 10;
+  const std::string path = Path("huge_claim.IMG");
+  WritePds3(path, image);
+  ExpectRuntimeError([&] { LoadDtm(path); },
+                     {path, "claims a 100000x100000 px raster of Float32", "truncated or corrupt"});
+}
+
+TEST_F(DtmLoaderTest, WindowAboveTheCellLimitIsRefused) {
+  // A VRT (a virtual format: bounded by kDtmMaxCompressionRatio, not by its bytes) mosaicking a
+  // 100 x 100 PDS3 image into a raster one line larger than kDtmMaxWindowCells allows.
+  Pds3Image image;
+  image.lines = image.samples = 100;
+  image.map_projection = false;
+  for (int k = 0; k < 100 * 100; ++k) image.bits.push_back(Bits(static_cast<float>(k % 7)));
+  WritePds3(Path("source.IMG"), image);
+  const std::string path = Path("mosaic.vrt");
+  std::ofstream(path) << "<VRTDataset rasterXSize=\"8192\" rasterYSize=\"8193\">\n"
+                      << "  <GeoTransform>0, 1, 0, 0, 0, -1</GeoTransform>\n"
+                      << "  <VRTRasterBand dataType=\"Float32\" band=\"1\"><SimpleSource>\n"
+                      << "    <SourceFilename relativeToVRT=\"1\">source.IMG</SourceFilename><SourceBand>1</SourceBand>\n"
+                      << "    <SrcRect xOff=\"0\" yOff=\"0\" xSize=\"100\" ySize=\"100\"/>"
+                      << "<DstRect xOff=\"0\" yOff=\"0\" xSize=\"100\" ySize=\"100\"/>\n"
+                      << "  </SimpleSource></VRTRasterBand>\n</VRTDataset>\n";
+  ASSERT_GT(4.0 * 100 * 100, 4.0 * 8192 * 8193 / kDtmMaxCompressionRatio);  // passes the size bound
+  ExpectRuntimeError([&] { LoadDtm(path); }, {path, "8192x8193 px exceeds the limit", "crop"});
+  // A crop within the limit loads.
+  DtmLoadOptions o;
+  o.crop_pixels = DtmPixelWindow{0, 0, 8, 8};
+  const HeightField f = LoadDtm(path, o);
+  EXPECT_EQ(f.Geometry().rows, 8);
+  EXPECT_EQ(f.Geometry().cols, 8);
+}
+
 TEST_F(DtmLoaderTest, CorruptOrMissingFileGivesClearError) {
   const std::string garbage = Path("garbage.IMG");
   std::ofstream(garbage) << "this is not a PDS label\r\nnor anything GDAL reads\r\n";

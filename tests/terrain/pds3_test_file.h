@@ -88,7 +88,7 @@ inline std::string Pds3Bytes(const Pds3Image& image) {
   return bytes + data;
 }
 
-inline inline std::string Pds3Bytes(const Pds3Image& image) {
+inline void WritePds3(const std::string& path, const Pds3Image& image) {
   std::ofstream(path, std::ios::binary) << Pds3Bytes(image);
 }
 

@@ -1,0 +1,126 @@
+// Output protection in-process: atomic writes, stale temporaries, early output-path checks and
+// the directory lock (the process-level behaviour is tests/cli/hardening_cli_test.cc).
+#include "studies/io/atomic_file.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "studies/io/directory_lock.h"
+#include "studies/io/exit_codes.h"
+
+namespace roverhm {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// A pid beyond Linux's pid_max (2^22): never a live process.
+const std::string kDeadPid = "999999999";
+
+class OutputProtection : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(ROVERHM_BINARY_DIR) / "studies_io_test_files" / info->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+std::string Slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST_F(OutputProtection, TemporaryNamesAreRecognised) {
+  EXPECT_TRUE(IsAtomicTemporaryName("summary.json.tmp.1234"));
+  EXPECT_TRUE(IsAtomicTemporaryName("summary.json.tmp.1234.7"));
+  EXPECT_FALSE(IsAtomicTemporaryName("summary.json"));
+  EXPECT_FALSE(IsAtomicTemporaryName("notes.tmp.txt"));
+  EXPECT_FALSE(IsAtomicTemporaryName("a.tmp."));
+  EXPECT_FALSE(IsAtomicTemporaryName("a.tmp.12x"));
+  EXPECT_FALSE(IsAtomicTemporaryName(".tmp.12"));
+}
+
+TEST_F(OutputProtection, AtomicWriteReplacesAndLeavesNoTemporary) {
+  const std::string p = Path("out.txt");
+  WriteFileAtomically(p, "one");
+  WriteFileAtomically(p, "two");
+  EXPECT_EQ(Slurp(p), "two");
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_FALSE(IsAtomicTemporaryName(e.path().filename().string())) << e.path();
+  EXPECT_THROW(WriteFileAtomically(Path("missing/out.txt"), "x"), std::runtime_error);
+}
+
+TEST_F(OutputProtection, StaleTemporariesAreRemovedAndLiveOnesKept) {
+  const std::string stale = Path("a.csv.tmp." + kDeadPid + ".0");
+  const std::string old_style = Path("b.csv.tmp." + kDeadPid);
+  const std::string live = Path("c.csv.tmp." + std::to_string(::getpid()) + ".0");  // ours: in flight
+  for (const std::string& p : {stale, old_style, live}) std::ofstream(p) << "partial";
+  EXPECT_FALSE(DirectoryHoldsOutputs(dir_.string())) << "temporaries are not outputs";
+  EXPECT_EQ(RemoveStaleTemporaries(dir_.string()), 2);
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_FALSE(fs::exists(old_style));
+  EXPECT_TRUE(fs::exists(live));
+  std::ofstream(Path("result.csv")) << "x";
+  EXPECT_TRUE(DirectoryHoldsOutputs(dir_.string()));
+  EXPECT_EQ(RemoveStaleTemporaries(Path("no_such_dir")), 0);
+}
+
+TEST_F(OutputProtection, OutputFileChecksNameTheFlag) {
+  EXPECT_NO_THROW(CheckOutputFile("--out", Path("new.yaml"), false));
+  EXPECT_NO_THROW(CheckOutputFile("--out", Path("not/yet/created.yaml"), false));
+  std::ofstream(Path("exists.yaml")) << "x";
+  EXPECT_THROW(CheckOutputFile("--out", Path("exists.yaml"), false), OutputRefusedError);
+  EXPECT_NO_THROW(CheckOutputFile("--out", Path("exists.yaml"), true));
+  try {
+    CheckOutputFile("--out", dir_.string(), true);
+    ADD_FAILURE() << "a directory accepted as --out file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--out"));
+    EXPECT_THAT(e.what(), HasSubstr("is a directory"));
+  }
+  EXPECT_THROW(CheckOutputFile("--out", Path("exists.yaml") + "/x.yaml", false), std::runtime_error);
+  EXPECT_THROW(CheckOutputFile("--out", "/proc/roverhm.yaml", false), std::runtime_error);
+  EXPECT_NO_THROW(CheckOutputDirectory("--report", Path("report/sub")));
+  EXPECT_THROW(CheckOutputDirectory("--report", Path("exists.yaml")), std::runtime_error);
+  EXPECT_THROW(CheckOutputDirectory("--report", "/proc/roverhm_report"), std::runtime_error);
+}
+
+TEST_F(OutputProtection, DirectoryLockIsExclusiveAndReleased) {
+  const std::string d = Path("locked");
+  {
+    const DirectoryLock first("--out", d);  // creates the directory
+    EXPECT_TRUE(fs::exists(first.path()));
+    EXPECT_FALSE(DirectoryHoldsOutputs(d)) << "the lock file is not an output";
+    try {
+      const DirectoryLock second("--out", d);  // another open file description: refused
+      ADD_FAILURE() << "second lock acquired";
+    } catch (const OutputRefusedError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("--out " + d + " is being written by another roverhm process (pid " +
+                                      std::to_string(::getpid()) + ")"));
+    }
+  }
+  EXPECT_FALSE(fs::exists(d + "/" + DirectoryLock::kFileName));
+  EXPECT_NO_THROW(DirectoryLock("--out", d));
+  std::ofstream(Path("file")) << "x";
+  EXPECT_THROW(DirectoryLock("--out", Path("file")), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace roverhm

@@ -29,13 +29,21 @@ const char* const kFactorNames[kFactors] = {"mass_scale", "motor_resistance_scal
 // The rover driven open loop by the logged voltages; records u, r at every sample.
 class LoggedDrive final : public HybridSystem {
  public:
-  LoggedDrive(std::shared_ptr<const RoverModel> model, const DriveLog& log)
-      : plant_(std::move(model)), log_(log) {}
+  LoggedDrive(std::shared_ptr<const RoverModel> model, std::shared_ptr<const Terrain> terrain,
+              const DriveLog& log)
+      : plant_(std::move(model)), terrain_(std::move(terrain)), log_(log) {}
   std::vector<double> u, r;
 
   double SamplePeriod() const override { return log_.sample_period_s; }
   DiscreteOutcome OnSample(long k, double, Eigen::Ref<Eigen::VectorXd> x) override {
     if (k >= static_cast<long>(log_.t_s.size())) return DiscreteOutcome::Stop("end of log");
+    // Off the terrain the contact forces vanish and the fit would explain a falling rover.
+    if (!terrain_->Sample(x[RoverState::kX], x[RoverState::kY]).valid) {
+      std::ostringstream os;
+      os << "the rover left the terrain at sample " << k << " (x = " << x[RoverState::kX]
+         << " m, y = " << x[RoverState::kY] << " m)";
+      return DiscreteOutcome::Stop(os.str());
+    }
     u.push_back(x[RoverState::kU]);
     r.push_back(x[RoverState::kR]);
     plant_.SetInputs(RoverInputs::Sides(log_.v_left_V[k], log_.v_right_V[k]));
@@ -55,6 +63,7 @@ class LoggedDrive final : public HybridSystem {
 
  private:
   RoverPlantSystem plant_;
+  std::shared_ptr<const Terrain> terrain_;
   const DriveLog& log_;
 };
 
@@ -73,7 +82,7 @@ RoverParameters Scaled(RoverParameters p, const double* f) {
 bool Simulate(const DriveLog& log, const RoverParameters& p, std::shared_ptr<const Terrain> terrain,
               double rtol, std::vector<double>& u, std::vector<double>& r, std::string* why = nullptr) {
   auto model = std::make_shared<const RoverModel>(p, terrain);
-  LoggedDrive drive(model, log);
+  LoggedDrive drive(model, terrain, log);
   RoverWorkspace ws;
   Eigen::VectorXd x;
   try {

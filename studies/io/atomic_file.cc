@@ -55,9 +55,16 @@ void CheckWritableDirectory(const std::string& flag, const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw std::runtime_error(flag + ": '" + dir.string() + "' is not a directory");
-  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+  // access(2) says yes to root on /proc or a read-only mount: create (and remove) a probe file.
+  const fs::path probe = dir / (".roverhm-write-probe." + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0 && errno != EEXIST)
     throw std::runtime_error(flag + ": directory '" + dir.string() + "' is not writable: " +
                              std::strerror(errno));
+  if (fd >= 0) {
+    ::close(fd);
+    ::unlink(probe.c_str());
+  }
 }
 
 }  // namespace

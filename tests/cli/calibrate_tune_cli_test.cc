@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mission/run_config.h"
+#include "studies/io/exit_codes.h"
 
 namespace roverhm {
 namespace {
@@ -63,7 +64,7 @@ TEST(CalibrateTuneCli, CalibrationAndTuningFilesAreWrittenAndAccepted) {
   const nlohmann::json cj = nlohmann::json::parse(std::ifstream(d / "cal" / "summary.json"));
   EXPECT_EQ(cj["parameters"].size(), 7u);
   // Without --force an existing calibration file is kept.
-  EXPECT_EQ(RunRoverhm("calibrate " + study + " --out " + cal + " --quiet"), 1);
+  EXPECT_EQ(RunRoverhm("calibrate " + study + " --out " + cal + " --quiet"), kExitRefused);
 
   // 12 runs: the Wilson upper bound of 0/12 false alarms is 0.243, so alpha 0.3 is attainable.
   ASSERT_EQ(RunRoverhm("tune " + study + " --config " + cal + " --alpha 0.3 --pareto 0.3,0.5 --max-evals 40 --out " +

@@ -263,9 +263,9 @@ TEST_F(HardeningCli, IdentifyNamesTheColumnAndCause) {
     std::stringstream h(lines[0]);
     for (std::string f; std::getline(h, f, ',');) header.push_back(f);
   }
-  auto column = [&](const std::string& name) {
+  auto column = [&](const std::string& name) {  // header fields are "name [unit]"
     for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return i;
+      if (header[i].substr(0, header[i].find(" [")) == name) return i;
     ADD_FAILURE() << "no column " << name;
     return size_t{0};
   };
@@ -287,17 +287,16 @@ TEST_F(HardeningCli, IdentifyNamesTheColumnAndCause) {
     }
     return Write(name, text);
   };
-  const size_t first_data = lines[1].find_first_not_of("0123456789.-+eE,naN") == std::string::npos ? 1 : 2;
+  const size_t first_data = 1;  // one header line (units in brackets)
   struct Case {
     std::string file, expect;
   };
   const std::vector<Case> cases = {
-      {edited("renamed.csv", 0, column("v_left"), "v_links"), "no column 'v_left'"},
+      {edited("renamed.csv", 0, column("v_left"), "v_links [V]"), "no column 'v_left'"},
       {edited("backwards.csv", first_data + 5, column("t"), "0"), "column 't' is not increasing at sample 5"},
       {edited("volts.csv", first_data + 3, column("v_right"), "240"), "column v_right = 240"},
-      {edited("nan.csv", first_data + 4, column("speed_meas"), "nan"), "column speed_meas is not finite at sample 4"},
-      {Write("one_row.csv", lines[0] + "\n" + (first_data == 2 ? lines[1] + "\n" : "") + lines[first_data] + "\n"),
-       "column 't' has 1 rows"},
+      {edited("nan.csv", first_data + 4, column("speed_meas"), ""), "column speed_meas is not finite at sample 4"},
+      {Write("one_row.csv", lines[0] + "\n" + lines[first_data] + "\n"), "column 't' has 1 rows"},
   };
   for (const Case& c : cases) {
     const Outcome r = Roverhm("identify " + c.file + " --out " + Path("observer.yaml") + " --force");

@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "studies/io/exit_codes.h"
 #include "studies/montecarlo/result_store.h"
 #include "studies/montecarlo/study_runner.h"
 #include "studies/montecarlo/study_spec.h"
@@ -113,7 +114,7 @@ TEST(MonteCarloCli, KilledStudyResumesToTheUninterruptedResult) {
   EXPECT_GE(after_kill, 2);
   EXPECT_LT(after_kill, 8);
   // Without --resume the stored study is protected.
-  EXPECT_EQ(Wait(Spawn({kRoverhm, "montecarlo", study.string(), "--out", out, "--quiet"})), 1);
+  EXPECT_EQ(Wait(Spawn({kRoverhm, "montecarlo", study.string(), "--out", out, "--quiet"})), kExitRefused);
   ASSERT_EQ(Wait(Spawn({kRoverhm, "montecarlo", study.string(), "--out", out, "--resume", "--quiet"})), 0);
   ResultStore resumed(out + "/study.sqlite");
   EXPECT_EQ(resumed.Count(), 8);

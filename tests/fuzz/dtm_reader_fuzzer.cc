@@ -1,5 +1,5 @@
 // libFuzzer target: the DTM reader. Each input is written to a scratch file and loaded through
-// GDAL by LoadDtm, as the CLI does (tests/fuzz/reader_inputs.h). Built with -DROVERHM_FUZZ=ON
+// GDAL by LoadDtm, as the CLI does (tests/fuzz/dtm_reader_input.h). Built with -DROVERHM_FUZZ=ON
 // under clang (README "Fuzzing"); seed it with a few small .IMG/.tif files.
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "tests/fuzz/reader_inputs.h"
+#include "tests/fuzz/dtm_reader_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::string scratch =

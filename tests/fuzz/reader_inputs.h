@@ -19,16 +19,10 @@
 #include "core/config/yaml_reader.h"
 #include "mission/run_config.h"
 #include "studies/montecarlo/study_spec.h"
-#include "terrain/dtm_loader.h"
+#include "tests/fuzz/dtm_reader_input.h"
 
 namespace roverhm {
 namespace fuzz {
-
-// What one reader made of one input.
-struct FeedOutcome {
-  bool loaded = false;
-  std::string message;  // the exception's message when refused
-};
 
 // `text` as a run config (ReadRunConfig on the defaults, then Validate) and as a study file
 // (ParseStudySpec; `base_dir` resolves a relative `base:`). Exceptions other than std::exception
@@ -49,22 +43,6 @@ inline std::vector<FeedOutcome> FeedYamlReaders(const std::string& text, const s
     out[1].loaded = !spec.groups.empty();
   } catch (const std::exception& e) {
     out[1].message = e.what();
-  }
-  return out;
-}
-
-// `bytes` written to `scratch_path` (the loader reads files through GDAL, as the CLI does) and
-// loaded with LoadDtm (fallback_spacing_m = 1 so that files without georeferencing are read too).
-inline FeedOutcome FeedDtmReader(const std::string& bytes, const std::string& scratch_path) {
-  FeedOutcome out;
-  { std::ofstream(scratch_path, std::ios::binary | std::ios::trunc) << bytes; }
-  try {
-    DtmLoadOptions o;
-    o.fallback_spacing_m = 1.0;
-    const HeightField field = LoadDtm(scratch_path, o);
-    out.loaded = field.Geometry().rows >= 3;
-  } catch (const std::exception& e) {
-    out.message = e.what();
   }
   return out;
 }

@@ -34,6 +34,8 @@ roverhm_test(integrators integrators LABELS integrators LIBS roverhm_integrators
 roverhm_test(mission mission LABELS mission EXCLUDE runs LIBS roverhm_mission)
 roverhm_test(calibration calibration LABELS calibration LIBS roverhm_calibration)
 roverhm_test(studies studies LABELS studies LIBS roverhm_studies)
+# The seeded mutation loop over the YAML and DTM readers (tests/fuzz/*_test.cc).
+roverhm_test(fuzz fuzz LABELS fuzz LIBS roverhm_studies)
 # Whole missions and the command line as a process (kill/resume, mpirun: needs the roverhm
 # executable) run in the release build only: under the sanitizers they take minutes and the
 # mpirun test cannot run, so the asan build does not define them at all.
@@ -49,4 +51,19 @@ if(NOT ROVERHM_SANITIZE)
   add_test(NAME roverhm_consumer
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(roverhm_consumer PROPERTIES LABELS cli TIMEOUT 600)
+endif()
+
+# libFuzzer targets (README "Fuzzing"): -DROVERHM_FUZZ=ON with clang, which instruments every
+# layer with -fsanitize=fuzzer-no-link,address (top-level CMakeLists.txt).
+if(ROVERHM_FUZZ)
+  foreach(_target yaml_reader:roverhm_studies dtm_reader:roverhm_terrain)
+    string(REPLACE ":" ";" _pair ${_target})
+    list(GET _pair 0 _reader)
+    list(GET _pair 1 _lib)
+    add_executable(roverhm_${_reader}_fuzzer fuzz/${_reader}_fuzzer.cc)
+    target_compile_options(roverhm_${_reader}_fuzzer PRIVATE ${ROVERHM_WARNINGS} -fsanitize=fuzzer)
+    target_link_options(roverhm_${_reader}_fuzzer PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(roverhm_${_reader}_fuzzer PRIVATE ${_lib})
+    set_target_properties(roverhm_${_reader}_fuzzer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  endforeach()
 endif()

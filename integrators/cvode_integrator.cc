@@ -264,6 +264,7 @@ struct CvodeIntegrator::Impl {
     if (options.initial_step_s > 0)
       Check(CVodeSetInitStep(mem, options.initial_step_s), "CVodeSetInitStep");
     Check(CVodeSetMaxOrd(mem, options.max_order), "CVodeSetMaxOrd");
+    Check(CVodeSetMaxErrTestFails(mem, options.max_error_test_failures), "CVodeSetMaxErrTestFails");
 
     SetupLinearSolver();
 

@@ -91,6 +91,8 @@ void IntegratorOptions::Validate(int state_size) const {
   if (initial_step_s < 0.0 || !std::isfinite(initial_step_s))
     ThrowInvalidField("integrator", "initial_step_s", initial_step_s, ">= 0 (0 = automatic)");
   if (max_order < 1 || max_order > 5) ThrowInvalidField("integrator", "max_order", max_order, "1..5");
+  if (max_error_test_failures < 1 || max_error_test_failures > 1000)
+    ThrowInvalidField("integrator", "max_error_test_failures", max_error_test_failures, "1..1000");
   if (method == IntegrationMethod::kRk4 && (!(fixed_step_s > 0.0) || !std::isfinite(fixed_step_s)))
     ThrowInvalidField("integrator", "fixed_step_s", fixed_step_s, "finite > 0");
   if (band_upper < -1 || band_upper >= std::max(state_size, 1))

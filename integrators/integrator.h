@@ -47,6 +47,12 @@ struct IntegratorOptions {
   long max_steps = 500000;            // steps per AdvanceTo call before "too much work", > 0
   double initial_step_s = 0.0;        // first step after Reset; 0 = method's own estimate
   int max_order = 5;                  // BDF order limit, 1..5
+  // Error-test failures allowed within one step before CVODE gives up (CVodeSetMaxErrTestFails;
+  // CVODE's own default is 7), 1..1000. 20 because a relaxation spike after a long slow phase
+  // (OREGO at t = 217.5 with rtol 1e-5: a 5.6 s step at order 4 meets the onset of a spike that
+  // needs h ~ 1e-4 s) must shrink h by 4-5 decades; at most 5-10x per failure that takes more
+  // than 7 attempts, and with 7 the integration ended there with CV_ERR_FAILURE.
+  int max_error_test_failures = 20;
   LinearSolverKind linear_solver = LinearSolverKind::kDense;
   JacobianKind jacobian = JacobianKind::kAuto;
   int band_upper = -1, band_lower = -1;  // band widths; -1 = derived from JacobianPattern()

@@ -26,9 +26,11 @@ AccuracyRun RunProblem(const std::string& name, double rtol,
                        IntegrationMethod method = IntegrationMethod::kCvodeBdf,
                        double restart_period_s = 0.0,
                        LinearSolverKind solver = LinearSolverKind::kDense,
-                       JacobianKind jacobian = JacobianKind::kAuto) {
+                       JacobianKind jacobian = JacobianKind::kAuto,
+                       const IntegratorOptions* base = nullptr) {
   auto problem = MakeAccuracyProblem(name);
   AccuracyRunOptions options;
+  if (base) options.integrator = *base;
   options.integrator.method = method;
   options.integrator.rtol = rtol;
   options.integrator.linear_solver = solver;
@@ -116,6 +118,30 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<TestSetCase>& param_info) {
       return std::string(param_info.param.name);
     });
+
+// OREGO over the whole tolerance sweep: with CVODE's default of 7 error-test failures per step
+// the integration ended at t = 217.47 for rtol 1e-5 (and 233.4 for 2e-5), where a 5.6 s step
+// meets the onset of a relaxation spike (IntegratorOptions::max_error_test_failures). The error
+// must still follow the tolerance: ≤ 300 rtol (measured 3.4–250 rtol over 1e-3..1e-6).
+TEST(TestSetProblem, OregoPassesTheWholeToleranceSweep) {
+  for (double rtol : {1e-3, 1e-4, 3e-5, 2e-5, 1e-5, 5e-6, 1e-6}) {
+    for (JacobianKind jacobian : {JacobianKind::kAnalytic, JacobianKind::kDifferenceQuotient}) {
+      const AccuracyRun run = RunProblem("orego", rtol, IntegrationMethod::kCvodeBdf, 0.0,
+                                         LinearSolverKind::kDense, jacobian);
+      ASSERT_TRUE(run.ok) << "rtol " << rtol << ": " << run.message;
+      EXPECT_LE(run.max_error, 300 * rtol) << "rtol " << rtol;
+    }
+  }
+}
+
+TEST(TestSetProblem, SevenErrorTestFailuresEndOregoAtTheSpike) {
+  // The default CVODE limit reproduces the failure this option exists for.
+  IntegratorOptions o;
+  o.max_error_test_failures = 7;
+  const AccuracyRun run = RunProblem("orego", 1e-5, IntegrationMethod::kCvodeBdf, 0.0,
+                                     LinearSolverKind::kDense, JacobianKind::kAnalytic, &o);
+  EXPECT_FALSE(run.ok);
+}
 
 // The same reference reached through the other Jacobian and linear-solver paths: difference
 // quotients (dense) and the KLU and band solvers with the analytic Jacobian. Robertson and

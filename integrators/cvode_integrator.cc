@@ -16,11 +16,17 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "integrators/block_dense_solver.h"
 #include "integrators/difference_quotient.h"
 
 namespace roverhm {
 
 namespace {
+
+// Solvers whose SUNMatrix is SUNDIALS dense storage (the Jacobian is written column-major).
+bool DenseStorage(LinearSolverKind solver) {
+  return solver == LinearSolverKind::kDense || solver == LinearSolverKind::kBlockDense;
+}
 
 // How the Newton matrix's Jacobian is obtained.
 enum class JacobianMode {
@@ -179,7 +185,7 @@ struct CvodeIntegrator::Impl {
         in_sparse = true;
         break;
       case JacobianMode::kAnalyticDense:
-        if (solver == LinearSolverKind::kDense) {
+        if (DenseStorage(solver)) {
           SUNMatZero(Jm);
           Eigen::Map<Eigen::MatrixXd> J(SUNDenseMatrix_Data(Jm), n, n);
           system.CalcDenseJacobian(tt, x, J);
@@ -193,7 +199,8 @@ struct CvodeIntegrator::Impl {
     }
     // Stage 2: copy into the solver's storage.
     switch (solver) {
-      case LinearSolverKind::kDense: {
+      case LinearSolverKind::kDense:
+      case LinearSolverKind::kBlockDense: {
         SUNMatZero(Jm);
         Eigen::Map<Eigen::MatrixXd> J(SUNDenseMatrix_Data(Jm), n, n);
         for (int j = 0; j < n; ++j)
@@ -321,7 +328,7 @@ struct CvodeIntegrator::Impl {
       GroupedDifferenceQuotient shape(n, full_pattern);
       J_sparse = shape.structure();
     }
-    if (jacobian_mode == JacobianMode::kAnalyticDense && solver != LinearSolverKind::kDense)
+    if (jacobian_mode == JacobianMode::kAnalyticDense && !DenseStorage(solver))
       J_dense.resize(n, n);
 
     switch (solver) {
@@ -345,6 +352,10 @@ struct CvodeIntegrator::Impl {
         LS = CheckPtr(SUNLinSol_Band(y, A, ctx), "SUNLinSol_Band");
         break;
       }
+      case LinearSolverKind::kBlockDense:
+        A = CheckPtr(SUNDenseMatrix(n, n, ctx), "SUNDenseMatrix");
+        LS = MakeBlockDenseLinearSolver(DiagonalBlocks(n, full_pattern), ctx);
+        break;
       case LinearSolverKind::kSparseKlu:
         A = CheckPtr(SUNSparseMatrix(n, n, J_sparse.nonZeros(), CSC_MAT, ctx), "SUNSparseMatrix");
         LS = CheckPtr(SUNLinSol_KLU(y, A, ctx), "SUNLinSol_KLU");

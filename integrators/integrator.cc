@@ -25,6 +25,7 @@ const char* ToString(LinearSolverKind k) {
     case LinearSolverKind::kDense: return "dense";
     case LinearSolverKind::kBand: return "band";
     case LinearSolverKind::kSparseKlu: return "klu";
+    case LinearSolverKind::kBlockDense: return "block-dense";
   }
   return "?";
 }
@@ -59,7 +60,8 @@ IntegrationMethod ParseIntegrationMethod(const std::string& s, const std::string
 
 LinearSolverKind ParseLinearSolverKind(const std::string& s, const std::string& option) {
   static const LinearSolverKind kAll[] = {LinearSolverKind::kDense, LinearSolverKind::kBand,
-                                          LinearSolverKind::kSparseKlu};
+                                          LinearSolverKind::kSparseKlu,
+                                          LinearSolverKind::kBlockDense};
   return ParseEnum(s, option, kAll);
 }
 

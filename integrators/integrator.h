@@ -24,7 +24,7 @@
 namespace roverhm {
 
 enum class IntegrationMethod { kCvodeBdf, kDormandPrince, kRk4 };
-enum class LinearSolverKind { kDense, kBand, kSparseKlu };
+enum class LinearSolverKind { kDense, kBand, kSparseKlu, kBlockDense };
 // kAuto: the system's analytic Jacobian when it has one for the chosen solver, else
 // difference quotients. kAnalytic: required (error if the system has none).
 enum class JacobianKind { kAuto, kAnalytic, kDifferenceQuotient };
@@ -32,7 +32,9 @@ enum class JacobianKind { kAuto, kAnalytic, kDifferenceQuotient };
 const char* ToString(IntegrationMethod m);
 const char* ToString(LinearSolverKind k);
 const char* ToString(JacobianKind k);
-// Parse "cvode-bdf|dormand-prince|rk4", "dense|band|klu", "auto|analytic|dq"; throw
+// kBlockDense: dense storage, LU of each diagonal block of the Jacobian pattern
+// (integrators/block_dense_solver.h).
+// Parse "cvode-bdf|dormand-prince|rk4", "dense|band|klu|block-dense", "auto|analytic|dq"; throw
 // std::invalid_argument naming `option` and the allowed values otherwise.
 IntegrationMethod ParseIntegrationMethod(const std::string& s, const std::string& option);
 LinearSolverKind ParseLinearSolverKind(const std::string& s, const std::string& option);

@@ -283,7 +283,7 @@ void ReadRunConfig(YamlMap& root, RunConfig& c) {
     std::string method = ToString(c.integrator.method), ls = ToString(c.integrator.linear_solver),
                 jac = ToString(c.integrator.jacobian);
     i.Read("method", method, {"cvode-bdf", "dormand-prince", "rk4"});
-    i.Read("linear_solver", ls, {"dense", "band", "klu"});
+    i.Read("linear_solver", ls, {"dense", "band", "klu", "block-dense"});
     i.Read("jacobian", jac, {"auto", "analytic", "dq"});
     c.integrator.method = ParseIntegrationMethod(method, "integrator.method");
     c.integrator.linear_solver = ParseLinearSolverKind(ls, "integrator.linear_solver");

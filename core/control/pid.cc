@@ -34,6 +34,18 @@ double Pid::Update(double e, double T) {
                   (p_.derivative_filter_s + T);
   }
   prev_error_ = e;
+  return Output(e, T);
+}
+
+double Pid::Update(double e, double e_rate, double T) {
+  // Same first-order filter, fed the measured rate instead of the sample difference / T.
+  derivative_ = (p_.derivative_filter_s * derivative_ + T * e_rate) / (p_.derivative_filter_s + T);
+  first_ = false;
+  prev_error_ = e;
+  return Output(e, T);
+}
+
+double Pid::Output(double e, double T) {
   const double trial_integral = integral_ + T * e;
   const double u_trial = p_.kp * e + p_.ki * trial_integral + p_.kd * derivative_;
   const bool windup = (u_trial > p_.output_max && e > 0) || (u_trial < p_.output_min && e < 0);

@@ -34,8 +34,8 @@ void RoverController::Reset(double heading_rad) {
   psi_f_rate_ = 0.0;
 }
 
-ControlOutput RoverController::Update(const GuidanceOutput& g, double heading_meas_rad,
-                                      double speed_meas_m_s, double T) {
+ControlOutput RoverController::Update(const GuidanceOutput& g, double heading_rad,
+                                      double speed_m_s, double T, const double* yaw_rate_rad_s) {
   ControlOutput out;
   const double wn = p_.heading_prefilter_wn_rad_s;
   if (wn > 0) {
@@ -58,9 +58,12 @@ ControlOutput RoverController::Update(const GuidanceOutput& g, double heading_me
     speed_pid_.Reset();
     return out;
   }
-  out.u_heading_V = heading_pid_.Update(WrapAngle(psi_f_ - heading_meas_rad), T);
+  const double heading_error = WrapAngle(psi_f_ - heading_rad);
+  out.u_heading_V = yaw_rate_rad_s
+                        ? heading_pid_.Update(heading_error, psi_f_rate_ - *yaw_rate_rad_s, T)
+                        : heading_pid_.Update(heading_error, T);
   out.u_speed_V = p_.speed_feedforward_V_per_m_s * g.speed_ref_m_s +
-                  speed_pid_.Update(g.speed_ref_m_s - speed_meas_m_s, T);
+                  speed_pid_.Update(g.speed_ref_m_s - speed_m_s, T);
   out.v_left_V = std::clamp(out.u_speed_V + out.u_heading_V, -vs, vs);
   out.v_right_V = std::clamp(out.u_speed_V - out.u_heading_V, -vs, vs);
   return out;

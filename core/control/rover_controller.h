@@ -3,7 +3,10 @@
 // Per sample (period T):
 //   heading reference prefilter: critically damped 2nd order, ψ_f'' = ω_n²(ψ_ref − ψ_f) − 2ω_n ψ_f',
 //     discretised exactly over T (zero-order hold on ψ_ref, unwrapped near ψ_f);
-//   u_ψ = PID_ψ(wrap(ψ_f − ψ_m)),   u_V = V_ff·v_ref + PID_V(v_ref − v_m);
+//   u_ψ = PID_ψ(wrap(ψ_f − ψ̂)),   u_V = V_ff·v_ref + PID_V(v_ref − v̂);
+//   ψ̂, v̂ the navigation estimate (core/navigation) or the raw samples; with a yaw-rate
+//   estimate r̂ the heading derivative acts on ψ̇_f − r̂ (the prefilter's rate minus the gyro),
+//   otherwise on the differenced heading error;
 //   V_left = sat(u_V + u_ψ),  V_right = sat(u_V − u_ψ),  |V| ≤ supply voltage,
 // held between samples (ZOH). Positive u_ψ turns the rover clockwise (toward east from north).
 #pragma once
@@ -36,8 +39,10 @@ class RoverController {
   explicit RoverController(const RoverControllerParams& p);
   // Initialises the prefilter at the current heading (no start-up transient in ψ_f).
   void Reset(double heading_rad);
-  ControlOutput Update(const GuidanceOutput& g, double heading_meas_rad, double speed_meas_m_s,
-                       double period_s);
+  // `yaw_rate_rad_s`: the measured yaw rate for derivative action on the rate; nullptr: the
+  // derivative acts on the differenced heading error (paper-literal raw wiring).
+  ControlOutput Update(const GuidanceOutput& g, double heading_rad, double speed_m_s,
+                       double period_s, const double* yaw_rate_rad_s = nullptr);
   const RoverControllerParams& params() const { return p_; }
 
  private:

@@ -73,6 +73,31 @@ TEST(Pid, ProportionalIntegralDerivativeByHand) {
   EXPECT_NEAR(pid.Update(0.5, T), 1.0 + 0.075 - 0.5, 1e-14);
 }
 
+TEST(Pid, DerivativeOnAMeasuredRateEqualsTheDifferenceWhenTheRateIsExact) {
+  // e_k = 0.3 k T: the exact rate 0.3 gives the same filtered derivative, hence the same
+  // output, as differencing (after the first sample, where differencing has no history).
+  PidParams p;
+  p.kp = 2.0;
+  p.ki = 0.5;
+  p.kd = 0.7;
+  p.derivative_filter_s = 0.1;
+  Pid by_difference(p), by_rate(p);
+  const double T = 0.02;
+  by_difference.Update(0.0, T);
+  by_rate.Update(0.0, 0.3, T);
+  for (int k = 1; k < 50; ++k) {
+    const double e = 0.3 * k * T;
+    const double u_diff = by_difference.Update(e, T);
+    const double u_rate = by_rate.Update(e, 0.3, T);
+    if (k > 30) EXPECT_NEAR(u_rate, u_diff, 1e-12 + 0.7 * 0.3 * std::exp(-k * T / 0.12));
+  }
+  // A noisy error with a quiet rate: the rate form ignores the noise in the D term.
+  Pid noisy(p);
+  noisy.Update(0.0, 0.0, T);
+  const double u = noisy.Update(0.01, 0.0, T);  // a 0.01 jump in e, rate 0
+  EXPECT_NEAR(u, p.kp * 0.01 + p.ki * T * 0.01, 1e-15);
+}
+
 TEST(Pid, ConditionalIntegrationStopsWindup) {
   PidParams p;
   p.kp = 1;

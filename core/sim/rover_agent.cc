@@ -12,6 +12,7 @@ void RoverAgentConfig::Validate() const {
     throw std::invalid_argument("sample_period_s = " + std::to_string(sample_period_s) +
                                 " is invalid (allowed: finite > 0)");
   sensors.Validate();
+  navigation.Validate();
   guidance.Validate();
   control.Validate();
   for (const FaultSpec& f : faults) f.Validate();
@@ -59,6 +60,7 @@ RoverAgent::RoverAgent(std::shared_ptr<const RoverModel> model, const MissionSpe
       config_(config),
       offset_(offset),
       sensors_(config.sensors, config.seed, config.run_index),
+      navigation_(config.navigation, model_ ? model_->parameters().geometry.wheel_radius_m : 1.0),
       guidance_(config.guidance, mission.waypoints, mission.start),
       controller_(config.control),
       start_(mission.start),
@@ -67,6 +69,7 @@ RoverAgent::RoverAgent(std::shared_ptr<const RoverModel> model, const MissionSpe
   config_.Validate();
   mission.Validate();
   controller_.Reset(start_heading_rad_);
+  navigation_.Reset(start_heading_rad_, 0.0);  // the rover starts at rest
 }
 
 void RoverAgent::InitialiseState(Eigen::Ref<Eigen::VectorXd> x_full) const {
@@ -114,15 +117,20 @@ const AgentSample& RoverAgent::OnSample(long k, double t,
   sample_.measurement = sensors_.Sample(k, t, sample_.truth);
   ApplySensorFaults(config_.faults, t, sample_.measurement);
   const Measurement& m = sample_.measurement;
+  sample_.navigation = navigation_.Update(m, config_.sample_period_s);
   sample_.guidance = guidance_.Update(m.x_m, m.y_m);
   if (forced) {
     inputs_ = *forced;
     sample_.control = ControlOutput{};
-    sample_.control.v_left_V = forced->motor_voltage_V[0];
-    sample_.control.v_right_V = forced->motor_voltage_V[3];
+    sample_.control.v_left_V = forced->LeftVoltage_V();
+    sample_.control.v_right_V = forced->RightVoltage_V();
   } else {
-    sample_.control = controller_.Update(sample_.guidance, m.heading_rad, m.speed_m_s,
-                                         config_.sample_period_s);
+    // Raw navigation keeps the paper-literal loop: derivative on the differenced heading error.
+    const NavigationEstimate& nav = sample_.navigation;
+    const bool raw = config_.navigation.mode == NavigationMode::kRaw;
+    sample_.control = controller_.Update(sample_.guidance, nav.heading_rad, nav.speed_m_s,
+                                         config_.sample_period_s,
+                                         raw ? nullptr : &nav.yaw_rate_rad_s);
     inputs_ = RoverInputs::Sides(sample_.control.v_left_V, sample_.control.v_right_V);
   }
   return sample_;
@@ -132,14 +140,14 @@ void RoverAgent::OnFaultOnset(int index, Eigen::Ref<Eigen::VectorXd> x_full) {
   const FaultSpec& f = config_.faults.at(index);
   switch (f.type) {
     case FaultType::kMotorFailure:
-      plant_faults_.motor_torque_scale[f.wheel] = 0.0;
-      plant_faults_.wheel_locked[f.wheel] = true;
+      plant_faults_.motor_torque_scale[Index(f.wheel)] = 0.0;
+      plant_faults_.wheel_locked[Index(f.wheel)] = true;
       break;
     case FaultType::kMotorDegradation:
-      plant_faults_.motor_torque_scale[f.wheel] *= (1.0 - f.magnitude);
+      plant_faults_.motor_torque_scale[Index(f.wheel)] *= (1.0 - f.magnitude);
       break;
     case FaultType::kFriction:
-      plant_faults_.friction_scale[f.wheel] *= (1.0 + f.magnitude);
+      plant_faults_.friction_scale[Index(f.wheel)] *= (1.0 + f.magnitude);
       break;
     default:
       return;  // sensor faults act in OnSample

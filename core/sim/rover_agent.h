@@ -8,7 +8,8 @@
 //     the same mission (closed loop) or the real rover's voltages (open loop, see
 //     MissionSystem).
 // Sample-time sequence (t_k): truth from the plant state → measurement (+ sensor faults) →
-// guidance on the measured position → control on measured heading and speed → new held
+// navigation estimate (core/navigation; raw = the samples themselves) → guidance on the
+// measured position → control on the estimated heading, yaw rate and speed → new held
 // voltages (saturated at the supply).
 #pragma once
 
@@ -18,6 +19,7 @@
 #include "core/control/rover_controller.h"
 #include "core/faults/fault.h"
 #include "core/guidance/los_guidance.h"
+#include "core/navigation/navigation_estimator.h"
 #include "core/plant/rover_model.h"
 #include "core/sensors/sensor_model.h"
 #include "core/sim/mission.h"
@@ -25,8 +27,9 @@
 namespace roverhm {
 
 struct RoverAgentConfig {
-  double sample_period_s = 0.02;  // T_s of sensors and control (MODEL.md §3), > 0
+  double sample_period_s = 0.02;  // T_s of sensors and control (docs/model.md §1.4), > 0
   SensorParams sensors;
+  NavigationParams navigation;
   LosGuidanceParams guidance;
   RoverControllerParams control;
   std::vector<FaultSpec> faults;
@@ -43,6 +46,7 @@ LosGuidanceParams DefaultGuidanceParams(const RoverParameters& p);
 struct AgentSample {
   TrueSignals truth;
   Measurement measurement;
+  NavigationEstimate navigation;  // what the controllers read
   GuidanceOutput guidance;
   ControlOutput control;
   bool contacts_valid = true;
@@ -87,6 +91,7 @@ class RoverAgent {
   RoverAgentConfig config_;
   int offset_;
   SensorModel sensors_;
+  NavigationEstimator navigation_;
   LosGuidance guidance_;
   RoverController controller_;
   RoverInputs inputs_;

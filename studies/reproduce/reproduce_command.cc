@@ -1,16 +1,19 @@
 #include "studies/reproduce/reproduce_command.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include "core/guidance/angles.h"
 #include "studies/io/atomic_file.h"
 #include "studies/plot/gnuplot.h"
 #include "studies/run/run_outputs.h"
+#include "studies/run/run_report.h"
 
 namespace roverhm {
 
@@ -54,7 +57,7 @@ std::vector<Case> MakeCases(const RunConfig& base) {
         k.name = "C";
         k.label = "C: front-left motor failure at 5 s";
         f.type = FaultType::kMotorFailure;
-        f.wheel = Index(Wheel::kFrontLeft);
+        f.wheel = Wheel::kFrontLeft;
         k.config.faults.push_back(f);
       }
       cases.push_back(std::move(k));
@@ -80,24 +83,76 @@ std::vector<double> Scaled(std::vector<double> v, double k) {
   return v;
 }
 
+// A spike of the heading residual can reach 180 deg while the static threshold is 5 deg: when
+// the data exceed kClipRatio static thresholds, the panel's y range stops there and the
+// clipped excursions are marked (studies/plot/gnuplot.h), so the thresholds stay readable.
+constexpr double kClipRatio = 8.0;
+
+std::string Seconds(double t) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f s", t);
+  return b;
+}
+
+// Vertical lines at the fault onset and at the first alarm of each threshold kind (a note in
+// the key when a kind never alarms).
+void MarkOnsetAndAlarms(const Case& c, const ResidualDetection& d, plot::Panel& p) {
+  if (c.result.fault_onset_s) {
+    plot::Marker onset;
+    onset.x = *c.result.fault_onset_s;
+    onset.label = "fault onset " + Seconds(onset.x);
+    onset.color = "#000000";
+    onset.dash_type = 2;
+    p.markers.push_back(onset);
+  }
+  const std::pair<const DetectionResult*, const char*> kinds[] = {{&d.adaptive, "adaptive"},
+                                                                  {&d.fixed, "static"}};
+  for (const auto& [result, name] : kinds) {
+    if (!result->any_alarm) {
+      p.notes.push_back(std::string("no ") + name + " alarm");
+      continue;
+    }
+    plot::Marker alarm;
+    alarm.x = result->first_alarm_s;
+    alarm.label = std::string("first ") + name + " alarm " + Seconds(alarm.x);
+    alarm.color = result == &d.adaptive ? "#d62728" : "#555555";
+    alarm.dash_type = result == &d.adaptive ? 3 : 4;
+    p.markers.push_back(alarm);
+  }
+}
+
 plot::Panel ResidualPanel(const Case& c, const std::string& which, double scale,
                           const std::string& unit) {
   const TimeSeries& s = c.result.series;
-  const auto t = s.Column("t");
-  const std::string rc = which == "psi" ? "R_psi" : "R_V";
-  const std::string tc = which == "psi" ? "threshold_psi" : "threshold_V";
-  const std::string sc = which == "psi" ? "static_threshold_psi" : "static_threshold_V";
+  const auto t = s.Column(Signal::kTime);
+  const bool heading = which == "psi";
+  const Signal rc = heading ? Signal::kHeadingResidual : Signal::kVelocityResidual;
+  const Signal tc = heading ? Signal::kHeadingThreshold : Signal::kVelocityThreshold;
+  const Signal sc = heading ? Signal::kHeadingStaticThreshold : Signal::kVelocityStaticThreshold;
   plot::Panel p;
-  p.title = "Test case " + c.name + ": " + (which == "psi" ? "heading" : "velocity") +
+  p.title = "Test case " + c.name + ": " + (heading ? "heading" : "velocity") +
             " residual (" + c.mission + ")";
   p.x_label = "t [s]";
-  p.y_label = (which == "psi" ? "R_psi [" : "R_V [") + unit + "]";
-  p.series.push_back(Line("|R|", t, Scaled(s.Column(rc), scale), "#1f77b4"));
+  p.y_label = ColumnName(rc) + " [" + unit + "]";
   auto r = s.Column(rc);
   for (double& v : r) v = std::abs(v) * scale;
-  p.series.back().y = r;
-  p.series.push_back(Line("adaptive threshold", t, Scaled(s.Column(tc), scale), "#d62728"));
-  p.series.push_back(Line("static threshold", t, Scaled(s.Column(sc), scale), "#7f7f7f", true));
+  const std::vector<double> adaptive = Scaled(s.Column(tc), scale);
+  const auto fixed = Scaled(s.Column(sc), scale);
+  p.series.push_back(Line("|R|", t, r, "#1f77b4"));
+  p.series.push_back(Line("adaptive threshold", t, adaptive, "#d62728"));
+  p.series.push_back(Line("static threshold", t, fixed, "#7f7f7f", true));
+  p.y_min = 0.0;
+  double static_level = 0.0, data_max = 0.0;
+  for (double v : fixed)
+    if (std::isfinite(v)) static_level = std::max(static_level, v);
+  for (const std::vector<double>* column : {static_cast<const std::vector<double>*>(&r), &adaptive})
+    for (double v : *column)
+      if (std::isfinite(v)) data_max = std::max(data_max, v);
+  if (static_level > 0.0 && data_max > kClipRatio * static_level) {
+    p.y_max = kClipRatio * static_level;
+    p.mark_clipped = true;
+  }
+  MarkOnsetAndAlarms(c, heading ? c.result.heading : c.result.velocity, p);
   return p;
 }
 
@@ -109,17 +164,18 @@ void RenderMissionFigure(const std::vector<Case>& cases, const std::string& miss
   plot::Figure fig;
   fig.title = "roverhm reproduce: " + mission + " mission";
   fig.columns = 3;
-  fig.panel_width_px = 560;
-  fig.panel_height_px = 420;
+  fig.panel_width_px = 600;
+  fig.panel_height_px = 480;
   const char* colors[] = {"#2ca02c", "#1f77b4", "#d62728"};
   // (a) paths (x east, y north so the map reads like a map), waypoints.
   plot::Panel path;
   path.title = "Rover paths and waypoints";
   path.x_label = "east y [m]";
   path.y_label = "north x [m]";
+  path.equal_axes = true;
   for (size_t i = 0; i < mc.size(); ++i)
-    path.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column("y"),
-                               mc[i]->result.series.Column("x"), colors[i]));
+    path.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column(Signal::kY),
+                               mc[i]->result.series.Column(Signal::kX), colors[i]));
   plot::Series wp;
   wp.label = "waypoints";
   wp.color = "#000000";
@@ -137,10 +193,19 @@ void RenderMissionFigure(const std::vector<Case>& cases, const std::string& miss
   plot::Panel health;
   health.title = "Rover health H (" + mission + ")";
   health.x_label = "t [s]";
-  health.y_label = "H";
+  health.y_label = ColumnName(Signal::kHealth);
+  health.y_min = 0.0;
+  health.y_max = 1.0;
   for (size_t i = 0; i < mc.size(); ++i)
-    health.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column("t"),
-                                 mc[i]->result.series.Column("H"), colors[i]));
+    health.series.push_back(Line(mc[i]->label, mc[i]->result.series.Column(Signal::kTime),
+                                 mc[i]->result.series.Column(Signal::kHealth), colors[i]));
+  if (mc[1]->result.fault_onset_s) {
+    plot::Marker onset;
+    onset.x = *mc[1]->result.fault_onset_s;
+    onset.label = "fault onset (B, C) " + Seconds(onset.x);
+    onset.color = "#000000";
+    health.markers.push_back(onset);
+  }
   fig.panels.push_back(health);
   fig.panels.push_back(ResidualPanel(*mc[2], "psi", deg, "deg"));
   fig.panels.push_back(ResidualPanel(*mc[2], "V", 1.0, "m/s"));
@@ -157,7 +222,9 @@ std::string Fmt(double v, const char* f = "%.2f") {
 
 void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
   std::string md =
-      "| mission | case | completed | time [s] | heading adaptive: first alarm [s] / delay [s] / false alarm | "
+      "Detection window " + Fmt(cases.front().config.monitor.detection.window_s, "%.3g") +
+      " s after the onset.\n\n"
+      "| mission | case | outcome | time [s] | heading adaptive: verdict (first alarm [s] / delay [s]) | "
       "heading static | velocity adaptive | velocity static | min health (t [s]) | min health after onset (t [s]) |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n";
   std::string csv =
@@ -167,10 +234,13 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
       "velocity_adaptive_false_alarm,velocity_static_first_alarm_s,velocity_static_delay_s,"
       "velocity_static_false_alarm,health_min,health_min_time_s,health_min_after_onset,"
       "health_min_after_onset_time_s,status\n";
+  // The verdict in run's words (studies/run/run_report.h); a delay beyond the window is a miss.
   auto cell = [](const DetectionResult& d) {
+    const std::string verdict = DetectionVerdict(d);
     const std::string first = d.any_alarm ? Fmt(d.first_alarm_s) : "none";
-    const std::string delay = d.detected ? Fmt(d.detection_delay_s) : "—";
-    return first + " / " + delay + " / " + (d.false_alarm ? "**yes**" : "no");
+    const std::string delay = std::isfinite(d.detection_delay_s) ? Fmt(d.detection_delay_s) : "—";
+    const bool bad = d.false_alarm || d.missed_detection;
+    return (bad ? "**" + verdict + "**" : verdict) + " (" + first + " / " + delay + ")";
   };
   auto csvd = [](const DetectionResult& d) {
     return (d.any_alarm ? Fmt(d.first_alarm_s, "%.3f") : std::string("")) + "," +
@@ -180,7 +250,7 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
   for (const Case& c : cases) {
     const RunResult& r = c.result;
     const double time = r.outcome.completed ? r.outcome.completion_time_s : r.report.t_end_s;
-    md += "| " + c.mission + " | " + c.label + " | " + (r.outcome.completed ? "yes" : "no") + " | " +
+    md += "| " + c.mission + " | " + c.label + " | " + DescribeRunEnd(r).word + " | " +
           Fmt(time) + " | " + cell(r.heading.adaptive) + " | " + cell(r.heading.fixed) + " | " +
           cell(r.velocity.adaptive) + " | " + cell(r.velocity.fixed) + " | " +
           Fmt(r.health_min, "%.3f") + " (" + Fmt(r.health_min_time_s) + ") | " +
@@ -193,8 +263,12 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
            Fmt(r.health_min, "%.4f") + "," + Fmt(r.health_min_time_s, "%.3f") + "," +
            (std::isfinite(r.health_min_after_onset) ? Fmt(r.health_min_after_onset, "%.4f") : "") + "," +
            (std::isfinite(r.health_min_after_onset) ? Fmt(r.health_min_after_onset_time_s, "%.3f") : "") + ",\"" +
-           r.BriefReport() + "\"\n";
+           DescribeRunEnd(r).Text() + "\"\n";
   }
+  md += "\nOutcome: completed = every waypoint reached; time limit = the mission duration ran out "
+        "first; stopped = tip-over or left the terrain; solver failure. Verdicts: detected = first alarm within "
+        "the detection window after the onset (missed otherwise; the delay of a later alarm is shown); "
+        "false alarm = an alarm before the onset, or any alarm in a fault-free run.\n";
   WriteFileAtomically(out_dir + "/summary.md", md);
   WriteFileAtomically(out_dir + "/summary.csv", csv);
 }
@@ -220,7 +294,7 @@ void Reproduce(const ReproduceOptions& o) {
         if (!o.quiet) {
           std::lock_guard<std::mutex> lock(io);
           std::fprintf(stderr, "reproduce: %-10s %-36s %s (%.2f s wall)\n", cases[i].mission.c_str(),
-                       cases[i].label.c_str(), cases[i].result.BriefReport().c_str(),
+                       cases[i].label.c_str(), DescribeRunEnd(cases[i].result).Text().c_str(),
                        cases[i].result.report.wall_s);
         }
       } catch (const std::exception& e) {
@@ -237,19 +311,13 @@ void Reproduce(const ReproduceOptions& o) {
   RenderMissionFigure(cases, "straight", o.out_dir);
   RenderMissionFigure(cases, "serpentine", o.out_dir);
   WriteTables(cases, o.out_dir);
-  std::printf("%s", [&] {
-    std::string s;
-    for (const Case& c : cases) {
-      char b[256];
-      std::snprintf(b, sizeof b, "%-10s %-36s heading %-6s velocity %-6s min H %.3f  %s\n",
-                    c.mission.c_str(), c.label.c_str(),
-                    c.result.heading.adaptive.any_alarm ? Fmt(c.result.heading.adaptive.first_alarm_s).c_str() : "none",
-                    c.result.velocity.adaptive.any_alarm ? Fmt(c.result.velocity.adaptive.first_alarm_s).c_str() : "none",
-                    c.result.health_min, c.result.outcome.completed ? "completed" : "not completed");
-      s += b;
-    }
-    return s;
-  }().c_str());
+  for (const Case& c : cases) {
+    const RunResult& r = c.result;
+    std::printf("%-10s %-36s %s\n  heading (adaptive): %s; velocity (adaptive): %s; min H %.3f\n",
+                c.mission.c_str(), c.label.c_str(), DescribeRunEnd(r).Text().c_str(),
+                BriefVerdict(r.heading.adaptive).c_str(), BriefVerdict(r.velocity.adaptive).c_str(),
+                r.health_min);
+  }
   std::printf("wrote %s/{summary.md,summary.csv,fig_straight.png,fig_serpentine.png} and per-run outputs\n",
               o.out_dir.c_str());
 }

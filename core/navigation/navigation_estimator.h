@@ -38,7 +38,9 @@ NavigationMode ParseNavigationMode(const std::string& text, const std::string& c
 const char* ToString(NavigationMode mode);
 
 struct NavigationParams {
-  NavigationMode mode = NavigationMode::kFiltered;
+  // raw (default): the controllers read the samples, as the paper wires them and as every
+  // committed result was produced; filtered: the estimator above (docs/model.md §3.1).
+  NavigationMode mode = NavigationMode::kRaw;
   // Crossover of the heading filter, rad/s, > 0. Default: the minimiser of the stationary
   // error for the default sensors, K* ≈ T σ_r/σ_ψ = 0.02 · 0.005 / 0.0035 → ω_c ≈ 1.45 rad/s;
   // heading error std 5.9e-4 rad (0.034°) against the sensor's 3.5e-3 rad.

@@ -247,7 +247,7 @@ TEST(IntegratorOptions, ParsersListAllowedValues) {
   } catch (const std::invalid_argument& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("--linear-solver"), std::string::npos);
-    EXPECT_NE(m.find("dense|band|klu"), std::string::npos) << m;
+    EXPECT_NE(m.find("dense|band|klu|block-dense"), std::string::npos) << m;
   }
 }
 

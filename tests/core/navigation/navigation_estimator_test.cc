@@ -15,6 +15,12 @@ namespace {
 constexpr double kT = 0.02;        // the default sample period
 constexpr double kWheelR = 0.065;  // default wheel radius
 
+NavigationParams Filtered() {
+  NavigationParams p;
+  p.mode = NavigationMode::kFiltered;
+  return p;
+}
+
 Measurement Steady(double heading_rad, double speed_m_s) {
   Measurement m;
   m.heading_rad = heading_rad;
@@ -24,7 +30,7 @@ Measurement Steady(double heading_rad, double speed_m_s) {
 }
 
 TEST(NavigationEstimator, ConvergesFromAWrongStartAtTheCrossoverRate) {
-  NavigationParams p;
+  const NavigationParams p = Filtered();
   NavigationEstimator nav(p, kWheelR);
   nav.Reset(0.5, 0.0);
   const Measurement m = Steady(1.0, 0.25);
@@ -41,7 +47,7 @@ TEST(NavigationEstimator, AttenuatesWhiteNoiseByTheStatedFactor) {
   // encoders 0.01 rad/s. 200,000 samples; the error's correlation time is ~1/K ≈ 35 samples,
   // so ~5,700 independent samples: the std of a sample std is ~1 %, the bound 4 % is 4σ.
   const SensorParams s;
-  const NavigationParams p;
+  const NavigationParams p = Filtered();
   NavigationEstimator nav(p, kWheelR);
   nav.Reset(0.3, 0.25);
   std::mt19937_64 rng(7);
@@ -79,7 +85,7 @@ TEST(NavigationEstimator, AttenuatesWhiteNoiseByTheStatedFactor) {
 }
 
 TEST(NavigationEstimator, GyroBiasLeavesTheStatedHeadingError) {
-  NavigationParams p;
+  const NavigationParams p = Filtered();
   NavigationEstimator nav(p, kWheelR);
   nav.Reset(0.0, 0.0);
   const double bias = 0.01;  // rad/s
@@ -94,7 +100,7 @@ TEST(NavigationEstimator, GyroBiasLeavesTheStatedHeadingError) {
 TEST(NavigationEstimator, AHeadingOffsetPassesThroughAtSteadyState) {
   // A gyro-offset fault shifts the heading sensor: the estimate must follow it (the filter
   // does not hide the fault from the loop; the rover turns by the offset).
-  NavigationEstimator nav(NavigationParams{}, kWheelR);
+  NavigationEstimator nav(Filtered(), kWheelR);
   nav.Reset(0.2, 0.0);
   const double offset = DegToRad(10.0);
   for (int k = 0; k < 1000; ++k) nav.Update(Steady(0.2 + offset, 0.0), kT);
@@ -102,7 +108,7 @@ TEST(NavigationEstimator, AHeadingOffsetPassesThroughAtSteadyState) {
 }
 
 TEST(NavigationEstimator, HeadingWrapsAcrossPi) {
-  NavigationEstimator nav(NavigationParams{}, kWheelR);
+  NavigationEstimator nav(Filtered(), kWheelR);
   nav.Reset(M_PI - 0.01, 0.0);
   for (int k = 0; k < 2000; ++k) nav.Update(Steady(-M_PI + 0.01, 0.0), kT);
   EXPECT_NEAR(WrapAngle(nav.estimate().heading_rad - (-M_PI + 0.01)), 0.0, 1e-9);
@@ -123,7 +129,7 @@ TEST(NavigationEstimator, RawModePassesTheSamplesThrough) {
 }
 
 TEST(NavigationEstimator, OdometryIgnoresOneLockedWheel) {
-  NavigationEstimator nav(NavigationParams{}, kWheelR);
+  NavigationEstimator nav(Filtered(), kWheelR);
   Measurement m = Steady(0.0, 0.25);
   m.wheel_speed_rad_s[0] = 0.0;  // failed motor: its encoder reads zero
   EXPECT_NEAR(nav.OdometrySpeed(m), 0.25, 1e-12);

@@ -175,10 +175,15 @@ TEST(MissionRunner, MissionCompletesOnTheDefaultTerrain) {
   EXPECT_LT(r.outcome.completion_time_s, 60.0);
 }
 
-TEST(MissionRunner, GyroOffsetTurnsTheTrueHeadingByTheOffset) {
+class GyroOffsetPhysics : public ::testing::TestWithParam<NavigationMode> {};
+
+TEST_P(GyroOffsetPhysics, TurnsTheTrueHeadingByTheOffset) {
   // The loop drives the measured heading (true + 10°) onto the reference, so in steady state
-  // the true heading sits 10° below the observer's (same reference, nearly same position).
+  // the true heading sits 10° below the observer's (same reference, nearly same position),
+  // with the raw samples and through the navigation estimator alike (the estimator follows
+  // the heading sensor at steady state).
   RunConfig c = Straight(16.0, 1);
+  c.navigation.mode = GetParam();
   c.faults = {GyroOffset(5.0, 10.0)};
   const RunResult r = Simulate(c);
   ASSERT_TRUE(r.ok()) << r.BriefReport();
@@ -189,6 +194,29 @@ TEST(MissionRunner, GyroOffsetTurnsTheTrueHeadingByTheOffset) {
     // 1.5°: 8 s after onset the loop has settled to within the heading noise and the small
     // bearing difference from the diverging positions.
     EXPECT_NEAR(RadToDeg(WrapAngle(yaw[i] - oyaw[i])), -10.0, 1.5) << "t = " << t[i];
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Navigation, GyroOffsetPhysics,
+                         ::testing::Values(NavigationMode::kRaw, NavigationMode::kFiltered),
+                         [](const ::testing::TestParamInfo<NavigationMode>& p) {
+                           return std::string(ToString(p.param));
+                         });
+
+TEST(MissionRunner, FilteredNavigationCompletesTheMissionsWithFewerSteps) {
+  // The estimator removes most of the sample-to-sample voltage jumps that raw heading and speed
+  // noise cause, so CVODE restarts into smoother intervals: fewer steps on the same mission.
+  for (MissionKind kind : {MissionKind::kStraight, MissionKind::kSerpentine}) {
+    RunConfig raw;
+    raw.mission = MakeMission(kind);
+    RunConfig filtered = raw;
+    filtered.navigation.mode = NavigationMode::kFiltered;
+    const RunResult a = Simulate(raw), b = Simulate(filtered);
+    ASSERT_TRUE(a.ok() && b.ok()) << a.BriefReport() << " / " << b.BriefReport();
+    EXPECT_TRUE(b.outcome.completed) << ToString(kind) << ": " << b.BriefReport();
+    EXPECT_LT(b.report.stats.steps, 0.8 * a.report.stats.steps) << ToString(kind);
+    EXPECT_FALSE(b.heading.adaptive.any_alarm || b.velocity.adaptive.any_alarm)
+        << ToString(kind) << ": fault-free run alarms with the estimator";
   }
 }
 

@@ -69,6 +69,11 @@ struct CvodeIntegrator::Impl {
   void* mem = nullptr;
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
+  // IntegratorOptions::reuse_jacobian_across_resets: the last Jacobian computed, and whether
+  // the next request is the first since a Reset().
+  SUNMatrix saved_jac = nullptr;
+  bool have_saved_jac = false, reuse_pending = false;
+  long jacobians_reused = 0;  // since (Re)Init
 
   JacobianMode jacobian_mode = JacobianMode::kCvodeDq;
   int band_upper = 0, band_lower = 0;
@@ -93,6 +98,7 @@ struct CvodeIntegrator::Impl {
       : system(s), options(o), n(s.StateSize()), state(Eigen::VectorXd::Zero(s.StateSize())) {}
 
   ~Impl() {
+    if (saved_jac) SUNMatDestroy(saved_jac);
     if (LS) SUNLinSolFree(LS);
     if (A) SUNMatDestroy(A);
     if (mem) CVodeFree(&mem);
@@ -151,7 +157,18 @@ struct CvodeIntegrator::Impl {
                  N_Vector, N_Vector) {
     auto* self = static_cast<Impl*>(user);
     try {
+      const bool reuse = self->reuse_pending && self->have_saved_jac;
+      self->reuse_pending = false;
+      if (reuse) {
+        Check(SUNMatCopy(self->saved_jac, Jm), "SUNMatCopy");
+        ++self->jacobians_reused;
+        return 0;
+      }
       self->FillJacobian(tt, self->Vec(yy), self->Vec(fy), Jm);
+      if (self->saved_jac) {
+        Check(SUNMatCopy(Jm, self->saved_jac), "SUNMatCopy");
+        self->have_saved_jac = true;
+      }
       return 0;
     } catch (const RecoverableEvaluationError& e) {
       self->recoverable_reason = e.what();
@@ -364,6 +381,8 @@ struct CvodeIntegrator::Impl {
         break;
     }
     Check(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver");
+    if (options.reuse_jacobian_across_resets && jacobian_mode != JacobianMode::kCvodeDq)
+      saved_jac = CheckPtr(SUNMatClone(A), "SUNMatClone");
     if (jacobian_mode != JacobianMode::kCvodeDq)
       Check(CVodeSetJacFn(mem, &Impl::Jac), "CVodeSetJacFn");
   }
@@ -376,6 +395,7 @@ struct CvodeIntegrator::Impl {
     Check(CVodeGetNumLinRhsEvals(mem, &s.rhs_evals_jacobian), "CVodeGetNumLinRhsEvals");
     s.rhs_evals_jacobian += dq_rhs_evals;
     Check(CVodeGetNumJacEvals(mem, &s.jac_evals), "CVodeGetNumJacEvals");
+    s.jacobians_reused = jacobians_reused;
     Check(CVodeGetNumLinSolvSetups(mem, &s.linear_setups), "CVodeGetNumLinSolvSetups");
     Check(CVodeGetNumErrTestFails(mem, &s.error_test_failures), "CVodeGetNumErrTestFails");
     Check(CVodeGetNonlinSolvStats(mem, &s.nonlinear_iterations, &s.nonlinear_conv_failures),
@@ -405,6 +425,8 @@ void CvodeIntegrator::Reset(double t0, const Eigen::Ref<const Eigen::VectorXd>& 
   Check(CVodeReInit(s.mem, t0, s.y), "CVodeReInit");
   s.since_init = IntegratorStats{};
   s.dq_rhs_evals = 0;
+  s.jacobians_reused = 0;
+  s.reuse_pending = true;
   s.state = x0;
   s.t = t0;
   s.initialised = true;

@@ -108,6 +108,7 @@ IntegratorStats& IntegratorStats::operator+=(const IntegratorStats& o) {
   rhs_evals += o.rhs_evals;
   rhs_evals_jacobian += o.rhs_evals_jacobian;
   jac_evals += o.jac_evals;
+  jacobians_reused += o.jacobians_reused;
   linear_setups += o.linear_setups;
   error_test_failures += o.error_test_failures;
   nonlinear_iterations += o.nonlinear_iterations;
@@ -122,6 +123,7 @@ IntegratorStats operator-(IntegratorStats later, const IntegratorStats& earlier)
   later.rhs_evals -= earlier.rhs_evals;
   later.rhs_evals_jacobian -= earlier.rhs_evals_jacobian;
   later.jac_evals -= earlier.jac_evals;
+  later.jacobians_reused -= earlier.jacobians_reused;
   later.linear_setups -= earlier.linear_setups;
   later.error_test_failures -= earlier.error_test_failures;
   later.nonlinear_iterations -= earlier.nonlinear_iterations;
@@ -134,7 +136,7 @@ IntegratorStats operator-(IntegratorStats later, const IntegratorStats& earlier)
 std::string IntegratorStats::BriefReport() const {
   std::ostringstream os;
   os << "steps=" << steps << " rhs=" << rhs_evals << " rhs(jac)=" << rhs_evals_jacobian
-     << " jac=" << jac_evals << " setups=" << linear_setups << " etf=" << error_test_failures
+     << " jac=" << jac_evals << " (reused " << jacobians_reused << ") setups=" << linear_setups << " etf=" << error_test_failures
      << " nli=" << nonlinear_iterations << " ncf=" << nonlinear_conv_failures
      << " restarts=" << restarts;
   return os.str();

@@ -55,6 +55,13 @@ struct IntegratorOptions {
   // needs h ~ 1e-4 s) must shrink h by 4-5 decades; at most 5-10x per failure that takes more
   // than 7 attempts, and with 7 the integration ended there with CV_ERR_FAILURE.
   int max_error_test_failures = 20;
+  // Answer CVODE's first Jacobian request after each Reset() with the last Jacobian computed
+  // (before the reset) instead of a new one. CVodeReInit forces a fresh Jacobian although the
+  // state moved only one sample; modified Newton tolerates an older J (CVODE itself keeps one
+  // for up to 50 steps), and if it does not converge CVODE asks again and gets a fresh one.
+  // Counted in IntegratorStats::jacobians_reused; convergence failures in
+  // nonlinear_conv_failures.
+  bool reuse_jacobian_across_resets = false;
   LinearSolverKind linear_solver = LinearSolverKind::kDense;
   JacobianKind jacobian = JacobianKind::kAuto;
   int band_upper = -1, band_lower = -1;  // band widths; -1 = derived from JacobianPattern()
@@ -69,7 +76,8 @@ struct IntegratorStats {
   long steps = 0;
   long rhs_evals = 0;            // f evaluations by the method (excluding Jacobian DQ)
   long rhs_evals_jacobian = 0;   // f evaluations spent on difference-quotient Jacobians
-  long jac_evals = 0;
+  long jac_evals = 0;             // Jacobian requests by CVODE (computed or reused)
+  long jacobians_reused = 0;      // of those, answered with the previous Jacobian (see options)
   long linear_setups = 0;        // Newton matrix factorisations
   long error_test_failures = 0;
   long nonlinear_iterations = 0;

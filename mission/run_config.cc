@@ -705,6 +705,9 @@ const std::vector<Field<RunConfig>>& RunConfigTable() {
     t.push_back(Integer<C>("integrator.max_error_test_failures",
                            [](auto& c) -> auto& { return c.integrator.max_error_test_failures; }, 1, 1000,
                            "error-test failures within one step before CVODE gives up"));
+    t.push_back(Flag<C>("integrator.reuse_jacobian_across_resets",
+                        [](auto& c) -> auto& { return c.integrator.reuse_jacobian_across_resets; },
+                        "answer CVODE's first Jacobian request after each per-sample restart with the last one"));
     t.push_back(Number<C>("integrator.fixed_step_s", [](auto& c) -> auto& { return c.integrator.fixed_step_s; }, "s",
                           Between(0, 1, true), "step of rk4"));
     return t;

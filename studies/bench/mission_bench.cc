@@ -49,6 +49,8 @@ struct Variant {
   JacobianKind jk;
   double rtol = 0, atol_scale = 0;  // 0: the RunConfig defaults
   bool ideal_sensors = false;
+  bool reuse_jacobian = false;       // IntegratorOptions::reuse_jacobian_across_resets
+  bool filtered_navigation = false;  // navigation.mode: filtered
 };
 
 double MaxAbsDifference(const TimeSeries& a, const TimeSeries& b, Signal column) {
@@ -77,18 +79,26 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
       {"klu, ideal sensors", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 0, 0, true},
       {"klu, loose tol", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 1e-3, 1e-3},
       {"floor", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 1e-3, 1e-3, true},
+      {"block-dense, analytic J", LinearSolverKind::kBlockDense, JacobianKind::kAnalytic},
+      {"klu, J reused across restarts", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 0, 0,
+       false, true},
+      {"klu, navigation filter", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 0, 0, false,
+       false, true},
   };
   std::vector<MissionBenchRow> rows;
   for (const char* system : {"plant", "coupled"}) {
     RunConfig sys_cfg = base;
     sys_cfg.observer = std::string(system) == "plant" ? ObserverMode::kNone : ObserverMode::kClosedLoop;
     const int rovers = sys_cfg.observer == ObserverMode::kNone ? 1 : 2;
-    // Tight references for the accuracy columns, one per sensor setting.
-    std::optional<RunResult> reference[2];
+    // Tight references for the accuracy columns, one per sensor and navigation setting (the
+    // navigation filter changes the closed loop itself).
+    std::optional<RunResult> reference[4];
     for (const Variant& v : variants) {
       RunConfig c = sys_cfg;
       if (v.ideal_sensors) c.sensors = SensorParams::Ideal();
-      std::optional<RunResult>& ref = reference[v.ideal_sensors ? 1 : 0];
+      if (v.filtered_navigation) c.navigation.mode = NavigationMode::kFiltered;
+      std::optional<RunResult>& ref =
+          reference[(v.ideal_sensors ? 1 : 0) + (v.filtered_navigation ? 2 : 0)];
       if (!ref) {
         RunConfig ref_cfg = c;
         ref_cfg.integrator.rtol = 1e-8;
@@ -97,6 +107,7 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
       }
       c.integrator.linear_solver = v.ls;
       c.integrator.jacobian = v.jk;
+      c.integrator.reuse_jacobian_across_resets = v.reuse_jacobian;
       if (v.rtol > 0) c.integrator.rtol = v.rtol;
       if (v.atol_scale > 0) c.atol_scale = v.atol_scale;
       const auto rx = ref->series.Column(Signal::kX), ry = ref->series.Column(Signal::kY);

@@ -89,7 +89,9 @@ TEST(Pid, DerivativeOnAMeasuredRateEqualsTheDifferenceWhenTheRateIsExact) {
     const double e = 0.3 * k * T;
     const double u_diff = by_difference.Update(e, T);
     const double u_rate = by_rate.Update(e, 0.3, T);
-    if (k > 30) EXPECT_NEAR(u_rate, u_diff, 1e-12 + 0.7 * 0.3 * std::exp(-k * T / 0.12));
+    if (k > 30) {
+      EXPECT_NEAR(u_rate, u_diff, 1e-12 + 0.7 * 0.3 * std::exp(-k * T / 0.12));
+    }
   }
   // A noisy error with a quiet rate: the rate form ignores the noise in the D term.
   Pid noisy(p);

@@ -16,11 +16,17 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "integrators/block_dense_solver.h"
 #include "integrators/difference_quotient.h"
 
 namespace roverhm {
 
 namespace {
+
+// Solvers whose SUNMatrix is SUNDIALS dense storage (the Jacobian is written column-major).
+bool DenseStorage(LinearSolverKind solver) {
+  return solver == LinearSolverKind::kDense || solver == LinearSolverKind::kBlockDense;
+}
 
 // How the Newton matrix's Jacobian is obtained.
 enum class JacobianMode {
@@ -63,6 +69,11 @@ struct CvodeIntegrator::Impl {
   void* mem = nullptr;
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
+  // IntegratorOptions::reuse_jacobian_across_resets: the last Jacobian computed, and whether
+  // the next request is the first since a Reset().
+  SUNMatrix saved_jac = nullptr;
+  bool have_saved_jac = false, reuse_pending = false;
+  long jacobians_reused = 0;  // since (Re)Init
 
   JacobianMode jacobian_mode = JacobianMode::kCvodeDq;
   int band_upper = 0, band_lower = 0;
@@ -87,6 +98,7 @@ struct CvodeIntegrator::Impl {
       : system(s), options(o), n(s.StateSize()), state(Eigen::VectorXd::Zero(s.StateSize())) {}
 
   ~Impl() {
+    if (saved_jac) SUNMatDestroy(saved_jac);
     if (LS) SUNLinSolFree(LS);
     if (A) SUNMatDestroy(A);
     if (mem) CVodeFree(&mem);
@@ -145,7 +157,18 @@ struct CvodeIntegrator::Impl {
                  N_Vector, N_Vector) {
     auto* self = static_cast<Impl*>(user);
     try {
+      const bool reuse = self->reuse_pending && self->have_saved_jac;
+      self->reuse_pending = false;
+      if (reuse) {
+        Check(SUNMatCopy(self->saved_jac, Jm), "SUNMatCopy");
+        ++self->jacobians_reused;
+        return 0;
+      }
       self->FillJacobian(tt, self->Vec(yy), self->Vec(fy), Jm);
+      if (self->saved_jac) {
+        Check(SUNMatCopy(Jm, self->saved_jac), "SUNMatCopy");
+        self->have_saved_jac = true;
+      }
       return 0;
     } catch (const RecoverableEvaluationError& e) {
       self->recoverable_reason = e.what();
@@ -181,7 +204,7 @@ struct CvodeIntegrator::Impl {
         in_sparse = true;
         break;
       case JacobianMode::kAnalyticDense:
-        if (solver == LinearSolverKind::kDense) {
+        if (DenseStorage(solver)) {
           SUNMatZero(Jm);
           Eigen::Map<Eigen::MatrixXd> J(SUNDenseMatrix_Data(Jm), n, n);
           system.CalcDenseJacobian(tt, x, J);
@@ -195,7 +218,8 @@ struct CvodeIntegrator::Impl {
     }
     // Stage 2: copy into the solver's storage.
     switch (solver) {
-      case LinearSolverKind::kDense: {
+      case LinearSolverKind::kDense:
+      case LinearSolverKind::kBlockDense: {
         SUNMatZero(Jm);
         Eigen::Map<Eigen::MatrixXd> J(SUNDenseMatrix_Data(Jm), n, n);
         for (int j = 0; j < n; ++j)
@@ -266,6 +290,7 @@ struct CvodeIntegrator::Impl {
     if (options.initial_step_s > 0)
       Check(CVodeSetInitStep(mem, options.initial_step_s), "CVodeSetInitStep");
     Check(CVodeSetMaxOrd(mem, options.max_order), "CVodeSetMaxOrd");
+    Check(CVodeSetMaxErrTestFails(mem, options.max_error_test_failures), "CVodeSetMaxErrTestFails");
 
     SetupLinearSolver();
 
@@ -322,7 +347,7 @@ struct CvodeIntegrator::Impl {
       GroupedDifferenceQuotient shape(n, full_pattern);
       J_sparse = shape.structure();
     }
-    if (jacobian_mode == JacobianMode::kAnalyticDense && solver != LinearSolverKind::kDense)
+    if (jacobian_mode == JacobianMode::kAnalyticDense && !DenseStorage(solver))
       J_dense.resize(n, n);
 
     switch (solver) {
@@ -346,12 +371,18 @@ struct CvodeIntegrator::Impl {
         LS = CheckPtr(SUNLinSol_Band(y, A, ctx), "SUNLinSol_Band");
         break;
       }
+      case LinearSolverKind::kBlockDense:
+        A = CheckPtr(SUNDenseMatrix(n, n, ctx), "SUNDenseMatrix");
+        LS = MakeBlockDenseLinearSolver(DiagonalBlocks(n, full_pattern), ctx);
+        break;
       case LinearSolverKind::kSparseKlu:
         A = CheckPtr(SUNSparseMatrix(n, n, J_sparse.nonZeros(), CSC_MAT, ctx), "SUNSparseMatrix");
         LS = CheckPtr(SUNLinSol_KLU(y, A, ctx), "SUNLinSol_KLU");
         break;
     }
     Check(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver");
+    if (options.reuse_jacobian_across_resets && jacobian_mode != JacobianMode::kCvodeDq)
+      saved_jac = CheckPtr(SUNMatClone(A), "SUNMatClone");
     if (jacobian_mode != JacobianMode::kCvodeDq)
       Check(CVodeSetJacFn(mem, &Impl::Jac), "CVodeSetJacFn");
   }
@@ -364,6 +395,7 @@ struct CvodeIntegrator::Impl {
     Check(CVodeGetNumLinRhsEvals(mem, &s.rhs_evals_jacobian), "CVodeGetNumLinRhsEvals");
     s.rhs_evals_jacobian += dq_rhs_evals;
     Check(CVodeGetNumJacEvals(mem, &s.jac_evals), "CVodeGetNumJacEvals");
+    s.jacobians_reused = jacobians_reused;
     Check(CVodeGetNumLinSolvSetups(mem, &s.linear_setups), "CVodeGetNumLinSolvSetups");
     Check(CVodeGetNumErrTestFails(mem, &s.error_test_failures), "CVodeGetNumErrTestFails");
     Check(CVodeGetNonlinSolvStats(mem, &s.nonlinear_iterations, &s.nonlinear_conv_failures),
@@ -393,6 +425,8 @@ void CvodeIntegrator::Reset(double t0, const Eigen::Ref<const Eigen::VectorXd>& 
   Check(CVodeReInit(s.mem, t0, s.y), "CVodeReInit");
   s.since_init = IntegratorStats{};
   s.dq_rhs_evals = 0;
+  s.jacobians_reused = 0;
+  s.reuse_pending = true;
   s.state = x0;
   s.t = t0;
   s.initialised = true;

@@ -25,6 +25,7 @@ const char* ToString(LinearSolverKind k) {
     case LinearSolverKind::kDense: return "dense";
     case LinearSolverKind::kBand: return "band";
     case LinearSolverKind::kSparseKlu: return "klu";
+    case LinearSolverKind::kBlockDense: return "block-dense";
   }
   return "?";
 }
@@ -59,7 +60,8 @@ IntegrationMethod ParseIntegrationMethod(const std::string& s, const std::string
 
 LinearSolverKind ParseLinearSolverKind(const std::string& s, const std::string& option) {
   static const LinearSolverKind kAll[] = {LinearSolverKind::kDense, LinearSolverKind::kBand,
-                                          LinearSolverKind::kSparseKlu};
+                                          LinearSolverKind::kSparseKlu,
+                                          LinearSolverKind::kBlockDense};
   return ParseEnum(s, option, kAll);
 }
 
@@ -91,6 +93,8 @@ void IntegratorOptions::Validate(int state_size) const {
   if (initial_step_s < 0.0 || !std::isfinite(initial_step_s))
     ThrowInvalidField("integrator", "initial_step_s", initial_step_s, ">= 0 (0 = automatic)");
   if (max_order < 1 || max_order > 5) ThrowInvalidField("integrator", "max_order", max_order, "1..5");
+  if (max_error_test_failures < 1 || max_error_test_failures > 1000)
+    ThrowInvalidField("integrator", "max_error_test_failures", max_error_test_failures, "1..1000");
   if (method == IntegrationMethod::kRk4 && (!(fixed_step_s > 0.0) || !std::isfinite(fixed_step_s)))
     ThrowInvalidField("integrator", "fixed_step_s", fixed_step_s, "finite > 0");
   if (band_upper < -1 || band_upper >= std::max(state_size, 1))
@@ -104,6 +108,7 @@ IntegratorStats& IntegratorStats::operator+=(const IntegratorStats& o) {
   rhs_evals += o.rhs_evals;
   rhs_evals_jacobian += o.rhs_evals_jacobian;
   jac_evals += o.jac_evals;
+  jacobians_reused += o.jacobians_reused;
   linear_setups += o.linear_setups;
   error_test_failures += o.error_test_failures;
   nonlinear_iterations += o.nonlinear_iterations;
@@ -118,6 +123,7 @@ IntegratorStats operator-(IntegratorStats later, const IntegratorStats& earlier)
   later.rhs_evals -= earlier.rhs_evals;
   later.rhs_evals_jacobian -= earlier.rhs_evals_jacobian;
   later.jac_evals -= earlier.jac_evals;
+  later.jacobians_reused -= earlier.jacobians_reused;
   later.linear_setups -= earlier.linear_setups;
   later.error_test_failures -= earlier.error_test_failures;
   later.nonlinear_iterations -= earlier.nonlinear_iterations;
@@ -130,7 +136,7 @@ IntegratorStats operator-(IntegratorStats later, const IntegratorStats& earlier)
 std::string IntegratorStats::BriefReport() const {
   std::ostringstream os;
   os << "steps=" << steps << " rhs=" << rhs_evals << " rhs(jac)=" << rhs_evals_jacobian
-     << " jac=" << jac_evals << " setups=" << linear_setups << " etf=" << error_test_failures
+     << " jac=" << jac_evals << " (reused " << jacobians_reused << ") setups=" << linear_setups << " etf=" << error_test_failures
      << " nli=" << nonlinear_iterations << " ncf=" << nonlinear_conv_failures
      << " restarts=" << restarts;
   return os.str();

@@ -24,7 +24,7 @@
 namespace roverhm {
 
 enum class IntegrationMethod { kCvodeBdf, kDormandPrince, kRk4 };
-enum class LinearSolverKind { kDense, kBand, kSparseKlu };
+enum class LinearSolverKind { kDense, kBand, kSparseKlu, kBlockDense };
 // kAuto: the system's analytic Jacobian when it has one for the chosen solver, else
 // difference quotients. kAnalytic: required (error if the system has none).
 enum class JacobianKind { kAuto, kAnalytic, kDifferenceQuotient };
@@ -32,7 +32,9 @@ enum class JacobianKind { kAuto, kAnalytic, kDifferenceQuotient };
 const char* ToString(IntegrationMethod m);
 const char* ToString(LinearSolverKind k);
 const char* ToString(JacobianKind k);
-// Parse "cvode-bdf|dormand-prince|rk4", "dense|band|klu", "auto|analytic|dq"; throw
+// kBlockDense: dense storage, LU of each diagonal block of the Jacobian pattern
+// (integrators/block_dense_solver.h).
+// Parse "cvode-bdf|dormand-prince|rk4", "dense|band|klu|block-dense", "auto|analytic|dq"; throw
 // std::invalid_argument naming `option` and the allowed values otherwise.
 IntegrationMethod ParseIntegrationMethod(const std::string& s, const std::string& option);
 LinearSolverKind ParseLinearSolverKind(const std::string& s, const std::string& option);
@@ -47,6 +49,19 @@ struct IntegratorOptions {
   long max_steps = 500000;            // steps per AdvanceTo call before "too much work", > 0
   double initial_step_s = 0.0;        // first step after Reset; 0 = method's own estimate
   int max_order = 5;                  // BDF order limit, 1..5
+  // Error-test failures allowed within one step before CVODE gives up (CVodeSetMaxErrTestFails;
+  // CVODE's own default is 7), 1..1000. 20 because a relaxation spike after a long slow phase
+  // (OREGO at t = 217.5 with rtol 1e-5: a 5.6 s step at order 4 meets the onset of a spike that
+  // needs h ~ 1e-4 s) must shrink h by 4-5 decades; at most 5-10x per failure that takes more
+  // than 7 attempts, and with 7 the integration ended there with CV_ERR_FAILURE.
+  int max_error_test_failures = 20;
+  // Answer CVODE's first Jacobian request after each Reset() with the last Jacobian computed
+  // (before the reset) instead of a new one. CVodeReInit forces a fresh Jacobian although the
+  // state moved only one sample; modified Newton tolerates an older J (CVODE itself keeps one
+  // for up to 50 steps), and if it does not converge CVODE asks again and gets a fresh one.
+  // Counted in IntegratorStats::jacobians_reused; convergence failures in
+  // nonlinear_conv_failures.
+  bool reuse_jacobian_across_resets = false;
   LinearSolverKind linear_solver = LinearSolverKind::kDense;
   JacobianKind jacobian = JacobianKind::kAuto;
   int band_upper = -1, band_lower = -1;  // band widths; -1 = derived from JacobianPattern()
@@ -61,7 +76,8 @@ struct IntegratorStats {
   long steps = 0;
   long rhs_evals = 0;            // f evaluations by the method (excluding Jacobian DQ)
   long rhs_evals_jacobian = 0;   // f evaluations spent on difference-quotient Jacobians
-  long jac_evals = 0;
+  long jac_evals = 0;             // Jacobian requests by CVODE (computed or reused)
+  long jacobians_reused = 0;      // of those, answered with the previous Jacobian (see options)
   long linear_setups = 0;        // Newton matrix factorisations
   long error_test_failures = 0;
   long nonlinear_iterations = 0;

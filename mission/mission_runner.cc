@@ -69,6 +69,7 @@ RunResult RunMission(const RunConfig& config, const RunOptions& options) {
   RoverAgentConfig real;
   real.sample_period_s = config.sample_period_s;
   real.sensors = config.sensors;
+  real.navigation = config.navigation;  // the observer runs the same estimator on ideal samples
   real.guidance = config.guidance;
   real.control = config.control;
   real.faults = config.faults;

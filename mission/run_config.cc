@@ -52,6 +52,7 @@ void RunConfig::ValidateFields() const {
   for (size_t i = 0; i < faults.size(); ++i)
     if (const auto p = faults[i].Check("faults[" + std::to_string(i) + "]"))
       throw std::invalid_argument(p->message);
+  navigation.Validate();
   guidance.Validate();
   control.Validate();
   monitor.Validate();
@@ -641,6 +642,16 @@ const std::vector<Field<RunConfig>>& RunConfigTable() {
       return KeysOf(FaultTable(), defaults, "faults[].");
     };
     t.push_back(faults);
+    // navigation
+    t.push_back(Choice<C>("navigation.mode", [](auto& c) -> auto& { return c.navigation.mode; }, {"raw", "filtered"},
+                          ParseNavigationMode,
+                          "controllers read the raw samples (paper) or the navigation estimate (core/navigation)"));
+    t.push_back(Number<C>("navigation.heading_bandwidth_rad_s",
+                          [](auto& c) -> auto& { return c.navigation.heading_bandwidth_rad_s; }, "rad/s",
+                          Between(0, 1e3, true), "heading filter crossover: heading sensor below, gyro above"));
+    t.push_back(Number<C>("navigation.speed_bandwidth_rad_s",
+                          [](auto& c) -> auto& { return c.navigation.speed_bandwidth_rad_s; }, "rad/s",
+                          Between(0, 1e3, true), "speed filter crossover: wheel odometry below, accelerometer above"));
     // guidance
     t.push_back(Choice<C>("guidance.mode", [](auto& c) -> auto& { return c.guidance.mode; }, {"direct", "lookahead"},
                           ParseLosMode, "line-of-sight to the waypoint, or to a lookahead point on the path"));
@@ -682,7 +693,7 @@ const std::vector<Field<RunConfig>>& RunConfigTable() {
     t.push_back(Number<C>("integrator.atol_scale", [](auto& c) -> auto& { return c.atol_scale; }, "",
                           Between(0, 1.0, true), "absolute tolerance per state = scale x its natural size"));
     t.push_back(Choice<C>("integrator.linear_solver", [](auto& c) -> auto& { return c.integrator.linear_solver; },
-                          {"dense", "band", "klu"}, ParseLinearSolverKind, "CVODE Newton linear solver"));
+                          {"dense", "band", "klu", "block-dense"}, ParseLinearSolverKind, "CVODE Newton linear solver"));
     t.push_back(Choice<C>("integrator.jacobian", [](auto& c) -> auto& { return c.integrator.jacobian; },
                           {"auto", "analytic", "dq"}, ParseJacobianKind, "Jacobian: autodiff, analytic or difference quotients"));
     t.push_back(Number<C>("integrator.max_step_s", [](auto& c) -> auto& { return c.integrator.max_step_s; }, "s",
@@ -691,6 +702,12 @@ const std::vector<Field<RunConfig>>& RunConfigTable() {
                           "s", kNonNegative, "first step (0 = the integrator's estimate)"));
     t.push_back(Integer<C>("integrator.max_steps", [](auto& c) -> auto& { return c.integrator.max_steps; }, 1,
                            std::numeric_limits<long>::max(), "steps per output interval before giving up"));
+    t.push_back(Integer<C>("integrator.max_error_test_failures",
+                           [](auto& c) -> auto& { return c.integrator.max_error_test_failures; }, 1, 1000,
+                           "error-test failures within one step before CVODE gives up"));
+    t.push_back(Flag<C>("integrator.reuse_jacobian_across_resets",
+                        [](auto& c) -> auto& { return c.integrator.reuse_jacobian_across_resets; },
+                        "answer CVODE's first Jacobian request after each per-sample restart with the last one"));
     t.push_back(Number<C>("integrator.fixed_step_s", [](auto& c) -> auto& { return c.integrator.fixed_step_s; }, "s",
                           Between(0, 1, true), "step of rk4"));
     return t;

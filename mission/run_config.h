@@ -21,6 +21,7 @@
 #include "core/config/yaml_reader.h"
 #include "core/faults/fault.h"
 #include "core/monitor/health_monitor.h"
+#include "core/navigation/navigation_estimator.h"
 #include "core/plant/rover_parameters.h"
 #include "core/sensors/sensor_model.h"
 #include "core/sim/mission.h"
@@ -65,6 +66,7 @@ struct RunConfig {
   SensorParams sensors;
   double sample_period_s = 0.02;
   std::vector<FaultSpec> faults;
+  NavigationParams navigation;
   LosGuidanceParams guidance = DefaultGuidanceParams(DefaultRoverParameters());
   RoverControllerParams control = DefaultControllerParams(DefaultRoverParameters());
   HealthMonitorParams monitor;

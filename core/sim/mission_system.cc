@@ -236,6 +236,8 @@ double MissionSystem::SignalValue(Signal signal, int wheel, double t,
     case Signal::kAccelMeasured: return a.measurement.forward_accel_m_s2;
     case Signal::kXMeasured: return a.measurement.x_m;
     case Signal::kYMeasured: return a.measurement.y_m;
+    case Signal::kHeadingEstimate: return a.navigation.heading_rad;
+    case Signal::kSpeedEstimate: return a.navigation.speed_m_s;
     case Signal::kLeftVoltage: return real_.inputs().LeftVoltage_V();
     case Signal::kRightVoltage: return real_.inputs().RightVoltage_V();
     case Signal::kHeadingCommandFiltered: return a.control.heading_cmd_filtered_rad;

@@ -140,7 +140,6 @@ void Tune(TuneOptions o) {
   const std::string& study_path = o.study.study_path;
   if (o.report_dir.empty()) o.report_dir = "results/tuning";
   CheckOutputFile("--out", o.out_path, o.force);  // before the ensemble, not after it
-  PrepareOutputDirectory(o.report_dir, o.force);
   const DetectorKind detector = ParseDetectorKind(o.detector, "--detector");
   const HealthMonitorParams start = spec.CommonMonitor("tune");
   TuningOptions to;

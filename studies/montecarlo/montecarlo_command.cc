@@ -102,8 +102,12 @@ void WriteReport(const ResultStore& store, const StudySpec& spec, const std::str
   std::cout << "montecarlo: report in " << dir << "/ (summary.md, summary.csv, summary.json, runs.csv, "
             << "roc, health, delay plots); store " << StorePath(dir) << "\n";
   std::map<std::string, long> statuses;
-  for (const RunRecord& r : runs) ++statuses[r.status];
-  if (runs.empty() || statuses.count("ok")) return;
+  bool any_ok = false;
+  for (const RunRecord& r : runs) {
+    ++statuses[ToString(r.status)];
+    any_ok = any_ok || r.ok();
+  }
+  if (runs.empty() || any_ok) return;
   std::string counts;
   for (const auto& [status, n] : statuses) counts += (counts.empty() ? "" : ", ") + status + " " + std::to_string(n);
   throw WorkFailedError("montecarlo: every one of the " + std::to_string(runs.size()) +

@@ -295,7 +295,8 @@ TEST_F(HardeningCli, IdentifyNamesTheColumnAndCause) {
       {edited("renamed.csv", 0, column("v_left"), "v_links [V]"), "no column 'v_left'"},
       {edited("backwards.csv", first_data + 5, column("t"), "0"), "column 't' is not increasing at sample 5"},
       {edited("volts.csv", first_data + 3, column("v_right"), "240"), "column v_right = 240"},
-      {edited("nan.csv", first_data + 4, column("speed_meas"), ""), "column speed_meas is not finite at sample 4"},
+      {edited("nan.csv", first_data + 4, column("speed_meas"), "nan"), "column speed_meas is not finite at sample 4"},
+      {edited("empty.csv", first_data + 4, column("speed_meas"), ""), "column 'speed_meas': empty cell"},
       {Write("one_row.csv", lines[0] + "\n" + lines[first_data] + "\n"), "column 't' has 1 rows"},
   };
   for (const Case& c : cases) {

@@ -48,7 +48,7 @@ fi
 if want montecarlo; then
   step montecarlo
   "$R" montecarlo studies/montecarlo/paper.yaml --force --quiet
-  rm -f results/montecarlo/paper/study.sqlite* results/montecarlo/paper/*.lock
+  rm -f results/montecarlo/paper/study.sqlite*
 fi
 if want motor_failure_1s; then
   step motor_failure_1s
@@ -58,7 +58,7 @@ if want motor_failure_1s; then
       --config studies/montecarlo/thresholds_command_input.yaml
   "$R" montecarlo studies/montecarlo/motor_failure_1s.yaml --out "$base/command_input_heading" --force \
       --quiet --config studies/montecarlo/thresholds_command_input_heading.yaml
-  rm -f "$base"/*/study.sqlite* "$base"/*/*.lock
+  rm -f "$base"/*/study.sqlite*
 fi
 if want bench; then
   step bench

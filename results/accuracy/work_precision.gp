@@ -4,19 +4,21 @@ set output 'results/accuracy/work_precision.png'
 set multiplot layout 1,2 title 'Work-precision: max mixed error vs cost (one curve per problem and method)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
 set logscale x 10
-set format x '%.0e'
 set logscale y 10
+set ytics autofreq
 set format y '%.0e'
+set xtics autofreq
+set format x '%.0e'
 set title 'error vs RHS evaluations'
 set xlabel 'RHS evaluations (incl. difference-quotient Jacobian)'
 set ylabel 'max mixed error'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
+set size noratio
 plot 'results/accuracy/work_precision.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 1 pointtype 7 title 'linear-decay (cvode-bdf)', \
      'results/accuracy/work_precision.dat' index 1 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 pointtype 6 title 'linear-decay (dormand-prince)', \
      'results/accuracy/work_precision.dat' index 2 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#ff7f0e' dashtype 1 pointtype 7 title 'dc-motor (cvode-bdf)', \
@@ -35,19 +37,21 @@ plot 'results/accuracy/work_precision.dat' index 0 using 1:2 with linespoints po
      'results/accuracy/work_precision.dat' index 15 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#17becf' dashtype 1 pointtype 7 title 'orego (cvode-bdf)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
 set logscale x 10
-set format x '%.0e'
 set logscale y 10
+set ytics autofreq
 set format y '%.0e'
+set xtics autofreq
+set format x '%.0e'
 set title 'error vs wall time'
 set xlabel 'wall time [ms], best of repetitions'
 set ylabel 'max mixed error'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
+set size noratio
 plot 'results/accuracy/work_precision.dat' index 16 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 1 pointtype 7 title 'linear-decay (cvode-bdf)', \
      'results/accuracy/work_precision.dat' index 17 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 pointtype 6 title 'linear-decay (dormand-prince)', \
      'results/accuracy/work_precision.dat' index 18 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#ff7f0e' dashtype 1 pointtype 7 title 'dc-motor (cvode-bdf)', \
@@ -70,19 +74,21 @@ set output 'results/accuracy/work_precision.svg'
 set multiplot layout 1,2 title 'Work-precision: max mixed error vs cost (one curve per problem and method)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
 set logscale x 10
-set format x '%.0e'
 set logscale y 10
+set ytics autofreq
 set format y '%.0e'
+set xtics autofreq
+set format x '%.0e'
 set title 'error vs RHS evaluations'
 set xlabel 'RHS evaluations (incl. difference-quotient Jacobian)'
 set ylabel 'max mixed error'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
+set size noratio
 plot 'results/accuracy/work_precision.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 1 pointtype 7 title 'linear-decay (cvode-bdf)', \
      'results/accuracy/work_precision.dat' index 1 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 pointtype 6 title 'linear-decay (dormand-prince)', \
      'results/accuracy/work_precision.dat' index 2 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#ff7f0e' dashtype 1 pointtype 7 title 'dc-motor (cvode-bdf)', \
@@ -101,19 +107,21 @@ plot 'results/accuracy/work_precision.dat' index 0 using 1:2 with linespoints po
      'results/accuracy/work_precision.dat' index 15 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#17becf' dashtype 1 pointtype 7 title 'orego (cvode-bdf)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
 set logscale x 10
-set format x '%.0e'
 set logscale y 10
+set ytics autofreq
 set format y '%.0e'
+set xtics autofreq
+set format x '%.0e'
 set title 'error vs wall time'
 set xlabel 'wall time [ms], best of repetitions'
 set ylabel 'max mixed error'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
+set size noratio
 plot 'results/accuracy/work_precision.dat' index 16 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 1 pointtype 7 title 'linear-decay (cvode-bdf)', \
      'results/accuracy/work_precision.dat' index 17 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 pointtype 6 title 'linear-decay (dormand-prince)', \
      'results/accuracy/work_precision.dat' index 18 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#ff7f0e' dashtype 1 pointtype 7 title 'dc-motor (cvode-bdf)', \

@@ -19,12 +19,6 @@
 
 namespace roverhm {
 
-using plant_internal::AllFinite;
-using plant_internal::SolveSpd3;
-using scalar::Chain;
-using scalar::Chain2;
-using scalar::Value;
-
 void RoverModel::CalcOutputs(const RoverInputs& inputs, const PlantFaultState& faults,
                              const Eigen::Ref<const Eigen::VectorXd>& x, RoverWorkspace& workspace,
                              RoverOutputs* out) const {

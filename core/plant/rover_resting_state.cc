@@ -20,10 +20,6 @@
 namespace roverhm {
 
 using plant_internal::AllFinite;
-using plant_internal::SolveSpd3;
-using scalar::Chain;
-using scalar::Chain2;
-using scalar::Value;
 
 Eigen::VectorXd RoverModel::CalcRestingState(double x_m, double y_m, double yaw_rad,
                                              RoverWorkspace& ws) const {

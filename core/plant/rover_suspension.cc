@@ -19,12 +19,6 @@
 
 namespace roverhm {
 
-using plant_internal::AllFinite;
-using plant_internal::SolveSpd3;
-using scalar::Chain;
-using scalar::Chain2;
-using scalar::Value;
-
 void RoverModel::SolveSuspension(const double* delta0_ptr, Eigen::Vector3d* q_out,
                                  Eigen::Matrix3d* H_out, double* f_out, double* fp_out,
                                  double* fpp_out, RoverWorkspace& ws) const {

@@ -1,12 +1,13 @@
 # roverhm calibrate studies/montecarlo/paper.yaml: 240 runs (60 fault-free, 180 faulty)
 # Targets: 95% of nominal samples with each Gaussian vital <= 0.1; nominal |R| <= threshold / (1 + 0.1) on 100% of samples.
-#   vitals.sigma_accel = 0.0277 m/s^2  95% [0.02748, 0.02791] (bootstrap, 200 replicates)  (start 0.4)
-#   vitals.sigma_heading_rate = 0.04234 rad/s  95% [0.03796, 0.04629] (bootstrap, 200 replicates)  (start 0.4)
-#   vitals.sigma_voltage_rate = 0.4046 V/s  95% [0.4013, 0.4083] (bootstrap, 200 replicates)  (start 0.4)
-#   vitals.k_distance_rate = 7.55 s/m  95% [7.307, 7.794] (covariance)  (start 20)
-#   vitals.x0_distance_rate_m_s = -0.2253 m/s  95% [-0.2272, -0.2233] (covariance)  (start 0.1)
-#   heading_threshold.c = 0.2454 rad  95% [0.1024, 0.2454] (bootstrap, 200 replicates)  (start 0.03491)
-#   velocity_threshold.c = 0.02409 m/s  95% [0.02333, 0.02409] (bootstrap, 200 replicates)  (start 0.02)
+# old = built-in defaults
+#   vitals.sigma_accel: 0.4 -> 0.0277 m/s^2  95% [0.02748, 0.02791] (bootstrap, 200 replicates)  written
+#   vitals.sigma_heading_rate: 0.4 -> 0.04234 rad/s  95% [0.03796, 0.04629] (bootstrap, 200 replicates)  written
+#   vitals.sigma_voltage_rate: 0.4 -> 0.4046 V/s  95% [0.4013, 0.4083] (bootstrap, 200 replicates)  written
+#   vitals.k_distance_rate: 20 -> 7.55 s/m  95% [7.307, 7.794] (covariance)  written
+#   vitals.x0_distance_rate_m_s: 0.1 -> -0.2253 m/s  95% [-0.2272, -0.2233] (covariance)  written
+#   heading_threshold.c: 0.03491 -> 0.2454 rad  95% [0.1024, 0.2454] (bootstrap, 200 replicates)  written
+#   velocity_threshold.c: 0.02 -> 0.02409 m/s  95% [0.02333, 0.02409] (bootstrap, 200 replicates)  written
 # Use: roverhm run FILE | roverhm reproduce FILE | roverhm montecarlo STUDY --config FILE
 monitor:
   vitals:

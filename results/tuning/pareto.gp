@@ -4,20 +4,25 @@ set output 'results/tuning/pareto.png'
 set multiplot layout 1,1 title 'roverhm tune: false alarms versus detection delay (training, CRS2)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
+set yrange [3:10]
+set ytics 1
+set format y '%.0f'
+set xrange [0:0.286358996282]
+set xtics 0.02
+set format x '%.2f'
 set title 'Pareto front over alpha (detector adaptive)'
 set xlabel 'false-alarm rate'
-set ylabel 'mean detection delay [s] (miss = window)'
+set ylabel 'mean detection delay [s] (a miss counts as the 10 s window)'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 plot 'results/tuning/pareto.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'tuned, training', \
      'results/tuning/pareto.dat' index 1 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#7f7f7f' dashtype 2 title 'Wilson 95% upper bound', \
-     'results/tuning/pareto.dat' index 2 using 1:2 with points pointsize 0.8 dashtype 1 pointtype 5 title 'held-out: paper defaults', \
-     'results/tuning/pareto.dat' index 3 using 1:2 with points pointsize 0.8 dashtype 1 pointtype 5 title 'held-out: start (calibration.yaml)', \
+     'results/tuning/pareto.dat' index 2 using 1:2 with points pointsize 0.8 dashtype 1 pointtype 5 title 'held-out: built-in defaults', \
+     'results/tuning/pareto.dat' index 3 using 1:2 with points pointsize 0.8 dashtype 1 pointtype 5 title 'held-out: start (--config calibration.yaml)', \
      'results/tuning/pareto.dat' index 4 using 1:2 with points pointsize 0.8 dashtype 1 pointtype 7 title 'held-out: tuned'
 unset multiplot
 set terminal svg size 640,520 noenhanced dynamic font 'Sans,10'
@@ -25,20 +30,25 @@ set output 'results/tuning/pareto.svg'
 set multiplot layout 1,1 title 'roverhm tune: false alarms versus detection delay (training, CRS2)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
+set yrange [3:10]
+set ytics 1
+set format y '%.0f'
+set xrange [0:0.286358996282]
+set xtics 0.02
+set format x '%.2f'
 set title 'Pareto front over alpha (detector adaptive)'
 set xlabel 'false-alarm rate'
-set ylabel 'mean detection delay [s] (miss = window)'
+set ylabel 'mean detection delay [s] (a miss counts as the 10 s window)'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 plot 'results/tuning/pareto.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'tuned, training', \
      'results/tuning/pareto.dat' index 1 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#7f7f7f' dashtype 2 title 'Wilson 95% upper bound', \
-     'results/tuning/pareto.dat' index 2 using 1:2 with points pointsize 0.8 dashtype 1 pointtype 5 title 'held-out: paper defaults', \
-     'results/tuning/pareto.dat' index 3 using 1:2 with points pointsize 0.8 dashtype 1 pointtype 5 title 'held-out: start (calibration.yaml)', \
+     'results/tuning/pareto.dat' index 2 using 1:2 with points pointsize 0.8 dashtype 1 pointtype 5 title 'held-out: built-in defaults', \
+     'results/tuning/pareto.dat' index 3 using 1:2 with points pointsize 0.8 dashtype 1 pointtype 5 title 'held-out: start (--config calibration.yaml)', \
      'results/tuning/pareto.dat' index 4 using 1:2 with points pointsize 0.8 dashtype 1 pointtype 7 title 'held-out: tuned'
 unset multiplot
 unset output

@@ -1,6 +1,11 @@
 # roverhm tune studies/montecarlo/paper.yaml: CRS2, detector adaptive, alpha 0.05 (Wilson 95% upper bound of the false-alarm rate)
-# training: 240 runs, false-alarm rate 0.01667 (upper 0.04206), mean delay 6.383 s, detection rate 0.3889
-# tuned: heading_threshold.c = 0.02923, velocity_threshold.c = 0.09605, hpf.cutoff_hz = 3.14, lpf.cutoff_hz = 0.7508, kappa = 5
+# training: 240 runs, false-alarm rate 0.01667 (upper 0.04206), detection rate 0.3889, mean delay 6.383 s (a miss counts as the 10 s window; detected runs only: 0.6991 s)
+# old = --config calibration.yaml
+#   heading_threshold.c: 0.2454 -> 0.02923 rad
+#   velocity_threshold.c: 0.02409 -> 0.09605 m/s
+#   hpf.cutoff_hz: 0.5 -> 3.14 Hz
+#   lpf.cutoff_hz: 1 -> 0.7508 Hz
+#   kappa: 1 -> 5 
 monitor:
   vitals:
     sigma_accel: 0.027695738075260695

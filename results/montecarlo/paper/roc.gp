@@ -4,91 +4,133 @@ set output 'results/montecarlo/paper/roc.png'
 set multiplot layout 1,3 title 'roverhm montecarlo paper.yaml: ROC (threshold scale factor swept; residual = either)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
+set yrange [-0.02:1.02]
+set ytics 0.1
+set format y '%.1f'
+set xrange [-0.02:1.02]
+set xtics 0.1
+set format x '%.1f'
 set title 'gyro-offset'
 set xlabel 'false-alarm rate'
 set ylabel 'detection rate'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/paper/roc.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive', \
-     'results/montecarlo/paper/roc.dat' index 1 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static'
+plot 'results/montecarlo/paper/roc.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive (scale swept)', \
+     'results/montecarlo/paper/roc.dat' index 1 using 1:2 with points pointsize 2 linecolor rgb '#d62728' dashtype 1 pointtype 7 title 'adaptive at scale 1 (default)', \
+     'results/montecarlo/paper/roc.dat' index 2 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static (scale swept)', \
+     'results/montecarlo/paper/roc.dat' index 3 using 1:2 with points pointsize 2 linecolor rgb '#1f77b4' dashtype 1 pointtype 5 title 'static at scale 1 (default)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
+set yrange [-0.02:1.02]
+set ytics 0.1
+set format y '%.1f'
+set xrange [-0.02:1.02]
+set xtics 0.1
+set format x '%.1f'
 set title 'motor-degradation'
 set xlabel 'false-alarm rate'
 set ylabel 'detection rate'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/paper/roc.dat' index 2 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive', \
-     'results/montecarlo/paper/roc.dat' index 3 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static'
+plot 'results/montecarlo/paper/roc.dat' index 4 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive (scale swept)', \
+     'results/montecarlo/paper/roc.dat' index 5 using 1:2 with points pointsize 2 linecolor rgb '#d62728' dashtype 1 pointtype 7 title 'adaptive at scale 1 (default)', \
+     'results/montecarlo/paper/roc.dat' index 6 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static (scale swept)', \
+     'results/montecarlo/paper/roc.dat' index 7 using 1:2 with points pointsize 2 linecolor rgb '#1f77b4' dashtype 1 pointtype 5 title 'static at scale 1 (default)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
+set yrange [-0.02:1.02]
+set ytics 0.1
+set format y '%.1f'
+set xrange [-0.02:1.02]
+set xtics 0.1
+set format x '%.1f'
 set title 'motor-failure'
 set xlabel 'false-alarm rate'
 set ylabel 'detection rate'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/paper/roc.dat' index 4 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive', \
-     'results/montecarlo/paper/roc.dat' index 5 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static'
+plot 'results/montecarlo/paper/roc.dat' index 8 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive (scale swept)', \
+     'results/montecarlo/paper/roc.dat' index 9 using 1:2 with points pointsize 2 linecolor rgb '#d62728' dashtype 1 pointtype 7 title 'adaptive at scale 1 (default)', \
+     'results/montecarlo/paper/roc.dat' index 10 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static (scale swept)', \
+     'results/montecarlo/paper/roc.dat' index 11 using 1:2 with points pointsize 2 linecolor rgb '#1f77b4' dashtype 1 pointtype 5 title 'static at scale 1 (default)'
 unset multiplot
 set terminal svg size 1920,520 noenhanced dynamic font 'Sans,10'
 set output 'results/montecarlo/paper/roc.svg'
 set multiplot layout 1,3 title 'roverhm montecarlo paper.yaml: ROC (threshold scale factor swept; residual = either)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
+set yrange [-0.02:1.02]
+set ytics 0.1
+set format y '%.1f'
+set xrange [-0.02:1.02]
+set xtics 0.1
+set format x '%.1f'
 set title 'gyro-offset'
 set xlabel 'false-alarm rate'
 set ylabel 'detection rate'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/paper/roc.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive', \
-     'results/montecarlo/paper/roc.dat' index 1 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static'
+plot 'results/montecarlo/paper/roc.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive (scale swept)', \
+     'results/montecarlo/paper/roc.dat' index 1 using 1:2 with points pointsize 2 linecolor rgb '#d62728' dashtype 1 pointtype 7 title 'adaptive at scale 1 (default)', \
+     'results/montecarlo/paper/roc.dat' index 2 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static (scale swept)', \
+     'results/montecarlo/paper/roc.dat' index 3 using 1:2 with points pointsize 2 linecolor rgb '#1f77b4' dashtype 1 pointtype 5 title 'static at scale 1 (default)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
+set yrange [-0.02:1.02]
+set ytics 0.1
+set format y '%.1f'
+set xrange [-0.02:1.02]
+set xtics 0.1
+set format x '%.1f'
 set title 'motor-degradation'
 set xlabel 'false-alarm rate'
 set ylabel 'detection rate'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/paper/roc.dat' index 2 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive', \
-     'results/montecarlo/paper/roc.dat' index 3 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static'
+plot 'results/montecarlo/paper/roc.dat' index 4 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive (scale swept)', \
+     'results/montecarlo/paper/roc.dat' index 5 using 1:2 with points pointsize 2 linecolor rgb '#d62728' dashtype 1 pointtype 7 title 'adaptive at scale 1 (default)', \
+     'results/montecarlo/paper/roc.dat' index 6 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static (scale swept)', \
+     'results/montecarlo/paper/roc.dat' index 7 using 1:2 with points pointsize 2 linecolor rgb '#1f77b4' dashtype 1 pointtype 5 title 'static at scale 1 (default)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
+set yrange [-0.02:1.02]
+set ytics 0.1
+set format y '%.1f'
+set xrange [-0.02:1.02]
+set xtics 0.1
+set format x '%.1f'
 set title 'motor-failure'
 set xlabel 'false-alarm rate'
 set ylabel 'detection rate'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/paper/roc.dat' index 4 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive', \
-     'results/montecarlo/paper/roc.dat' index 5 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static'
+plot 'results/montecarlo/paper/roc.dat' index 8 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive (scale swept)', \
+     'results/montecarlo/paper/roc.dat' index 9 using 1:2 with points pointsize 2 linecolor rgb '#d62728' dashtype 1 pointtype 7 title 'adaptive at scale 1 (default)', \
+     'results/montecarlo/paper/roc.dat' index 10 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static (scale swept)', \
+     'results/montecarlo/paper/roc.dat' index 11 using 1:2 with points pointsize 2 linecolor rgb '#1f77b4' dashtype 1 pointtype 5 title 'static at scale 1 (default)'
 unset multiplot
 unset output

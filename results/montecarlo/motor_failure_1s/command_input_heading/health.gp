@@ -4,35 +4,45 @@ set output 'results/montecarlo/motor_failure_1s/command_input_heading/health.png
 set multiplot layout 1,1 title 'roverhm montecarlo motor_failure_1s.yaml: minimum health per run'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
+set yrange [0:1]
+set ytics 0.1
+set format y '%.1f'
+set xrange [0.0165639630035:0.841881011602]
+set xtics 0.1
+set format x '%.1f'
 set title 'empirical CDF (after onset for faulty runs)'
 set xlabel 'minimum H'
 set ylabel 'fraction of runs'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/motor_failure_1s/command_input_heading/health.dat' index 0 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title 'motor-failure', \
-     'results/montecarlo/motor_failure_1s/command_input_heading/health.dat' index 1 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'none'
+plot 'results/montecarlo/motor_failure_1s/command_input_heading/health.dat' index 0 using 1:2 with steps linecolor rgb '#1f77b4' dashtype 1 title 'motor-failure (120 runs)', \
+     'results/montecarlo/motor_failure_1s/command_input_heading/health.dat' index 1 using 1:2 with steps linecolor rgb '#d62728' dashtype 1 title 'none (120 runs)'
 unset multiplot
 set terminal svg size 640,520 noenhanced dynamic font 'Sans,10'
 set output 'results/montecarlo/motor_failure_1s/command_input_heading/health.svg'
 set multiplot layout 1,1 title 'roverhm montecarlo motor_failure_1s.yaml: minimum health per run'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
+set yrange [0:1]
+set ytics 0.1
+set format y '%.1f'
+set xrange [0.0165639630035:0.841881011602]
+set xtics 0.1
+set format x '%.1f'
 set title 'empirical CDF (after onset for faulty runs)'
 set xlabel 'minimum H'
 set ylabel 'fraction of runs'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/motor_failure_1s/command_input_heading/health.dat' index 0 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title 'motor-failure', \
-     'results/montecarlo/motor_failure_1s/command_input_heading/health.dat' index 1 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'none'
+plot 'results/montecarlo/motor_failure_1s/command_input_heading/health.dat' index 0 using 1:2 with steps linecolor rgb '#1f77b4' dashtype 1 title 'motor-failure (120 runs)', \
+     'results/montecarlo/motor_failure_1s/command_input_heading/health.dat' index 1 using 1:2 with steps linecolor rgb '#d62728' dashtype 1 title 'none (120 runs)'
 unset multiplot
 unset output

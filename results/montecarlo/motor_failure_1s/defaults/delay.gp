@@ -4,39 +4,47 @@ set output 'results/montecarlo/motor_failure_1s/defaults/delay.png'
 set multiplot layout 1,1 title 'roverhm montecarlo motor_failure_1s.yaml: detection delay (either residual, all missions)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
-set title 'median (solid) and p90 (dashed) delay by fault type'
-set xlabel 'fault type index (see summary.md order)'
-set ylabel 'delay [s]'
+set yrange [-0.04:0.9]
+set ytics 0.1
+set format y '%.1f'
+set xrange [-0.5:0.5]
+set xtics ('motor-failure' 0)
+set title 'median (filled) and p90 (open) over the detected runs'
+set xlabel 'fault type'
+set ylabel 'detection delay [s]'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive median', \
-     'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 1 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 2 title 'adaptive p90', \
-     'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 2 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 1 title 'static median', \
-     'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 3 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static p90'
+plot 'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 0 using 1:2 with points pointsize 1.4 linecolor rgb '#d62728' dashtype 1 pointtype 7 title 'adaptive median', \
+     'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 1 using 1:2 with points pointsize 2.4 linecolor rgb '#d62728' dashtype 1 pointtype 6 title 'adaptive p90', \
+     'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 2 using 1:2 with points pointsize 1.4 linecolor rgb '#1f77b4' dashtype 1 pointtype 5 title 'static median', \
+     'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 3 using 1:2 with points pointsize 2.4 linecolor rgb '#1f77b4' dashtype 1 pointtype 4 title 'static p90'
 unset multiplot
 set terminal svg size 640,520 noenhanced dynamic font 'Sans,10'
 set output 'results/montecarlo/motor_failure_1s/defaults/delay.svg'
 set multiplot layout 1,1 title 'roverhm montecarlo motor_failure_1s.yaml: detection delay (either residual, all missions)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
-set title 'median (solid) and p90 (dashed) delay by fault type'
-set xlabel 'fault type index (see summary.md order)'
-set ylabel 'delay [s]'
+set yrange [-0.04:0.9]
+set ytics 0.1
+set format y '%.1f'
+set xrange [-0.5:0.5]
+set xtics ('motor-failure' 0)
+set title 'median (filled) and p90 (open) over the detected runs'
+set xlabel 'fault type'
+set ylabel 'detection delay [s]'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive median', \
-     'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 1 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 2 title 'adaptive p90', \
-     'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 2 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 1 title 'static median', \
-     'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 3 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static p90'
+plot 'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 0 using 1:2 with points pointsize 1.4 linecolor rgb '#d62728' dashtype 1 pointtype 7 title 'adaptive median', \
+     'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 1 using 1:2 with points pointsize 2.4 linecolor rgb '#d62728' dashtype 1 pointtype 6 title 'adaptive p90', \
+     'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 2 using 1:2 with points pointsize 1.4 linecolor rgb '#1f77b4' dashtype 1 pointtype 5 title 'static median', \
+     'results/montecarlo/motor_failure_1s/defaults/delay.dat' index 3 using 1:2 with points pointsize 2.4 linecolor rgb '#1f77b4' dashtype 1 pointtype 4 title 'static p90'
 unset multiplot
 unset output

@@ -4,35 +4,49 @@ set output 'results/montecarlo/motor_failure_1s/defaults/roc.png'
 set multiplot layout 1,1 title 'roverhm montecarlo motor_failure_1s.yaml: ROC (threshold scale factor swept; residual = either)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
+set yrange [-0.02:1.02]
+set ytics 0.1
+set format y '%.1f'
+set xrange [-0.02:1.02]
+set xtics 0.1
+set format x '%.1f'
 set title 'motor-failure'
 set xlabel 'false-alarm rate'
 set ylabel 'detection rate'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/motor_failure_1s/defaults/roc.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive', \
-     'results/montecarlo/motor_failure_1s/defaults/roc.dat' index 1 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static'
+plot 'results/montecarlo/motor_failure_1s/defaults/roc.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive (scale swept)', \
+     'results/montecarlo/motor_failure_1s/defaults/roc.dat' index 1 using 1:2 with points pointsize 2 linecolor rgb '#d62728' dashtype 1 pointtype 7 title 'adaptive at scale 1 (default)', \
+     'results/montecarlo/motor_failure_1s/defaults/roc.dat' index 2 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static (scale swept)', \
+     'results/montecarlo/motor_failure_1s/defaults/roc.dat' index 3 using 1:2 with points pointsize 2 linecolor rgb '#1f77b4' dashtype 1 pointtype 5 title 'static at scale 1 (default)'
 unset multiplot
 set terminal svg size 640,520 noenhanced dynamic font 'Sans,10'
 set output 'results/montecarlo/motor_failure_1s/defaults/roc.svg'
 set multiplot layout 1,1 title 'roverhm montecarlo motor_failure_1s.yaml: ROC (threshold scale factor swept; residual = either)'
 unset logscale
 unset label
+unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set format x '% g'
-set format y '% g'
+set yrange [-0.02:1.02]
+set ytics 0.1
+set format y '%.1f'
+set xrange [-0.02:1.02]
+set xtics 0.1
+set format x '%.1f'
 set title 'motor-failure'
 set xlabel 'false-alarm rate'
 set ylabel 'detection rate'
 set grid
-set key outside right top vertical Left reverse noautotitle
+set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/motor_failure_1s/defaults/roc.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive', \
-     'results/montecarlo/motor_failure_1s/defaults/roc.dat' index 1 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static'
+plot 'results/montecarlo/motor_failure_1s/defaults/roc.dat' index 0 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#d62728' dashtype 1 title 'adaptive (scale swept)', \
+     'results/montecarlo/motor_failure_1s/defaults/roc.dat' index 1 using 1:2 with points pointsize 2 linecolor rgb '#d62728' dashtype 1 pointtype 7 title 'adaptive at scale 1 (default)', \
+     'results/montecarlo/motor_failure_1s/defaults/roc.dat' index 2 using 1:2 with linespoints pointsize 0.8 linecolor rgb '#1f77b4' dashtype 2 title 'static (scale swept)', \
+     'results/montecarlo/motor_failure_1s/defaults/roc.dat' index 3 using 1:2 with points pointsize 2 linecolor rgb '#1f77b4' dashtype 1 pointtype 5 title 'static at scale 1 (default)'
 unset multiplot
 unset output

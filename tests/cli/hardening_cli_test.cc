@@ -18,6 +18,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/scratch_dir.h"
 #include "studies/io/directory_lock.h"
 #include "studies/io/exit_codes.h"
 
@@ -41,20 +42,12 @@ std::string Slurp(const fs::path& p) {
   return ss.str();
 }
 
-class HardeningCli : public ::testing::Test {
+class HardeningCli : public ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("roverhm_cli_harden_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+  fs::path ScratchPath(const ::testing::TestInfo& info) const override {
+    return fs::temp_directory_path() /
+           ("roverhm_cli_harden_" + std::string(info.name()) + "_" + std::to_string(::getpid()));
   }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
   std::string Write(const std::string& name, const std::string& text) const {
     std::ofstream(Path(name)) << text;
     return Path(name);
@@ -70,7 +63,6 @@ class HardeningCli : public ::testing::Test {
     return r;
   }
 
-  fs::path dir_;
 };
 
 TEST_F(HardeningCli, UsageErrorsAreOneAndHelpIsZero) {

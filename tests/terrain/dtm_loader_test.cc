@@ -2,6 +2,7 @@
 // byte by byte (GDAL's PDS driver reads PDS3 but cannot write it), GDAL VRT descriptions of raw
 // rasters for the geographic, south-up, scaled-integer and complex cases, and GeoTIFFs written
 // through GDAL by ExportGeoTiff.
+#include "tests/scratch_dir.h"
 #include "terrain/dtm_loader.h"
 
 #include <cmath>
@@ -86,22 +87,12 @@ void ExpectRuntimeError(F&& f, const std::vector<std::string>& parts) {
   }
 }
 
-class DtmLoaderTest : public ::testing::Test {
+class DtmLoaderTest : public ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(ROVERHM_BINARY_DIR) / "terrain_test_files" /
-           (std::string(info->test_suite_name()) + "." + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+  fs::path ScratchPath(const ::testing::TestInfo& info) const override {
+    return fs::path(ROVERHM_BINARY_DIR) / "terrain_test_files" /
+           (std::string(info.test_suite_name()) + "." + info.name());
   }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
 };
 
 TEST_F(DtmLoaderTest, LoadsProjectedPds3NorthUpWithTrueScale) {

@@ -1,5 +1,6 @@
 // Output protection in-process: atomic writes, stale temporaries, early output-path checks and
 // the directory lock (the process-level behaviour is tests/cli/hardening_cli_test.cc).
+#include "tests/scratch_dir.h"
 #include "studies/io/atomic_file.h"
 
 #include <unistd.h>
@@ -24,20 +25,11 @@ using ::testing::HasSubstr;
 // A pid beyond Linux's pid_max (2^22): never a live process.
 const std::string kDeadPid = "999999999";
 
-class OutputProtection : public ::testing::Test {
+class OutputProtection : public ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(ROVERHM_BINARY_DIR) / "studies_io_test_files" / info->name();
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+  fs::path ScratchPath(const ::testing::TestInfo& info) const override {
+    return fs::path(ROVERHM_BINARY_DIR) / "studies_io_test_files" / info.name();
   }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
 };
 
 std::string Slurp(const std::string& p) {

@@ -81,7 +81,7 @@ void HealthMonitor::CalcInitialState(const MonitorInputs& in, Eigen::Ref<Eigen::
   }
   // What OnSample would see at the first sample: a fresh differentiator (rates 0).
   VitalSignalDifferentiator first(p_.vitals);
-  const VitalInputs sig = first.Update(0.0, RawOf(in));
+  const VitalInputs sig = first.Update(0.0, RawOf(in), in.observer);
   const HealthValue hv = CalcHealth(p_.health, CalcVitals(p_.vitals, sig));
   health_filter_.CalcSteadyState(hv.health_raw, x.segment(L.health_offset, L.health_size));
   const double h_f = health_filter_.Output(x.segment(L.health_offset, L.health_size), hv.health_raw);
@@ -100,7 +100,7 @@ MonitorSample HealthMonitor::OnSample(long k, double t, const Eigen::Ref<const E
   s.k = k;
   s.t_s = t;
   s.distance_to_target_m = in.DistanceToTarget();
-  s.signals = differentiator_.Update(t, RawOf(in));
+  s.signals = differentiator_.Update(t, RawOf(in), in.observer);
   s.vitals = CalcVitals(p_.vitals, s.signals);
   const HealthValue hv = CalcHealth(p_.health, s.vitals);
   s.probability = hv.probability;

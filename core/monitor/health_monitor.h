@@ -75,6 +75,9 @@ struct MonitorInputs {
   // speed references of the rover's guidance.
   double heading_command_rad = 0.0;
   double velocity_command_m_s = 0.0;
+  // The observer's own raw sample at this instant (its ideal measurements, guidance target and
+  // commanded voltages): the fault-free expectation of every vital input.
+  VitalRawSample observer;
 
   double DistanceToTarget() const;
 };

@@ -156,4 +156,9 @@ VitalInputs VitalSignalDifferentiator::Update(double t, const VitalRawSample& s)
   return out_;
 }
 
+VitalInputs VitalSignalDifferentiator::Update(double t, const VitalRawSample& s,
+                                              const VitalRawSample& /*observer*/) {
+  return Update(t, s);
+}
+
 }  // namespace roverhm

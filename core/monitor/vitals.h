@@ -129,6 +129,9 @@ class VitalSignalDifferentiator {
   void Reset() { primed_ = false; }
   // Sample at time t_s (strictly after the previous one; throws std::invalid_argument if not).
   VitalInputs Update(double t_s, const VitalRawSample& s);
+  // The same with the observer's raw sample at t_s (the fault-free expectation); the signals
+  // read it according to VitalParams (today: not at all).
+  VitalInputs Update(double t_s, const VitalRawSample& s, const VitalRawSample& observer);
   bool primed() const { return primed_; }
   const VitalParams& params() const { return p_; }
 

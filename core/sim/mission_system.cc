@@ -173,6 +173,16 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
     in.velocity_residual_m_s = rs.measurement.speed_m_s - os.measurement.speed_m_s;
     in.heading_command_rad = rs.control.heading_cmd_filtered_rad;
     in.velocity_command_m_s = rs.guidance.speed_ref_m_s;
+    in.observer.forward_accel_m_s2 = os.measurement.forward_accel_m_s2;
+    in.observer.x_m = os.measurement.x_m;
+    in.observer.y_m = os.measurement.y_m;
+    in.observer.target_x_m = os.guidance.target.x_m;
+    in.observer.target_y_m = os.guidance.target.y_m;
+    in.observer.target_index = os.guidance.target_index;
+    in.observer.heading_rad = os.measurement.heading_rad;
+    in.observer.yaw_rate_rad_s = os.measurement.yaw_rate_rad_s;
+    in.observer.v_left_V = observer_->inputs().LeftVoltage_V();
+    in.observer.v_right_V = observer_->inputs().RightVoltage_V();
     const int m = monitor_->StateSize();
     auto xm = x.segment(monitor_offset_, m);
     if (k == 0) {

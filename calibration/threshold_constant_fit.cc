@@ -37,9 +37,6 @@ double MeanPinballLoss(const std::vector<std::vector<double>>& required, double 
 
 }  // namespace
 
-const char* ToString(ResidualChannel r) {
-  return r == ResidualChannel::kHeading ? "heading" : "velocity";
-}
 
 void ThresholdConstantFitOptions::Validate(const std::string& name) const {
   if (!std::isfinite(margin) || !(margin >= 0))
@@ -55,7 +52,7 @@ void ThresholdConstantFitOptions::Validate(const std::string& name) const {
 
 ThresholdConstantFit FitThresholdConstant(const std::vector<RunTrace>& runs,
                                           const HealthMonitorParams& monitor,
-                                          ResidualChannel residual,
+                                          ResidualFamily residual,
                                           const ThresholdConstantFitOptions& o) {
   o.Validate();
   monitor.Validate();
@@ -63,7 +60,7 @@ ThresholdConstantFit FitThresholdConstant(const std::vector<RunTrace>& runs,
     throw std::invalid_argument(
         "FitThresholdConstant: monitor.initial_state must be steady-state (with zero initial "
         "filters the constant c reaches the threshold only as c(1 − e^{−t/τ}))");
-  const bool heading = residual == ResidualChannel::kHeading;
+  const bool heading = residual == ResidualFamily::kHeading;
   ThresholdParams tp = heading ? monitor.heading_threshold : monitor.velocity_threshold;
   tp.c = 0.0;
 

@@ -39,8 +39,6 @@
 
 namespace roverhm {
 
-enum class ResidualChannel { kHeading, kVelocity };
-const char* ToString(ResidualChannel r);  // "heading" | "velocity"
 
 struct ThresholdConstantFitOptions {
   double margin = 0.1;             // m ≥ 0: ΔR_tol ≥ (1 + m)|R| on the covered samples
@@ -69,7 +67,7 @@ struct ThresholdConstantFit {
 // trace (naming runs[i]), no nominal samples, FilterInit::kZero, or invalid options.
 ThresholdConstantFit FitThresholdConstant(const std::vector<RunTrace>& nominal_runs,
                                           const HealthMonitorParams& monitor,
-                                          ResidualChannel residual,
+                                          ResidualFamily residual,
                                           const ThresholdConstantFitOptions& options = {});
 
 }  // namespace roverhm

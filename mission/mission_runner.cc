@@ -39,21 +39,79 @@ RunStatus RunStatusOf(const HybridReport& report, const MissionOutcome& outcome)
 }
 
 namespace {
-ResidualDetection Score(const TimeSeries& s, Signal alarm_col, Signal static_col,
-                        std::optional<double> onset, const DetectionParams& p) {
-  const std::vector<double> t = s.Column(Signal::kTime);
-  const std::vector<double> active = s.Column(Signal::kMonitorActive);
-  auto to_bool = [&](const std::vector<double>& v) {
-    std::vector<bool> b(v.size());
-    for (size_t i = 0; i < v.size(); ++i) b[i] = v[i] > 0.5 && active[i] > 0.5;
-    return b;
-  };
+std::vector<uint8_t> ActiveAlarms(const std::vector<double>& alarm, const std::vector<double>& active) {
+  std::vector<uint8_t> b(alarm.size());
+  for (size_t i = 0; i < alarm.size(); ++i) b[i] = alarm[i] > 0.5 && active[i] > 0.5;
+  return b;
+}
+std::vector<double> ColumnOf(const TimeSeries& s, Signal signal, int wheel) {
+  return wheel < 0 ? s.Column(signal) : s.Column(ColumnName(signal, wheel));
+}
+ResidualDetection Evaluate(const std::vector<double>& t, const std::vector<uint8_t>& adaptive,
+                           const std::vector<uint8_t>& fixed, std::optional<double> onset,
+                           const DetectionParams& p) {
   ResidualDetection d;
-  d.adaptive = EvaluateDetection(t, to_bool(s.Column(alarm_col)), onset, p);
-  d.fixed = EvaluateDetection(t, to_bool(s.Column(static_col)), onset, p);
+  d.adaptive = EvaluateDetection(t, std::vector<bool>(adaptive.begin(), adaptive.end()), onset, p);
+  d.fixed = EvaluateDetection(t, std::vector<bool>(fixed.begin(), fixed.end()), onset, p);
   return d;
 }
 }  // namespace
+
+RunDetection ScoreDetection(const TimeSeries& s, std::optional<double> onset, const DetectionParams& p) {
+  const std::vector<double> t = s.Column(Signal::kTime);
+  const std::vector<double> active = s.Column(Signal::kMonitorActive);
+  const size_t n = t.size();
+  RunDetection d;
+  std::vector<uint8_t> any_a(n, 0), any_s(n, 0);
+  for (ResidualFamily f : kResidualFamilies) {
+    std::vector<uint8_t> fam_a(n, 0), fam_s(n, 0);
+    for (int i = 0; i < ChannelCount(f); ++i) {
+      const int c = ChannelIndex(f, i);
+      const ResidualSignals cols = ResidualSignalsOf(c);
+      const auto a = ActiveAlarms(ColumnOf(s, cols.alarm, cols.wheel), active);
+      const auto st = ActiveAlarms(ColumnOf(s, cols.static_alarm, cols.wheel), active);
+      d.channel[c] = Evaluate(t, a, st, onset, p);
+      for (size_t k = 0; k < n; ++k) {
+        fam_a[k] |= a[k];
+        fam_s[k] |= st[k];
+      }
+    }
+    d.family[static_cast<int>(f)] = Evaluate(t, fam_a, fam_s, onset, p);
+    for (size_t k = 0; k < n; ++k) {
+      any_a[k] |= fam_a[k];
+      any_s[k] |= fam_s[k];
+    }
+  }
+  d.any = Evaluate(t, any_a, any_s, onset, p);
+  return d;
+}
+
+IsolationTraces IsolationTracesOf(const TimeSeries& s) {
+  IsolationTraces tr;
+  tr.t_s = s.Column(Signal::kTime);
+  const std::vector<double> active = s.Column(Signal::kMonitorActive);
+  tr.active.assign(active.size(), 0);
+  for (size_t k = 0; k < active.size(); ++k) tr.active[k] = active[k] > 0.5;
+  for (int c = 0; c < kResidualChannelCount; ++c) {
+    const ResidualSignals cols = ResidualSignalsOf(c);
+    tr.residual[c] = ColumnOf(s, cols.residual, cols.wheel);
+    tr.threshold[c] = ColumnOf(s, cols.threshold, cols.wheel);
+    const std::vector<double> alarm = ColumnOf(s, cols.alarm, cols.wheel);
+    tr.alarm[c].assign(alarm.size(), 0);
+    for (size_t k = 0; k < alarm.size(); ++k) tr.alarm[c][k] = alarm[k] > 0.5;
+    const ResidualChannel ch = ChannelAt(c);
+    switch (ch.family) {
+      case ResidualFamily::kHeading: tr.expected[c] = s.Column(Signal::kHeadingCommand); break;
+      case ResidualFamily::kVelocity: tr.expected[c] = s.Column(Signal::kVelocityCommand); break;
+      case ResidualFamily::kWheelSpeed: tr.expected[c] = s.Column(ColumnName(Signal::kObserverWheelSpeed, ch.index)); break;
+      case ResidualFamily::kMotorCurrent: tr.expected[c] = s.Column(ColumnName(Signal::kObserverMotorCurrent, ch.index)); break;
+      case ResidualFamily::kEffort:
+        tr.expected[c] = s.Column(ch.index == 0 ? Signal::kObserverLeftVoltage : Signal::kObserverRightVoltage);
+        break;
+    }
+  }
+  return tr;
+}
 
 RunResult RunMission(const RunConfig& config, const RunOptions& options) {
   config.Validate();
@@ -82,6 +140,7 @@ RunResult RunMission(const RunConfig& config, const RunOptions& options) {
   MissionSystemOptions mo;
   mo.observer = config.observer;
   mo.stop_when_complete = config.stop_when_complete;
+  mo.observer_follows_waypoints = config.observer_follows_waypoints;
   mo.monitor = config.observer != ObserverMode::kNone;
   mo.monitor_params = config.monitor;
   MissionSystem system(real_model, observer_model, config.mission, real, obs, mo);
@@ -103,10 +162,8 @@ RunResult RunMission(const RunConfig& config, const RunOptions& options) {
   if (onset >= 0) result.fault_onset_s = onset;
   if (result.monitored && result.series.RowCount() > 0) {
     const DetectionParams& dp = config.monitor.detection;
-    result.heading = Score(result.series, Signal::kHeadingAlarm, Signal::kHeadingStaticAlarm,
-                           result.fault_onset_s, dp);
-    result.velocity = Score(result.series, Signal::kVelocityAlarm, Signal::kVelocityStaticAlarm,
-                            result.fault_onset_s, dp);
+    result.detection = ScoreDetection(result.series, result.fault_onset_s, dp);
+    result.isolation = IsolateFault(IsolationTracesOf(result.series), config.monitor.isolation);
     const auto h = result.series.Column(Signal::kHealth);
     const auto t = result.series.Column(Signal::kTime);
     result.health_min = std::numeric_limits<double>::infinity();

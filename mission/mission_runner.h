@@ -6,6 +6,7 @@
 // Used by `simulate`, `run`, `reproduce`, Monte Carlo workers and calibration alike.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "core/monitor/detection_metrics.h"
+#include "core/monitor/fault_isolation.h"
 #include "core/sim/mission_system.h"
 #include "core/sim/time_series.h"
 #include "integrators/hybrid_driver.h"
@@ -30,6 +32,21 @@ struct ResidualDetection {
   DetectionResult fixed;  // static threshold
 };
 
+// Detection of one monitored run: every residual channel (core/monitor/residuals.h), every
+// family (an alarm of any of its channels) and the monitor as a whole (an alarm of any channel),
+// each for the adaptive and the static thresholds, over the samples where the monitor is active.
+struct RunDetection {
+  std::array<ResidualDetection, kResidualChannelCount> channel;
+  std::array<ResidualDetection, kResidualFamilyCount> family;
+  ResidualDetection any;
+  const ResidualDetection& of(ResidualFamily f) const { return family[static_cast<int>(f)]; }
+};
+RunDetection ScoreDetection(const TimeSeries& series, std::optional<double> onset_s,
+                            const DetectionParams& p);
+// The traces fault isolation reads, from a monitored series (residuals, thresholds, adaptive
+// alarms, the observer's values of the actuator quantities, monitor_active).
+IsolationTraces IsolationTracesOf(const TimeSeries& series);
+
 struct RunResult {
   // How the run ended: the system's stop (completed, tip-over-roll/-pitch, left-terrain), a
   // solver failure, or time-limit / completed when it reached the mission's duration.
@@ -38,8 +55,10 @@ struct RunResult {
   MissionOutcome outcome;     // completed, completion time, stop reason
   TimeSeries series;          // one row per sample
   bool monitored = false;
-  ResidualDetection heading;  // valid when monitored
-  ResidualDetection velocity;
+  RunDetection detection;     // valid when monitored
+  IsolationResult isolation;  // valid when monitored
+  const ResidualDetection& heading() const { return detection.of(ResidualFamily::kHeading); }
+  const ResidualDetection& velocity() const { return detection.of(ResidualFamily::kVelocity); }
   double health_min = 1.0, health_min_time_s = 0.0;
   // Minimum of H at or after the first fault onset (NaN when fault-free): the start-up turn
   // dominates health_min, this isolates the fault's effect.

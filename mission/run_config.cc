@@ -600,6 +600,9 @@ const std::vector<Field<RunConfig>>& RunConfigTable() {
     t.push_back(Choice<C>("observer.mode", [](auto& c) -> auto& { return c.observer; },
                           {"closed_loop", "open_loop", "none"}, ParseObserverMode,
                           "observer driven by the measurements, by the commands only, or none (no monitor)"));
+    t.push_back(Flag<C>("observer.follow_waypoints", [](auto& c) -> auto& { return c.observer_follows_waypoints; },
+                        "closed-loop observer switches to the next waypoint no later than the real rover does "
+                        "(false: only on its own position, the paper's independent observer)"));
     t.push_back(Number<C>("observer.mismatch.mass_scale", [](auto& c) -> auto& { return c.mismatch.mass_scale; }, "",
                           Between(0, 100, true), "observer model mass / plant mass (1 = exact)"));
     t.push_back(Number<C>("observer.mismatch.motor_resistance_scale",
@@ -628,6 +631,9 @@ const std::vector<Field<RunConfig>>& RunConfigTable() {
     t.push_back(Number<C>("sensors.wheel_speed_noise_rad_s",
                           [](auto& c) -> auto& { return c.sensors.wheel_speed_noise_rad_s; }, "rad/s", kNonNegative,
                           "wheel-speed noise standard deviation"));
+    t.push_back(Number<C>("sensors.motor_current_noise_A",
+                          [](auto& c) -> auto& { return c.sensors.motor_current_noise_A; }, "A", kNonNegative,
+                          "motor-current sensor noise standard deviation (one sensor per motor)"));
     t.push_back(Number<C>("sensors.heading_bias_rad", [](auto& c) -> auto& { return c.sensors.heading_bias_rad; }, "rad",
                           kAny, "constant heading bias"));
     t.push_back(Number<C>("sensors.yaw_rate_bias_rad_s", [](auto& c) -> auto& { return c.sensors.yaw_rate_bias_rad_s; },

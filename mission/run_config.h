@@ -62,6 +62,9 @@ struct RunConfig {
   std::string rover_preset = "default";
   RoverParameters rover = DefaultRoverParameters();
   ObserverMode observer = ObserverMode::kClosedLoop;
+  // The closed-loop observer also takes a waypoint as collected when the real rover reports it
+  // collected (MissionSystemOptions::observer_follows_waypoints).
+  bool observer_follows_waypoints = true;
   ObserverMismatch mismatch;
   SensorParams sensors;
   double sample_period_s = 0.02;

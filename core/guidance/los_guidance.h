@@ -46,7 +46,9 @@ class LosGuidance {
   LosGuidance(const LosGuidanceParams& params, std::vector<Waypoint> waypoints, Waypoint start);
   // Updates the active waypoint from the (measured or true) position and returns the
   // references. Collecting several waypoints in one call is allowed.
-  GuidanceOutput Update(double x_m, double y_m);
+  // min_active: the active waypoint index is first raised to at least this (a follower that
+  // takes another vehicle's collections as its own; 0 = none).
+  GuidanceOutput Update(double x_m, double y_m, int min_active = 0);
   const std::vector<Waypoint>& waypoints() const { return waypoints_; }
   int active_index() const { return active_; }
 

@@ -9,11 +9,6 @@
 
 namespace roverhm {
 
-namespace {
-
-
-}  // namespace
-
 const char* ToString(ThresholdInput s) {
   return s == ThresholdInput::kResidual ? "residual" : "command";
 }
@@ -48,18 +43,35 @@ bool ThresholdParams::operator==(const ThresholdParams& o) const {
          unwrap_angle == o.unwrap_angle;
 }
 
-ThresholdParams ThresholdParams::HeadingDefaults() {
+ThresholdParams ThresholdParams::PaperFigureHeading() {
   ThresholdParams p;
   p.c = DegToRad(2.0);
   p.unwrap_angle = true;
   return p;
 }
 
-ThresholdParams ThresholdParams::VelocityDefaults() {
+ThresholdParams ThresholdParams::PaperFigureVelocity() {
   ThresholdParams p;
   p.c = 0.02;
   return p;
 }
+
+namespace {
+ThresholdParams CommandInput(double c, double kappa, bool unwrap = false) {
+  ThresholdParams p;
+  p.c = c;
+  p.kappa = kappa;
+  p.input = ThresholdInput::kCommand;
+  p.unwrap_angle = unwrap;
+  return p;
+}
+}  // namespace
+
+ThresholdParams ThresholdParams::HeadingDefaults() { return CommandInput(DegToRad(1.0), 0.3, true); }
+ThresholdParams ThresholdParams::VelocityDefaults() { return CommandInput(0.025, 0.3); }
+ThresholdParams ThresholdParams::WheelSpeedDefaults() { return CommandInput(0.3, 0.3); }
+ThresholdParams ThresholdParams::MotorCurrentDefaults() { return CommandInput(0.1, 0.3); }
+ThresholdParams ThresholdParams::EffortDefaults() { return CommandInput(0.4, 0.3); }
 
 bool StaticThreshold::Alarm(double residual) const { return std::abs(residual) > level; }
 

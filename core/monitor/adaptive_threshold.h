@@ -63,11 +63,20 @@ struct ThresholdParams {
   void Validate(const std::string& name) const;
   bool operator==(const ThresholdParams& o) const;
 
-  // c = 2° = 0.0349 rad: ~10σ of the default heading noise (0.2°, SensorParams) and a fifth of
-  // the 10° gyro-offset test case; unwrap_angle on.
+  // Defaults (docs/model.md §7): U = the command of the residual's quantity, with c and κ from
+  // the project's calibrate/tune runs on the paper study (results/calibration, results/tuning).
+  // Heading: U = commanded heading, unwrap_angle on.
   static ThresholdParams HeadingDefaults();
-  // c = 0.02 m/s: 4σ of the default speed-estimate noise (0.005 m/s), 8% of the 0.25 m/s cruise.
+  // Velocity: U = the guidance speed reference.
   static ThresholdParams VelocityDefaults();
+  // Actuator families (docs/model.md §7a): U = the observer's value of the same quantity.
+  static ThresholdParams WheelSpeedDefaults();
+  static ThresholdParams MotorCurrentDefaults();
+  static ThresholdParams EffortDefaults();
+  // The paper's Fig. 5 wiring (U = R, κ = 1) with this toolkit's original constants:
+  // c = 2° (≈10σ of the 0.2° heading noise) and c = 0.02 m/s (4σ of the 0.005 m/s speed noise).
+  static ThresholdParams PaperFigureHeading();
+  static ThresholdParams PaperFigureVelocity();
 };
 
 // Fixed level for comparison with the adaptive threshold: alarm when |R| > level.

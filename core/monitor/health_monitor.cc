@@ -1,55 +1,131 @@
 #include "core/monitor/health_monitor.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace roverhm {
 
 void HealthMonitorParams::Validate() const {
   vitals.Validate("monitor.vitals");
   health.Validate("monitor.health");
-  heading_threshold.Validate("monitor.heading_threshold");
-  velocity_threshold.Validate("monitor.velocity_threshold");
-  heading_static.Validate("monitor.static_thresholds.heading");
-  velocity_static.Validate("monitor.static_thresholds.velocity");
+  for (ResidualFamily f : kResidualFamilies) {
+    const std::string name = ToString(f);
+    Threshold(f).Validate("monitor." + name + "_threshold");
+    Static(f).Validate("monitor.static_thresholds." + name);
+  }
   detection.Validate("monitor.detection");
+  isolation.Validate("monitor.isolation");
 }
 
 bool HealthMonitorParams::operator==(const HealthMonitorParams& o) const {
-  return vitals == o.vitals && health == o.health && heading_threshold == o.heading_threshold &&
-         velocity_threshold == o.velocity_threshold && heading_static == o.heading_static &&
-         velocity_static == o.velocity_static && initial_state == o.initial_state &&
-         detection == o.detection;
+  for (ResidualFamily f : kResidualFamilies)
+    if (!(Threshold(f) == o.Threshold(f)) || !(Static(f) == o.Static(f))) return false;
+  return preset == o.preset && vitals == o.vitals && health == o.health &&
+         actuator_residuals == o.actuator_residuals &&
+         initial_state == o.initial_state && detection == o.detection && isolation == o.isolation;
+}
+
+ThresholdParams& HealthMonitorParams::Threshold(ResidualFamily f) {
+  switch (f) {
+    case ResidualFamily::kHeading: return heading_threshold;
+    case ResidualFamily::kVelocity: return velocity_threshold;
+    case ResidualFamily::kWheelSpeed: return wheel_speed_threshold;
+    case ResidualFamily::kMotorCurrent: return motor_current_threshold;
+    case ResidualFamily::kEffort: return effort_threshold;
+  }
+  throw std::logic_error("HealthMonitorParams::Threshold: unknown residual family");
+}
+const ThresholdParams& HealthMonitorParams::Threshold(ResidualFamily f) const {
+  return const_cast<HealthMonitorParams*>(this)->Threshold(f);
+}
+
+StaticThreshold& HealthMonitorParams::Static(ResidualFamily f) {
+  switch (f) {
+    case ResidualFamily::kHeading: return heading_static;
+    case ResidualFamily::kVelocity: return velocity_static;
+    case ResidualFamily::kWheelSpeed: return wheel_speed_static;
+    case ResidualFamily::kMotorCurrent: return motor_current_static;
+    case ResidualFamily::kEffort: return effort_static;
+  }
+  throw std::logic_error("HealthMonitorParams::Static: unknown residual family");
+}
+const StaticThreshold& HealthMonitorParams::Static(ResidualFamily f) const {
+  return const_cast<HealthMonitorParams*>(this)->Static(f);
+}
+
+HealthMonitorParams MonitorPreset(const std::string& name) {
+  HealthMonitorParams p;
+  if (name == "default") return p;
+  if (name != "paper")
+    throw std::invalid_argument("monitor.preset: unknown preset '" + name + "' (allowed: default|paper)");
+  p.preset = name;
+  p.heading_threshold = ThresholdParams::PaperFigureHeading();
+  p.velocity_threshold = ThresholdParams::PaperFigureVelocity();
+  p.actuator_residuals = false;
+  return p;
 }
 
 double MonitorInputs::DistanceToTarget() const { return std::hypot(x_m - target_x_m, y_m - target_y_m); }
 
+double MonitorInputs::Residual(int c) const {
+  if (c == 0) return heading_residual_rad;
+  if (c == 1) return velocity_residual_m_s;
+  return actuator_residual.at(static_cast<size_t>(c - kPaperChannelCount));
+}
+
+double MonitorInputs::Command(int c) const {
+  if (c == 0) return heading_command_rad;
+  if (c == 1) return velocity_command_m_s;
+  return actuator_expected.at(static_cast<size_t>(c - kPaperChannelCount));
+}
+
+const ResidualSample& MonitorSample::channel(int c) const {
+  return const_cast<MonitorSample*>(this)->channel(c);
+}
+
+ResidualSample& MonitorSample::channel(int c) {
+  if (c == 0) return heading;
+  if (c == 1) return velocity;
+  return actuator.at(static_cast<size_t>(c - kPaperChannelCount));
+}
+
+namespace {
+std::array<ThresholdBlock, kResidualFamilyCount> MakeBlocks(const HealthMonitorParams& p) {
+  std::array<ThresholdBlock, kResidualFamilyCount> b;
+  for (ResidualFamily f : kResidualFamilies) b[static_cast<int>(f)] = ThresholdBlock(p.Threshold(f));
+  return b;
+}
+}  // namespace
+
 HealthMonitor::HealthMonitor(const HealthMonitorParams& p)
     : p_(p),
       health_filter_((p.Validate(), p.health.FilterSpecification())),
-      heading_block_(p.heading_threshold),
-      velocity_block_(p.velocity_threshold),
+      blocks_(MakeBlocks(p)),
       differentiator_(p.vitals) {
   layout_.health_offset = 0;
   layout_.health_size = health_filter_.StateSize();
-  layout_.heading_offset = layout_.health_offset + layout_.health_size;
-  layout_.heading_size = heading_block_.StateSize();
-  layout_.velocity_offset = layout_.heading_offset + layout_.heading_size;
-  layout_.velocity_size = velocity_block_.StateSize();
-  layout_.size = layout_.velocity_offset + layout_.velocity_size;
+  int offset = layout_.health_offset + layout_.health_size;
+  for (int c = 0; c < kResidualChannelCount; ++c) {
+    layout_.channel_offset[c] = offset;
+    layout_.channel_size[c] = c < p_.ChannelsUsed() ? Block(c).StateSize() : 0;
+    offset += layout_.channel_size[c];
+  }
+  layout_.size = offset;
 }
 
 std::vector<std::string> HealthMonitor::StateNames() const {
   std::vector<std::string> names;
   for (int i = 0; i < layout_.health_size; ++i)
     names.push_back("health_filter.x" + std::to_string(i + 1));
-  auto block = [&](const char* name, const ThresholdBlock& b) {
-    for (int i = 0; i < b.hpf().StateSize(); ++i)
-      names.push_back(std::string(name) + ".hpf.x" + std::to_string(i + 1));
-    for (int i = 0; i < b.lpf().StateSize(); ++i)
-      names.push_back(std::string(name) + ".lpf.x" + std::to_string(i + 1));
-  };
-  block("heading_threshold", heading_block_);
-  block("velocity_threshold", velocity_block_);
+  for (int c = 0; c < p_.ChannelsUsed(); ++c) {
+    const ResidualChannel ch = ChannelAt(c);
+    std::string name = std::string(ToString(ch.family)) + "_threshold";
+    const std::string channel = ChannelName(c);
+    if (channel.find('.') != std::string::npos) name += channel.substr(channel.find('.'));
+    const ThresholdBlock& b = Block(c);
+    for (int i = 0; i < b.hpf().StateSize(); ++i) names.push_back(name + ".hpf.x" + std::to_string(i + 1));
+    for (int i = 0; i < b.lpf().StateSize(); ++i) names.push_back(name + ".lpf.x" + std::to_string(i + 1));
+  }
   return names;
 }
 
@@ -85,12 +161,9 @@ void HealthMonitor::CalcInitialState(const MonitorInputs& in, Eigen::Ref<Eigen::
   const HealthValue hv = CalcHealth(p_.health, CalcVitals(p_.vitals, sig));
   health_filter_.CalcSteadyState(hv.health_raw, x.segment(L.health_offset, L.health_size));
   const double h_f = health_filter_.Output(x.segment(L.health_offset, L.health_size), hv.health_raw);
-  heading_block_.CalcInitialState(in.heading_residual_rad, in.heading_command_rad, h_f,
-                                  FilterInit::kSteadyState,
-                                  x.segment(L.heading_offset, L.heading_size));
-  velocity_block_.CalcInitialState(in.velocity_residual_m_s, in.velocity_command_m_s, h_f,
-                                   FilterInit::kSteadyState,
-                                   x.segment(L.velocity_offset, L.velocity_size));
+  for (int c = 0; c < p_.ChannelsUsed(); ++c)
+    Block(c).CalcInitialState(in.Residual(c), in.Command(c), h_f, FilterInit::kSteadyState,
+                              x.segment(L.channel_offset[c], L.channel_size[c]));
 }
 
 MonitorSample HealthMonitor::OnSample(long k, double t, const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -106,19 +179,15 @@ MonitorSample HealthMonitor::OnSample(long k, double t, const Eigen::Ref<const E
   s.probability = hv.probability;
   s.health_raw = hv.health_raw;
   s.health_filtered = health_filter_.Output(x.segment(L.health_offset, L.health_size), hv.health_raw);
-
-  s.heading.adaptive = heading_block_.OnSample(x.segment(L.heading_offset, L.heading_size),
-                                               in.heading_residual_rad, in.heading_command_rad,
-                                               s.health_filtered, held_.heading);
-  s.heading.static_threshold = p_.heading_static.level;
-  s.heading.static_alarm = p_.heading_static.Alarm(in.heading_residual_rad);
-
-  s.velocity.adaptive = velocity_block_.OnSample(x.segment(L.velocity_offset, L.velocity_size),
-                                                 in.velocity_residual_m_s, in.velocity_command_m_s,
-                                                 s.health_filtered, held_.velocity);
-  s.velocity.static_threshold = p_.velocity_static.level;
-  s.velocity.static_alarm = p_.velocity_static.Alarm(in.velocity_residual_m_s);
-
+  for (int c = 0; c < p_.ChannelsUsed(); ++c) {
+    ResidualSample& r = s.channel(c);
+    const double residual = in.Residual(c);
+    r.adaptive = Block(c).OnSample(x.segment(L.channel_offset[c], L.channel_size[c]), residual,
+                                   in.Command(c), s.health_filtered, held_.channel[c]);
+    const StaticThreshold& level = p_.Static(ChannelAt(c).family);
+    r.static_threshold = level.level;
+    r.static_alarm = level.Alarm(residual);
+  }
   held_.health_input = hv.health_raw;
   return s;
 }
@@ -128,20 +197,18 @@ void HealthMonitor::CalcDerivatives(double /*t*/, const Eigen::Ref<const Eigen::
   const MonitorStateLayout& L = layout_;
   health_filter_.CalcDerivatives(x.segment(L.health_offset, L.health_size), held_.health_input,
                                  xdot.segment(L.health_offset, L.health_size));
-  heading_block_.CalcDerivatives(x.segment(L.heading_offset, L.heading_size), held_.heading,
-                                 xdot.segment(L.heading_offset, L.heading_size));
-  velocity_block_.CalcDerivatives(x.segment(L.velocity_offset, L.velocity_size), held_.velocity,
-                                  xdot.segment(L.velocity_offset, L.velocity_size));
+  for (int c = 0; c < p_.ChannelsUsed(); ++c)
+    Block(c).CalcDerivatives(x.segment(L.channel_offset[c], L.channel_size[c]), held_.channel[c],
+                             xdot.segment(L.channel_offset[c], L.channel_size[c]));
 }
 
 void HealthMonitor::CalcJacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
   const MonitorStateLayout& L = layout_;
   J.setZero();
   health_filter_.CalcJacobian(J.block(L.health_offset, L.health_offset, L.health_size, L.health_size));
-  heading_block_.CalcJacobian(
-      J.block(L.heading_offset, L.heading_offset, L.heading_size, L.heading_size));
-  velocity_block_.CalcJacobian(
-      J.block(L.velocity_offset, L.velocity_offset, L.velocity_size, L.velocity_size));
+  for (int c = 0; c < p_.ChannelsUsed(); ++c)
+    Block(c).CalcJacobian(J.block(L.channel_offset[c], L.channel_offset[c], L.channel_size[c],
+                                  L.channel_size[c]));
 }
 
 void HealthMonitor::AppendJacobianTriplets(int offset,
@@ -152,8 +219,8 @@ void HealthMonitor::AppendJacobianTriplets(int offset,
       if (health_filter_.a(i, j) != 0.0)
         out.emplace_back(offset + L.health_offset + i, offset + L.health_offset + j,
                          health_filter_.a(i, j));
-  heading_block_.AppendJacobianTriplets(offset + L.heading_offset, out);
-  velocity_block_.AppendJacobianTriplets(offset + L.velocity_offset, out);
+  for (int c = 0; c < p_.ChannelsUsed(); ++c)
+    Block(c).AppendJacobianTriplets(offset + L.channel_offset[c], out);
 }
 
 }  // namespace roverhm

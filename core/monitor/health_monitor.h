@@ -1,9 +1,12 @@
-// HealthMonitor: vitals → P → H → adaptive thresholds on R_ψ and R_V → alarms (paper §III–V,
-// docs/model.md §1, §6, §7). Pure model code: the lead system integrates its continuous states with
-// the plant (CVODE) and calls OnSample at every sensor sample.
+// HealthMonitor: vitals → P → H → adaptive thresholds on every residual → alarms (paper §III–V,
+// docs/model.md §1, §6, §7, §7a). Pure model code: the lead system integrates its continuous
+// states with the plant (CVODE) and calls OnSample at every sensor sample.
 //
-// Continuous state (dim StateSize() ≤ 10), a named layout (also the CSV column names):
-//   [ health filter (2) | heading threshold block (HPF | LPF) | velocity threshold block ]
+// Residual channels (core/monitor/residuals.h): the paper's R_ψ and R_V, and — unless
+// actuator_residuals is off — the actuator-level ones (wheel speed and motor current per wheel,
+// control effort per side), each with its own threshold block and static level.
+// Continuous state (dim StateSize()), a named layout (also the CSV column names):
+//   [ health filter (2) | threshold block of channel 0 (HPF | LPF) | channel 1 | … ]
 // All three parts are linear in their states with held inputs, so ∂ẋ/∂x is a constant
 // block-diagonal matrix and ∂ẋ/∂(plant state) = 0 (inputs only change at samples).
 //
@@ -11,7 +14,7 @@
 //   signals   VitalSignalDifferentiator (a_x, ḋ_t, ψ̇, V̇_c)
 //   vitals    V_i;   P = min(1, η ΣV_i);   H_raw,k = 1 − h(P_eff)
 //   H_f,k     = health-filter output at t_k (C x_f: strictly proper, reflects H_raw up to k−1)
-//   residuals R_ψ,k = wrap(ψ_m − ψ_obs), R_V,k = V_m − V_obs (computed by the caller)
+//   residuals R_ψ,k = wrap(ψ_m − ψ_obs), R_V,k = V_m − V_obs, actuator residuals (the caller)
 //   thresholds ThresholdBlock::OnSample with H = H_f,k (see adaptive_threshold.h for the hold)
 //   static    |R| > level
 //   hold      health filter input H_raw,k; threshold inputs U_k, w_k; over [t_k, t_{k+1}).
@@ -30,6 +33,7 @@
 // CalcDerivatives and OnSample do not allocate.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -38,13 +42,16 @@
 
 #include "core/monitor/adaptive_threshold.h"
 #include "core/monitor/detection_metrics.h"
+#include "core/monitor/fault_isolation.h"
 #include "core/monitor/health.h"
 #include "core/monitor/linear_filter.h"
+#include "core/monitor/residuals.h"
 #include "core/monitor/vitals.h"
 
 namespace roverhm {
 
 struct HealthMonitorParams {
+  std::string preset = "default";  // the preset these values started from (MonitorPreset)
   VitalParams vitals;
   HealthParams health;
   ThresholdParams heading_threshold = ThresholdParams::HeadingDefaults();
@@ -53,12 +60,38 @@ struct HealthMonitorParams {
   // 0.05 m/s = 20% of the 0.25 m/s cruise speed.
   StaticThreshold heading_static{0.087266462599716474};  // rad (5°)
   StaticThreshold velocity_static{0.05};                 // m/s
+  // Actuator-level residuals (docs/model.md §7a); false: the paper's two residuals only.
+  bool actuator_residuals = true;
+  ThresholdParams wheel_speed_threshold = ThresholdParams::WheelSpeedDefaults();
+  ThresholdParams motor_current_threshold = ThresholdParams::MotorCurrentDefaults();
+  ThresholdParams effort_threshold = ThresholdParams::EffortDefaults();
+  StaticThreshold wheel_speed_static{kWheelSpeedStaticLevel};      // rad/s
+  StaticThreshold motor_current_static{kMotorCurrentStaticLevel};  // A
+  StaticThreshold effort_static{kEffortStaticLevel};               // V
   FilterInit initial_state = FilterInit::kSteadyState;
   DetectionParams detection;  // used by studies to score runs; not by the monitor itself
+  IsolationParams isolation;  // the signature table's parameters (fault_isolation.h)
   // Throws std::invalid_argument naming "monitor.<part>.<field>".
   void Validate() const;
   bool operator==(const HealthMonitorParams& o) const;
+  // The threshold parameters and static level of a residual family.
+  const ThresholdParams& Threshold(ResidualFamily f) const;
+  ThresholdParams& Threshold(ResidualFamily f);
+  const StaticThreshold& Static(ResidualFamily f) const;
+  StaticThreshold& Static(ResidualFamily f);
+  // Channels the monitor runs: kResidualChannelCount, or kPaperChannelCount without actuators.
+  int ChannelsUsed() const { return actuator_residuals ? kResidualChannelCount : kPaperChannelCount; }
+
+  // Static levels of the actuator families: see the ThresholdParams defaults (adaptive_threshold.h).
+  static constexpr double kWheelSpeedStaticLevel = 0.5;
+  static constexpr double kMotorCurrentStaticLevel = 0.15;
+  static constexpr double kEffortStaticLevel = 0.6;
 };
+
+// "default": the struct's defaults. "paper": the paper's literal monitor — heading and velocity
+// thresholds with the HPF fed the residual (Fig. 5) and κ = 1 (PaperFigureHeading/Velocity), no
+// actuator residuals. Throws std::invalid_argument for another name.
+HealthMonitorParams MonitorPreset(const std::string& name);
 
 // Measured and derived signals at one sample.
 struct MonitorInputs {
@@ -78,8 +111,16 @@ struct MonitorInputs {
   // The observer's own raw sample at this instant (its ideal measurements, guidance target and
   // commanded voltages): the fault-free expectation of every vital input.
   VitalRawSample observer;
+  // Actuator-level residuals R = real − observer and the observer's value of the same quantity
+  // (the HPF command U), for channels kPaperChannelCount… in channel order (residuals.h).
+  static constexpr int kActuatorChannels = kResidualChannelCount - kPaperChannelCount;
+  std::array<double, kActuatorChannels> actuator_residual{};
+  std::array<double, kActuatorChannels> actuator_expected{};
 
   double DistanceToTarget() const;
+  // Residual and HPF command of channel c (0 ≤ c < kResidualChannelCount).
+  double Residual(int c) const;
+  double Command(int c) const;
 };
 
 struct ResidualSample {
@@ -99,20 +140,22 @@ struct MonitorSample {
   double health_filtered = 1.0;    // H_f (used by the thresholds)
   ResidualSample heading;
   ResidualSample velocity;
+  std::array<ResidualSample, MonitorInputs::kActuatorChannels> actuator;  // zero when off
+  const ResidualSample& channel(int c) const;
+  ResidualSample& channel(int c);
 };
 
 struct MonitorStateLayout {
   int health_offset = 0, health_size = 2;
-  int heading_offset = 2, heading_size = 0;
-  int velocity_offset = 0, velocity_size = 0;
+  // Threshold block of channel c (size 0 for a channel the monitor does not run).
+  std::array<int, kResidualChannelCount> channel_offset{}, channel_size{};
   int size = 0;
 };
 
 // Discrete state (held inputs) of the monitor; exposed for logging and checkpoints.
 struct MonitorHeld {
   double health_input = 1.0;  // H_raw,k
-  ThresholdHeld heading;
-  ThresholdHeld velocity;
+  std::array<ThresholdHeld, kResidualChannelCount> channel;
 };
 
 class HealthMonitor {
@@ -122,7 +165,8 @@ class HealthMonitor {
 
   int StateSize() const { return layout_.size; }
   const MonitorStateLayout& layout() const { return layout_; }
-  // "health_filter.x1", "heading_threshold.hpf.x1", ... (dim StateSize()).
+  // "health_filter.x1", "heading_threshold.hpf.x1", "wheel_speed_threshold.front-left.hpf.x1",
+  // ... (dim StateSize()).
   std::vector<std::string> StateNames() const;
   const HealthMonitorParams& params() const { return p_; }
   const MonitorHeld& held() const { return held_; }
@@ -149,7 +193,8 @@ class HealthMonitor {
   static VitalRawSample RawOf(const MonitorInputs& in);
   HealthMonitorParams p_;
   LinearFilter health_filter_;
-  ThresholdBlock heading_block_, velocity_block_;
+  std::array<ThresholdBlock, kResidualFamilyCount> blocks_;  // one per family (shared by channels)
+  const ThresholdBlock& Block(int c) const { return blocks_[static_cast<int>(ChannelAt(c).family)]; }
   MonitorStateLayout layout_;
   VitalSignalDifferentiator differentiator_;
   MonitorHeld held_;

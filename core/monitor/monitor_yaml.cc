@@ -33,10 +33,29 @@ void ReadThreshold(YamlMap& parent, const char* key, ThresholdParams& t) {
   m.Finish();
 }
 
+// Key of a family's static level under static_thresholds: the family name and its unit.
+std::string StaticKey(ResidualFamily f) {
+  switch (f) {
+    case ResidualFamily::kHeading: return "heading_rad";
+    case ResidualFamily::kVelocity: return "velocity_m_s";
+    case ResidualFamily::kWheelSpeed: return "wheel_speed_rad_s";
+    case ResidualFamily::kMotorCurrent: return "motor_current_A";
+    case ResidualFamily::kEffort: return "effort_V";
+  }
+  return "?";
+}
+
+std::string ThresholdKey(ResidualFamily f) { return std::string(ToString(f)) + "_threshold"; }
 
 }  // namespace
 
 void ReadHealthMonitorParams(YamlMap& node, HealthMonitorParams& p) {
+  if (node.Has("preset")) {
+    std::string preset = p.preset;
+    node.Read("preset", preset, {"default", "paper"});
+    p = MonitorPreset(preset);
+  }
+  node.Read("actuator_residuals", p.actuator_residuals);
   {
     YamlMap m = node.Child("vitals");
     VitalParams& v = p.vitals;
@@ -70,12 +89,10 @@ void ReadHealthMonitorParams(YamlMap& node, HealthMonitorParams& p) {
     m.Read("filter_damping", h.filter_damping, 0.0, kInf, true);
     m.Finish();
   }
-  ReadThreshold(node, "heading_threshold", p.heading_threshold);
-  ReadThreshold(node, "velocity_threshold", p.velocity_threshold);
+  for (ResidualFamily f : kResidualFamilies) ReadThreshold(node, ThresholdKey(f).c_str(), p.Threshold(f));
   {
     YamlMap m = node.Child("static_thresholds");
-    m.Read("heading_rad", p.heading_static.level, 0.0);
-    m.Read("velocity_m_s", p.velocity_static.level, 0.0);
+    for (ResidualFamily f : kResidualFamilies) m.Read(StaticKey(f), p.Static(f).level, 0.0);
     m.Finish();
   }
   {
@@ -92,6 +109,14 @@ void ReadHealthMonitorParams(YamlMap& node, HealthMonitorParams& p) {
     m.Read("recovery_hold_s", d.recovery_hold_s, 0.0);
     m.Finish();
   }
+  {
+    YamlMap m = node.Child("isolation");
+    IsolationParams& q = p.isolation;
+    m.Read("window_s", q.window_s, 0.0, kInf, true);
+    m.Read("locked_fraction", q.locked_fraction, 0.0, 1.0, true);
+    m.Read("step_fraction", q.step_fraction, 0.0, 1.0, true);
+    m.Finish();
+  }
   try {
     p.Validate();
   } catch (const std::invalid_argument& e) {
@@ -103,6 +128,8 @@ std::string WriteHealthMonitorParams(const HealthMonitorParams& p, int indent) {
   std::ostringstream os;
   const std::string i0(static_cast<size_t>(indent), ' '), i1 = i0 + "  ", i2 = i1 + "  ";
   const VitalParams& v = p.vitals;
+  os << i0 << "preset: " << p.preset << "\n"
+     << i0 << "actuator_residuals: " << (p.actuator_residuals ? "true" : "false") << "\n";
   os << i0 << "vitals:\n"
      << i1 << "sigma_accel: " << RoundTripText(v.sigma_accel) << "\n"
      << i1 << "sigma_heading_rate: " << RoundTripText(v.sigma_heading_rate) << "\n"
@@ -137,11 +164,10 @@ std::string WriteHealthMonitorParams(const HealthMonitorParams& p, int indent) {
     filter("hpf", t.hpf);
     filter("lpf", t.lpf);
   };
-  threshold("heading_threshold", p.heading_threshold);
-  threshold("velocity_threshold", p.velocity_threshold);
-  os << i0 << "static_thresholds:\n"
-     << i1 << "heading_rad: " << RoundTripText(p.heading_static.level) << "\n"
-     << i1 << "velocity_m_s: " << RoundTripText(p.velocity_static.level) << "\n";
+  for (ResidualFamily f : kResidualFamilies) threshold(ThresholdKey(f).c_str(), p.Threshold(f));
+  os << i0 << "static_thresholds:\n";
+  for (ResidualFamily f : kResidualFamilies)
+    os << i1 << StaticKey(f) << ": " << RoundTripText(p.Static(f).level) << "\n";
   os << i0 << "initial_state: " << ToString(p.initial_state) << "\n";
   const DetectionParams& d = p.detection;
   os << i0 << "detection:\n"
@@ -149,6 +175,10 @@ std::string WriteHealthMonitorParams(const HealthMonitorParams& p, int indent) {
      << i1 << "recovery_epsilon: " << RoundTripText(d.recovery_epsilon) << "\n"
      << i1 << "prefault_window_s: " << RoundTripText(d.prefault_window_s) << "\n"
      << i1 << "recovery_hold_s: " << RoundTripText(d.recovery_hold_s) << "\n";
+  os << i0 << "isolation:\n"
+     << i1 << "window_s: " << RoundTripText(p.isolation.window_s) << "\n"
+     << i1 << "locked_fraction: " << RoundTripText(p.isolation.locked_fraction) << "\n"
+     << i1 << "step_fraction: " << RoundTripText(p.isolation.step_fraction) << "\n";
   return os.str();
 }
 

@@ -4,6 +4,10 @@
 // reader is strict: ranges are checked with file:line:col in the message, unknown keys inside
 // the sub-mappings are rejected here, unknown keys of `node` itself by the caller's Finish().
 //
+//   preset: default                    # default | paper: resets every monitor key to the preset
+//                                      # (read first); paper = the paper's literal monitor:
+//                                      # HPF fed R (Fig. 5), κ = 1, no actuator residuals
+//   actuator_residuals: true           # the actuator-level residuals (docs/model.md §7a)
 //   vitals:
 //     sigma_accel: 0.4                 # σ_a > 0 [m/s²]
 //     sigma_heading_rate: 0.4          # σ_ψ̇ > 0 [rad/s]
@@ -22,22 +26,31 @@
 //     mode: paper                      # paper | monotone
 //     filter_natural_frequency_hz: 0.5 # f_n > 0 of the 2nd-order health low-pass
 //     filter_damping: 1.0              # ζ > 0
-//   heading_threshold:                 # and velocity_threshold: (same keys)
-//     c: 0.0349                        # th_c ≥ 0 [rad] (velocity: [m/s], default 0.02)
-//     kappa: 1.0                       # κ ≥ 0
-//     input: residual                  # residual | command (HPF input U)
-//     unwrap_angle: true               # unwrap the HPF input (velocity default: false)
+//   heading_threshold:                 # and velocity_, wheel_speed_, motor_current_,
+//                                      # effort_threshold: (same keys; defaults in
+//                                      # ThresholdParams, adaptive_threshold.h)
+//     c: 0.01745                       # th_c ≥ 0, the residual's unit (rad, m/s, rad/s, A, V)
+//     kappa: 0.3                       # κ ≥ 0
+//     input: command                   # residual | command (HPF input U)
+//     unwrap_angle: true               # unwrap the HPF input (heading only by default)
 //     hpf: {order: 1, cutoff_hz: 0.5, damping: 0.7071}   # order 1|2, f > 0, ζ > 0
 //     lpf: {order: 1, cutoff_hz: 1.0, damping: 0.7071}
 //   static_thresholds:
 //     heading_rad: 0.0873              # ≥ 0
 //     velocity_m_s: 0.05               # ≥ 0
+//     wheel_speed_rad_s: 0.5           # ≥ 0
+//     motor_current_A: 0.15            # ≥ 0
+//     effort_V: 0.6                    # ≥ 0
 //   initial_state: steady-state        # steady-state | zero
 //   detection:
 //     window_s: 10                     # > 0, missed-detection window after onset
 //     recovery_epsilon: 0.05           # ≥ 0, health band for recovery
 //     prefault_window_s: 2             # > 0
 //     recovery_hold_s: 1               # ≥ 0
+//   isolation:                         # the fault signature table (fault_isolation.h)
+//     window_s: 1                      # > 0, evidence window after the first alarm
+//     locked_fraction: 0.5             # (0, 1]: R_ω < −f·ω_obs reads as a stopped wheel
+//     step_fraction: 0.5               # (0, 1]: heading step (offset) vs ramp (drift)
 #pragma once
 
 #include <string>

@@ -24,7 +24,8 @@
 // offset, as it does without the filter).
 //
 // `mode: raw` passes the samples through unchanged (the paper-literal wiring: the controllers
-// read the sensors directly, the derivative acts on the differenced heading error).
+// read the sensors directly, the derivative acts on the differenced heading error); the
+// default is `filtered`.
 #pragma once
 
 #include <string>
@@ -38,9 +39,10 @@ NavigationMode ParseNavigationMode(const std::string& text, const std::string& c
 const char* ToString(NavigationMode mode);
 
 struct NavigationParams {
-  // raw (default): the controllers read the samples, as the paper wires them and as every
-  // committed result was produced; filtered: the estimator above (docs/model.md §3.1).
-  NavigationMode mode = NavigationMode::kRaw;
+  // filtered (default): the estimator above (docs/model.md §3.1) — half the CVODE steps of raw,
+  // and 8× less effort noise (the heading PID no longer amplifies raw heading noise); raw: the
+  // controllers read the samples, as the paper wires them.
+  NavigationMode mode = NavigationMode::kFiltered;
   // Crossover of the heading filter, rad/s, > 0. Default: the minimiser of the stationary
   // error for the default sensors, K* ≈ T σ_r/σ_ψ = 0.02 · 0.005 / 0.0035 → ω_c ≈ 1.45 rad/s;
   // heading error std 5.9e-4 rad (0.034°) against the sensor's 3.5e-3 rad.

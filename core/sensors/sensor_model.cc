@@ -12,7 +12,8 @@ void SensorParams::Validate() const {
   const std::pair<const char*, double> noise[] = {
       {"heading_noise_rad", heading_noise_rad}, {"yaw_rate_noise_rad_s", yaw_rate_noise_rad_s},
       {"forward_accel_noise_m_s2", forward_accel_noise_m_s2}, {"position_noise_m", position_noise_m},
-      {"speed_noise_m_s", speed_noise_m_s}, {"wheel_speed_noise_rad_s", wheel_speed_noise_rad_s}};
+      {"speed_noise_m_s", speed_noise_m_s}, {"wheel_speed_noise_rad_s", wheel_speed_noise_rad_s},
+      {"motor_current_noise_A", motor_current_noise_A}};
   for (auto [f, v] : noise)
     if (!(v >= 0) || !std::isfinite(v)) {
       std::ostringstream os;
@@ -33,6 +34,7 @@ SensorParams SensorParams::Ideal() {
   SensorParams p;
   p.heading_noise_rad = p.yaw_rate_noise_rad_s = p.forward_accel_noise_m_s2 = 0.0;
   p.position_noise_m = p.speed_noise_m_s = p.wheel_speed_noise_rad_s = 0.0;
+  p.motor_current_noise_A = 0.0;
   return p;
 }
 
@@ -43,7 +45,8 @@ SensorModel::SensorModel(const SensorParams& p, uint64_t seed, uint64_t run)
       accel_(seed, run, "sensor:forward-accel"),
       position_(seed, run, "sensor:position"),
       speed_(seed, run, "sensor:speed"),
-      wheels_(seed, run, "sensor:wheels") {
+      wheels_(seed, run, "sensor:wheels"),
+      currents_(seed, run, "sensor:motor-currents") {
   p_.Validate();
 }
 
@@ -64,6 +67,10 @@ Measurement SensorModel::Sample(long k, double t, const TrueSignals& s) const {
     m.wheel_speed_rad_s[w] =
         s.wheel_speed_rad_s[w] +
         p_.wheel_speed_noise_rad_s * wheels_.Normal(kk * 3 + static_cast<uint64_t>(w / 2), w % 2);
+  for (int w = 0; w < 6; ++w)
+    m.motor_current_A[w] =
+        s.motor_current_A[w] +
+        p_.motor_current_noise_A * currents_.Normal(kk * 3 + static_cast<uint64_t>(w / 2), w % 2);
   return m;
 }
 

@@ -1,5 +1,6 @@
 // Sensors sampled at the controller period T_s (docs/model.md §3): IMU heading ψ_m, yaw rate,
-// gravity-compensated forward acceleration, position and speed estimates, six wheel encoders.
+// gravity-compensated forward acceleration, position and speed estimates, six wheel encoders,
+// six motor-current sensors (one per drive motor, as real drive electronics have).
 //
 //   y_m,k = y(t_k) + b + σ n_k,   n_k ~ N(0, 1) from the counter-based stream
 //           (seed, run, "sensor:<channel>") at draw k, so noise is reproducible per sample.
@@ -24,6 +25,7 @@ struct TrueSignals {
   double x_m = 0.0, y_m = 0.0;     // position, NED
   double speed_m_s = 0.0;          // forward body speed u
   std::array<double, 6> wheel_speed_rad_s{};
+  std::array<double, 6> motor_current_A{};
 };
 
 struct Measurement {
@@ -34,6 +36,7 @@ struct Measurement {
   double x_m = 0.0, y_m = 0.0;
   double speed_m_s = 0.0;
   std::array<double, 6> wheel_speed_rad_s{};
+  std::array<double, 6> motor_current_A{};
 };
 
 struct SensorParams {
@@ -44,6 +47,9 @@ struct SensorParams {
   double position_noise_m = 0.01;            // visual-odometry-grade position estimate
   double speed_noise_m_s = 0.005;
   double wheel_speed_noise_rad_s = 0.01;
+  // 10 mA: 0.5 % of a 2 A current-sense range (a locked motor draws ≈ 1 A at cruise voltage,
+  // a cruising one ≈ 0.03–0.06 A on flat ground).
+  double motor_current_noise_A = 0.01;
   // Constant biases.
   double heading_bias_rad = 0.0;
   double yaw_rate_bias_rad_s = 0.0;
@@ -62,7 +68,7 @@ class SensorModel {
 
  private:
   SensorParams p_;
-  RandomStream heading_, yaw_rate_, accel_, position_, speed_, wheels_;
+  RandomStream heading_, yaw_rate_, accel_, position_, speed_, wheels_, currents_;
 };
 
 }  // namespace roverhm

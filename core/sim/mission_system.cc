@@ -154,7 +154,9 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
   const AgentSample& rs = real_.OnSample(k, t, x);
   if (observer_) {
     const RoverInputs forced = real_.inputs();
-    observer_->OnSample(k, t, x, options_.observer == ObserverMode::kOpenLoop ? &forced : nullptr);
+    const bool open = options_.observer == ObserverMode::kOpenLoop;
+    const int min_target = options_.observer_follows_waypoints ? rs.guidance.target_index : 0;
+    observer_->OnSample(k, t, x, open ? &forced : nullptr, min_target);
   }
   if (monitor_) {
     const AgentSample& os = observer_->last_sample();
@@ -183,6 +185,21 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
     in.observer.yaw_rate_rad_s = os.measurement.yaw_rate_rad_s;
     in.observer.v_left_V = observer_->inputs().LeftVoltage_V();
     in.observer.v_right_V = observer_->inputs().RightVoltage_V();
+    // Actuator-level residuals (docs/model.md §7a): encoder and current sensor against the
+    // observer's own wheel speeds and currents (its ideal measurements), effort per side.
+    ActuatorSignals real_act, observer_act;
+    for (int w = 0; w < kWheelCount; ++w) {
+      real_act.wheel_speed_rad_s[w] = rs.measurement.wheel_speed_rad_s[w];
+      real_act.motor_current_A[w] = rs.measurement.motor_current_A[w];
+      observer_act.wheel_speed_rad_s[w] = os.measurement.wheel_speed_rad_s[w];
+      observer_act.motor_current_A[w] = os.measurement.motor_current_A[w];
+    }
+    real_act.voltage_V[0] = in.v_left_V;
+    real_act.voltage_V[1] = in.v_right_V;
+    observer_act.voltage_V[0] = in.observer.v_left_V;
+    observer_act.voltage_V[1] = in.observer.v_right_V;
+    CalcActuatorResiduals(real_act, observer_act, in.actuator_residual.data(),
+                          in.actuator_expected.data());
     const int m = monitor_->StateSize();
     auto xm = x.segment(monitor_offset_, m);
     if (k == 0) {
@@ -255,6 +272,8 @@ double MissionSystem::SignalValue(Signal signal, int wheel, double t,
     case Signal::kDistanceToTarget: return a.guidance.distance_to_target_m;
     case Signal::kWheelSpeed: return a.truth.wheel_speed_rad_s[static_cast<size_t>(wheel)];
     case Signal::kMotorCurrent: return x[rover.MotorCurrent(wheel)];
+    case Signal::kWheelSpeedMeasured: return a.measurement.wheel_speed_rad_s[static_cast<size_t>(wheel)];
+    case Signal::kMotorCurrentMeasured: return a.measurement.motor_current_A[static_cast<size_t>(wheel)];
     case Signal::kContactsValid: return flag(a.contacts_valid);
     case Signal::kObserverX: return o->truth.x_m;
     case Signal::kObserverY: return o->truth.y_m;
@@ -263,6 +282,8 @@ double MissionSystem::SignalValue(Signal signal, int wheel, double t,
     case Signal::kObserverLeftVoltage: return observer_->inputs().LeftVoltage_V();
     case Signal::kObserverRightVoltage: return observer_->inputs().RightVoltage_V();
     case Signal::kObserverTargetIndex: return o->guidance.target_index;
+    case Signal::kObserverWheelSpeed: return o->truth.wheel_speed_rad_s[static_cast<size_t>(wheel)];
+    case Signal::kObserverMotorCurrent: return o->truth.motor_current_A[static_cast<size_t>(wheel)];
     case Signal::kSignalAccel: return m.signals.forward_accel_m_s2;
     case Signal::kSignalDistanceRate: return m.signals.distance_rate_m_s;
     case Signal::kSignalHeadingRate: return m.signals.heading_rate_rad_s;
@@ -290,10 +311,26 @@ double MissionSystem::SignalValue(Signal signal, int wheel, double t,
     case Signal::kVelocityStaticThreshold: return m.velocity.static_threshold;
     case Signal::kVelocityAlarm: return flag(m.velocity.adaptive.alarm);
     case Signal::kVelocityStaticAlarm: return flag(m.velocity.static_alarm);
-    // Residuals compare against the observer's mission: once the observer has collected its
-    // last waypoint (and stops) there is no reference left, so detection is scored only
-    // while it is still under way.
-    case Signal::kMonitorActive: return flag(!o->guidance.complete);
+    case Signal::kWheelSpeedResidual: return Actuator(ResidualFamily::kWheelSpeed, wheel).adaptive.residual;
+    case Signal::kWheelSpeedThreshold: return Actuator(ResidualFamily::kWheelSpeed, wheel).adaptive.tolerance;
+    case Signal::kWheelSpeedAlarm: return flag(Actuator(ResidualFamily::kWheelSpeed, wheel).adaptive.alarm);
+    case Signal::kWheelSpeedStaticAlarm: return flag(Actuator(ResidualFamily::kWheelSpeed, wheel).static_alarm);
+    case Signal::kMotorCurrentResidual: return Actuator(ResidualFamily::kMotorCurrent, wheel).adaptive.residual;
+    case Signal::kMotorCurrentThreshold: return Actuator(ResidualFamily::kMotorCurrent, wheel).adaptive.tolerance;
+    case Signal::kMotorCurrentAlarm: return flag(Actuator(ResidualFamily::kMotorCurrent, wheel).adaptive.alarm);
+    case Signal::kMotorCurrentStaticAlarm: return flag(Actuator(ResidualFamily::kMotorCurrent, wheel).static_alarm);
+    case Signal::kEffortResidualLeft: return Actuator(ResidualFamily::kEffort, 0).adaptive.residual;
+    case Signal::kEffortThresholdLeft: return Actuator(ResidualFamily::kEffort, 0).adaptive.tolerance;
+    case Signal::kEffortAlarmLeft: return flag(Actuator(ResidualFamily::kEffort, 0).adaptive.alarm);
+    case Signal::kEffortStaticAlarmLeft: return flag(Actuator(ResidualFamily::kEffort, 0).static_alarm);
+    case Signal::kEffortResidualRight: return Actuator(ResidualFamily::kEffort, 1).adaptive.residual;
+    case Signal::kEffortThresholdRight: return Actuator(ResidualFamily::kEffort, 1).adaptive.tolerance;
+    case Signal::kEffortAlarmRight: return flag(Actuator(ResidualFamily::kEffort, 1).adaptive.alarm);
+    case Signal::kEffortStaticAlarmRight: return flag(Actuator(ResidualFamily::kEffort, 1).static_alarm);
+    // Residuals compare against the observer's mission: once either rover has collected its
+    // last waypoint (and stops) there is no common reference left, so detection is scored
+    // only while both are still under way.
+    case Signal::kMonitorActive: return flag(!o->guidance.complete && !a.guidance.complete);
     case Signal::kCount: break;
   }
   throw std::logic_error("MissionSystem::SignalValue: Signal::kCount is not a signal");

@@ -40,6 +40,11 @@ struct MissionSystemOptions {
   ObserverMode observer = ObserverMode::kClosedLoop;
   bool stop_when_complete = true;  // end the run when the real rover finishes its mission
   bool monitor = true;             // run the health monitor (requires an observer)
+  // Closed loop: the observer's active waypoint is at least the real rover's (it collects its
+  // own waypoints too). The real rover's noisy position enters the acceptance circle a few
+  // samples before the observer's ideal one; without this both turn at different times and
+  // every residual sees the mismatch at each waypoint switch (docs/model.md §7a).
+  bool observer_follows_waypoints = true;
   HealthMonitorParams monitor_params;
 };
 
@@ -104,6 +109,9 @@ class MissionSystem final : public HybridSystem {
   double SignalValue(Signal signal, int wheel, double t,
                      const Eigen::Ref<const Eigen::VectorXd>& x) const;
   DiscreteOutcome Stop(RunStatus status, std::string reason);
+  const ResidualSample& Actuator(ResidualFamily f, int index) const {
+    return monitor_sample_.channel(ChannelIndex(f, index));
+  }
 
   MissionSpec mission_;
   MissionSystemOptions options_;

@@ -106,19 +106,20 @@ TrueSignals RoverAgent::CalcTruth(const Eigen::Ref<const Eigen::VectorXd>& x_ful
   s.speed_m_s = x[RoverState::kU];
   for (int w = 0; w < kWheelCount; ++w)
     s.wheel_speed_rad_s[w] = plant_faults_.wheel_locked[w] ? 0.0 : x[RoverState::WheelSpeed(w)];
+  for (int w = 0; w < kWheelCount; ++w) s.motor_current_A[w] = x[RoverState::MotorCurrent(w)];
   return s;
 }
 
 const AgentSample& RoverAgent::OnSample(long k, double t,
                                         const Eigen::Ref<const Eigen::VectorXd>& x_full,
-                                        const RoverInputs* forced) {
+                                        const RoverInputs* forced, int min_target_index) {
   sample_.truth = CalcTruth(x_full, &outputs_);
   sample_.contacts_valid = outputs_.all_contacts_valid;
   sample_.measurement = sensors_.Sample(k, t, sample_.truth);
   ApplySensorFaults(config_.faults, t, sample_.measurement);
   const Measurement& m = sample_.measurement;
   sample_.navigation = navigation_.Update(m, config_.sample_period_s);
-  sample_.guidance = guidance_.Update(m.x_m, m.y_m);
+  sample_.guidance = guidance_.Update(m.x_m, m.y_m, min_target_index);
   if (forced) {
     inputs_ = *forced;
     sample_.control = ControlOutput{};

@@ -76,8 +76,9 @@ class RoverAgent {
 
   // Sample k: sensors, guidance, control. With `forced` (open-loop observer), the held
   // voltages are copied from it instead of computed.
+  // min_target_index: the guidance's active waypoint is advanced to at least this index.
   const AgentSample& OnSample(long k, double t, const Eigen::Ref<const Eigen::VectorXd>& x_full,
-                              const RoverInputs* forced = nullptr);
+                              const RoverInputs* forced = nullptr, int min_target_index = 0);
 
   // Fault `index` of config().faults starts at t: update the plant fault state (wheel faults)
   // and apply the discrete onset (locked wheel stops).

@@ -58,4 +58,30 @@ std::string SignalTableMarkdown() {
   return s;
 }
 
+ResidualSignals ResidualSignalsOf(int c) {
+  using S = Signal;
+  const ResidualChannel ch = ChannelAt(c);
+  if (c < 0 || c >= kResidualChannelCount)
+    throw std::out_of_range("ResidualSignalsOf: residual channel " + std::to_string(c));
+  switch (ch.family) {
+    case ResidualFamily::kHeading:
+      return {S::kHeadingResidual, S::kHeadingThreshold, S::kHeadingAlarm, S::kHeadingStaticAlarm};
+    case ResidualFamily::kVelocity:
+      return {S::kVelocityResidual, S::kVelocityThreshold, S::kVelocityAlarm, S::kVelocityStaticAlarm};
+    case ResidualFamily::kWheelSpeed:
+      return {S::kWheelSpeedResidual, S::kWheelSpeedThreshold, S::kWheelSpeedAlarm,
+              S::kWheelSpeedStaticAlarm, ch.index};
+    case ResidualFamily::kMotorCurrent:
+      return {S::kMotorCurrentResidual, S::kMotorCurrentThreshold, S::kMotorCurrentAlarm,
+              S::kMotorCurrentStaticAlarm, ch.index};
+    case ResidualFamily::kEffort:
+      if (ch.index == 0)
+        return {S::kEffortResidualLeft, S::kEffortThresholdLeft, S::kEffortAlarmLeft,
+                S::kEffortStaticAlarmLeft};
+      return {S::kEffortResidualRight, S::kEffortThresholdRight, S::kEffortAlarmRight,
+              S::kEffortStaticAlarmRight};
+  }
+  throw std::out_of_range("ResidualSignalsOf: residual channel " + std::to_string(c));
+}
+
 }  // namespace roverhm

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "core/monitor/residuals.h"
 #include "core/plant/rover_state.h"
 
 namespace roverhm {
@@ -54,6 +55,8 @@ enum class Signal : int {
   kDistanceToTarget,
   kWheelSpeed,    // per wheel
   kMotorCurrent,  // per wheel
+  kWheelSpeedMeasured,    // per wheel
+  kMotorCurrentMeasured,  // per wheel
   kContactsValid,
   // Observer block: the fault-free observer rover.
   kObserverX,
@@ -63,6 +66,8 @@ enum class Signal : int {
   kObserverLeftVoltage,
   kObserverRightVoltage,
   kObserverTargetIndex,
+  kObserverWheelSpeed,    // per wheel
+  kObserverMotorCurrent,  // per wheel
   // Monitor block: vital inputs, vitals, health, residuals and thresholds.
   kSignalAccel,
   kSignalDistanceRate,
@@ -91,6 +96,22 @@ enum class Signal : int {
   kVelocityStaticThreshold,
   kVelocityAlarm,
   kVelocityStaticAlarm,
+  kWheelSpeedResidual,       // per wheel
+  kWheelSpeedThreshold,      // per wheel
+  kWheelSpeedAlarm,          // per wheel
+  kWheelSpeedStaticAlarm,    // per wheel
+  kMotorCurrentResidual,     // per wheel
+  kMotorCurrentThreshold,    // per wheel
+  kMotorCurrentAlarm,        // per wheel
+  kMotorCurrentStaticAlarm,  // per wheel
+  kEffortResidualLeft,
+  kEffortThresholdLeft,
+  kEffortAlarmLeft,
+  kEffortStaticAlarmLeft,
+  kEffortResidualRight,
+  kEffortThresholdRight,
+  kEffortAlarmRight,
+  kEffortStaticAlarmRight,
   kMonitorActive,
   kCount  // number of signals, not a signal
 };
@@ -160,6 +181,10 @@ inline constexpr std::array<SignalSpec, kSignalCount> kSignals = [] {
        "wheel speed relative to the body (0 for a locked wheel)"},
       {S::kMotorCurrent, "current", "A", kRover, kPerWheel, RS::kMotorCurrentBegin,
        "motor current, positive driving forward"},
+      {S::kWheelSpeedMeasured, "omega_meas", "rad/s", kRover, kPerWheel, kNoState,
+       "wheel-encoder speed (measured)"},
+      {S::kMotorCurrentMeasured, "current_meas", "A", kRover, kPerWheel, kNoState,
+       "motor current (measured, one current sensor per motor)"},
       {S::kContactsValid, "contacts_valid", "", kRover, kScalar, kNoState,
        "1 while every wheel has valid terrain data"},
       {S::kObserverX, "observer.x", "m", kObserver, kScalar, RS::kX, "observer position north"},
@@ -174,6 +199,10 @@ inline constexpr std::array<SignalSpec, kSignalCount> kSignals = [] {
        "observer right drive voltage"},
       {S::kObserverTargetIndex, "observer.target_index", "", kObserver, kScalar, kNoState,
        "observer's active waypoint"},
+      {S::kObserverWheelSpeed, "observer.omega", "rad/s", kObserver, kPerWheel, RS::kWheelSpeedBegin,
+       "observer wheel speed ω_obs (the expected encoder reading)"},
+      {S::kObserverMotorCurrent, "observer.current", "A", kObserver, kPerWheel, RS::kMotorCurrentBegin,
+       "observer motor current i_obs (the expected current)"},
       {S::kSignalAccel, "signal_accel", "m/s^2", kMonitor, kScalar, kNoState,
        "vital input a_x (smoothed)"},
       {S::kSignalDistanceRate, "signal_distance_rate", "m/s", kMonitor, kScalar, kNoState,
@@ -224,6 +253,38 @@ inline constexpr std::array<SignalSpec, kSignalCount> kSignals = [] {
        "1 when |R_V| > threshold_V"},
       {S::kVelocityStaticAlarm, "static_alarm_V", "", kMonitor, kScalar, kNoState,
        "1 when |R_V| > static_threshold_V"},
+      {S::kWheelSpeedResidual, "R_omega", "rad/s", kMonitor, kPerWheel, kNoState,
+       "wheel-speed residual ω_meas − ω_obs (0 when monitor.actuator_residuals is off)"},
+      {S::kWheelSpeedThreshold, "threshold_omega", "rad/s", kMonitor, kPerWheel, kNoState,
+       "adaptive threshold of R_omega"},
+      {S::kWheelSpeedAlarm, "alarm_omega", "", kMonitor, kPerWheel, kNoState,
+       "1 when |R_omega| > threshold_omega"},
+      {S::kWheelSpeedStaticAlarm, "static_alarm_omega", "", kMonitor, kPerWheel, kNoState,
+       "1 when |R_omega| > the static wheel-speed level"},
+      {S::kMotorCurrentResidual, "R_current", "A", kMonitor, kPerWheel, kNoState,
+       "motor-current residual i_meas − i_obs"},
+      {S::kMotorCurrentThreshold, "threshold_current", "A", kMonitor, kPerWheel, kNoState,
+       "adaptive threshold of R_current"},
+      {S::kMotorCurrentAlarm, "alarm_current", "", kMonitor, kPerWheel, kNoState,
+       "1 when |R_current| > threshold_current"},
+      {S::kMotorCurrentStaticAlarm, "static_alarm_current", "", kMonitor, kPerWheel, kNoState,
+       "1 when |R_current| > the static motor-current level"},
+      {S::kEffortResidualLeft, "R_effort_left", "V", kMonitor, kScalar, kNoState,
+       "control-effort residual v_left − observer.v_left"},
+      {S::kEffortThresholdLeft, "threshold_effort_left", "V", kMonitor, kScalar, kNoState,
+       "adaptive threshold of R_effort_left"},
+      {S::kEffortAlarmLeft, "alarm_effort_left", "", kMonitor, kScalar, kNoState,
+       "1 when |R_effort_left| > threshold_effort_left"},
+      {S::kEffortStaticAlarmLeft, "static_alarm_effort_left", "", kMonitor, kScalar, kNoState,
+       "1 when |R_effort_left| > the static effort level"},
+      {S::kEffortResidualRight, "R_effort_right", "V", kMonitor, kScalar, kNoState,
+       "control-effort residual v_right − observer.v_right"},
+      {S::kEffortThresholdRight, "threshold_effort_right", "V", kMonitor, kScalar, kNoState,
+       "adaptive threshold of R_effort_right"},
+      {S::kEffortAlarmRight, "alarm_effort_right", "", kMonitor, kScalar, kNoState,
+       "1 when |R_effort_right| > threshold_effort_right"},
+      {S::kEffortStaticAlarmRight, "static_alarm_effort_right", "", kMonitor, kScalar, kNoState,
+       "1 when |R_effort_right| > the static effort level"},
       {S::kMonitorActive, "monitor_active", "", kMonitor, kScalar, kNoState,
        "1 while the observer is on its mission: detection is scored there only"},
   }};
@@ -247,6 +308,15 @@ std::string ColumnName(Signal s);
 // scalar one, std::out_of_range for a wheel index outside 0..5.
 std::string ColumnName(Signal s, int wheel_index);
 inline std::string ColumnName(Signal s, Wheel w) { return ColumnName(s, Index(w)); }
+
+// The columns of residual channel c (core/monitor/residuals.h): residual, adaptive threshold,
+// adaptive alarm, static alarm, and the wheel of per-wheel signals (−1 otherwise).
+struct ResidualSignals {
+  Signal residual, threshold, alarm, static_alarm;
+  int wheel = -1;
+};
+// Throws std::out_of_range for c outside 0..kResidualChannelCount−1.
+ResidualSignals ResidualSignalsOf(int channel);
 
 // One column of the layout: signal, wheel (−1 for scalar signals), name and unit.
 struct SignalColumn {

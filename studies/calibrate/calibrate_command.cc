@@ -181,9 +181,9 @@ void Calibrate(CalibrateOptions o) {
   co.quantile = o.c_quantile;
   co.bootstrap_replicates = o.bootstrap;
   co.seed = spec.seed;
-  for (ResidualChannel r : {ResidualChannel::kHeading, ResidualChannel::kVelocity}) {
-    double& c = r == ResidualChannel::kHeading ? cal.heading_threshold.c : cal.velocity_threshold.c;
-    ParameterRow row{std::string(ToString(r)) + "_threshold.c", r == ResidualChannel::kHeading ? "rad" : "m/s", c};
+  for (ResidualFamily r : {ResidualFamily::kHeading, ResidualFamily::kVelocity}) {
+    double& c = r == ResidualFamily::kHeading ? cal.heading_threshold.c : cal.velocity_threshold.c;
+    ParameterRow row{std::string(ToString(r)) + "_threshold.c", r == ResidualFamily::kHeading ? "rad" : "m/s", c};
     const ThresholdConstantFit f = FitThresholdConstant(e.traces, cal, r, co);
     if (Decide(row, f.c, f.c_uncertainty, f.summary, o.accept_bounded)) c = f.c;
     char cov[64];

@@ -1,9 +1,11 @@
 # The paper's setting with randomness (roverhm montecarlo studies/montecarlo/paper.yaml).
-# Both missions of the paper (straight, serpentine) on the embedded synthetic terrain, with
-# 250 runs per mission and case: fault-free, gyro offset (the paper's test B, any magnitude and
-# onset), motor failure (test C, any wheel and onset) and partial motor degradation. Every run
-# differs in its sensor-noise realisation, terrain, start pose, soil friction and observer
-# model error. --quick runs 3 per group (CI size).
+# Both missions of the paper (straight, serpentine) on the embedded synthetic terrain: 250
+# fault-free runs per mission (the false-alarm rate needs them: 1 % of 500 runs has a Wilson
+# upper bound of 2.3 %), and 125 runs per mission and fault — gyro offset (the paper's test B,
+# any magnitude and onset), gyro drift, motor failure (test C, any wheel and onset), partial
+# motor degradation and extra wheel friction. Every run differs in its sensor-noise
+# realisation, terrain, start pose, soil friction and observer model error. --quick runs 3 per
+# group (CI size).
 seed: 2024
 quick_runs: 3
 vary:
@@ -20,33 +22,54 @@ groups:
   - {name: none-straight, runs: 250, config: {mission: {kind: straight}}}
   - {name: none-serpentine, runs: 250, config: {mission: {kind: serpentine}}}
   - name: gyro-offset-straight
-    runs: 250
+    runs: 125
     config: {mission: {kind: straight}, faults: [{type: gyro-offset}]}
     vary: &gyro
       fault.onset_s: {uniform: [5, 25]}
       fault.magnitude_deg: {uniform: [5, 15]}
   - name: gyro-offset-serpentine
-    runs: 250
+    runs: 125
     config: {mission: {kind: serpentine}, faults: [{type: gyro-offset}]}
     vary: *gyro
   - name: motor-failure-straight
-    runs: 250
+    runs: 125
     config: {mission: {kind: straight}, faults: [{type: motor-failure}]}
     vary: &motor
       fault.onset_s: {uniform: [5, 25]}
       fault.wheel: {choice: [front-left, middle-left, rear-left, front-right, middle-right, rear-right]}
   - name: motor-failure-serpentine
-    runs: 250
+    runs: 125
     config: {mission: {kind: serpentine}, faults: [{type: motor-failure}]}
     vary: *motor
   - name: motor-degradation-straight
-    runs: 250
+    runs: 125
     config: {mission: {kind: straight}, faults: [{type: motor-degradation}]}
     vary: &degradation
       fault.onset_s: {uniform: [5, 25]}
       fault.magnitude: {uniform: [0.5, 0.9]}
       fault.wheel: {choice: [front-left, middle-left, rear-left, front-right, middle-right, rear-right]}
   - name: motor-degradation-serpentine
-    runs: 250
+    runs: 125
     config: {mission: {kind: serpentine}, faults: [{type: motor-degradation}]}
     vary: *degradation
+  - name: gyro-drift-straight
+    runs: 125
+    config: {mission: {kind: straight}, faults: [{type: gyro-drift}]}
+    vary: &drift
+      fault.onset_s: {uniform: [5, 25]}
+      fault.magnitude_deg: {uniform: [0.2, 1.0]}
+  - name: gyro-drift-serpentine
+    runs: 125
+    config: {mission: {kind: serpentine}, faults: [{type: gyro-drift}]}
+    vary: *drift
+  - name: friction-straight
+    runs: 125
+    config: {mission: {kind: straight}, faults: [{type: friction}]}
+    vary: &friction
+      fault.onset_s: {uniform: [5, 25]}
+      fault.magnitude: {uniform: [1, 4]}
+      fault.wheel: {choice: [front-left, middle-left, rear-left, front-right, middle-right, rear-right]}
+  - name: friction-serpentine
+    runs: 125
+    config: {mission: {kind: serpentine}, faults: [{type: friction}]}
+    vary: *friction

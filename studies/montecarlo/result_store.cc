@@ -15,7 +15,7 @@ namespace roverhm {
 
 namespace {
 
-constexpr const char* kSchemaVersion = "2";  // 2: status column holds RunStatus text
+constexpr const char* kSchemaVersion = "3";  // 2: status column holds RunStatus text; 3: residual families, isolation
 
 enum class ColType { kInt, kReal, kText };
 struct Column {
@@ -39,7 +39,7 @@ const std::vector<Column>& RunColumns() {
         {"completed", ColType::kInt},        {"mission_time_s", ColType::kReal},
         {"health_min", ColType::kReal},      {"health_min_time_s", ColType::kReal},
         {"health_min_after_onset", ColType::kReal}};
-    for (int r = 0; r < 2; ++r)
+    for (int r = 0; r < kResidualCount; ++r)
       for (int k = 0; k < 2; ++k) {
         const std::string p = DetPrefix(r, k);
         c.push_back({p + "first_alarm_s", ColType::kReal});
@@ -47,6 +47,10 @@ const std::vector<Column>& RunColumns() {
         c.push_back({p + "false_alarm", ColType::kInt});
         c.push_back({p + "detected", ColType::kInt});
       }
+    c.push_back({"isolated_fault", ColType::kText});
+    c.push_back({"isolated_wheel", ColType::kText});
+    c.push_back({"isolated_side", ColType::kText});
+    c.push_back({"isolation_time_s", ColType::kReal});
     for (const char* n : {"steps", "rhs_evals", "jac_evals"}) c.push_back({n, ColType::kInt});
     c.push_back({"wall_s", ColType::kReal});
     c.push_back({"simulated_s", ColType::kReal});
@@ -68,7 +72,7 @@ struct Value {
 
 nlohmann::json RocJson(const RunRecord& r) {
   nlohmann::json j = nlohmann::json::object();
-  for (int a = 0; a < 2; ++a)
+  for (int a = 0; a < kResidualCount; ++a)
     for (int k = 0; k < 2; ++k) {
       const RocRecord& roc = r.roc[a][k];
       nlohmann::json delays = nlohmann::json::array();
@@ -82,7 +86,7 @@ nlohmann::json RocJson(const RunRecord& r) {
 void RocFromJson(const std::string& text, RunRecord& r) {
   if (text.empty()) return;
   const nlohmann::json j = nlohmann::json::parse(text);
-  for (int a = 0; a < 2; ++a)
+  for (int a = 0; a < kResidualCount; ++a)
     for (int k = 0; k < 2; ++k) {
       const auto& e = j.at(ToString(kResiduals[a])).at(ToString(kThresholdKinds[k]));
       RocRecord& roc = r.roc[a][k];
@@ -112,7 +116,7 @@ std::vector<Value> ToValues(const RunRecord& r) {
   D(r.health_min);
   D(r.health_min_time_s);
   D(r.health_min_after_onset);
-  for (int a = 0; a < 2; ++a)
+  for (int a = 0; a < kResidualCount; ++a)
     for (int k = 0; k < 2; ++k) {
       const DetectionRecord& d = r.detection[a][k];
       D(d.first_alarm_s);
@@ -120,6 +124,10 @@ std::vector<Value> ToValues(const RunRecord& r) {
       I(d.false_alarm);
       I(d.detected);
     }
+  S(r.isolated_fault);
+  S(r.isolated_wheel);
+  S(r.isolated_side);
+  D(r.isolation_time_s);
   I(r.steps);
   I(r.rhs_evals);
   I(r.jac_evals);
@@ -159,7 +167,7 @@ RunRecord FromStatement(sqlite3_stmt* st) {
   r.health_min = D();
   r.health_min_time_s = D();
   r.health_min_after_onset = D();
-  for (int a = 0; a < 2; ++a)
+  for (int a = 0; a < kResidualCount; ++a)
     for (int k = 0; k < 2; ++k) {
       DetectionRecord& d = r.detection[a][k];
       d.first_alarm_s = D();
@@ -167,6 +175,10 @@ RunRecord FromStatement(sqlite3_stmt* st) {
       d.false_alarm = I() != 0;
       d.detected = I() != 0;
     }
+  r.isolated_fault = S();
+  r.isolated_wheel = S();
+  r.isolated_side = S();
+  r.isolation_time_s = D();
   r.steps = I();
   r.rhs_evals = I();
   r.jac_evals = I();

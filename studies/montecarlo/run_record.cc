@@ -9,7 +9,9 @@
 
 namespace roverhm {
 
-const char* ToString(Residual r) { return r == Residual::kHeading ? "heading" : "velocity"; }
+const char* ToString(Residual r) {
+  return r == Residual::kAny ? "any" : ToString(static_cast<ResidualFamily>(static_cast<int>(r)));
+}
 const char* ToString(ThresholdKind k) { return k == ThresholdKind::kAdaptive ? "adaptive" : "static"; }
 
 namespace {
@@ -37,17 +39,46 @@ DetectionRecord FromResult(const DetectionResult& d) {
   return r;
 }
 
-// Alarm series of a threshold scaled by each factor, scored like the run itself.
-RocRecord Roc(const TimeSeries& s, Signal residual_col, Signal tol_col,
+// The residual and threshold columns of a residual group's channels; static thresholds are
+// the constant levels of the run's configuration.
+struct GroupTraces {
+  std::vector<std::vector<double>> residual, adaptive_tol;
+  std::vector<double> static_level;
+};
+
+GroupTraces TracesOf(const TimeSeries& s, Residual group, const HealthMonitorParams& m) {
+  GroupTraces g;
+  for (int c = 0; c < m.ChannelsUsed(); ++c) {
+    const ResidualChannel ch = ChannelAt(c);
+    if (group != Residual::kAny && static_cast<int>(ch.family) != static_cast<int>(group)) continue;
+    const ResidualSignals cols = ResidualSignalsOf(c);
+    auto column = [&](Signal sig) {
+      return cols.wheel < 0 ? s.Column(sig) : s.Column(ColumnName(sig, cols.wheel));
+    };
+    g.residual.push_back(column(cols.residual));
+    g.adaptive_tol.push_back(column(cols.threshold));
+    g.static_level.push_back(m.Static(ch.family).level);
+  }
+  return g;
+}
+
+// Alarm series of a group's thresholds scaled by each factor (a sample alarms when any channel
+// does), scored like the run itself.
+RocRecord Roc(const TimeSeries& s, const GroupTraces& g, ThresholdKind kind,
               std::optional<double> onset, const DetectionParams& p,
               const std::vector<double>& scales) {
-  const std::vector<double> t = s.Column(Signal::kTime), active = s.Column(Signal::kMonitorActive),
-                            r = s.Column(residual_col), tol = s.Column(tol_col);
+  const std::vector<double> t = s.Column(Signal::kTime), active = s.Column(Signal::kMonitorActive);
   RocRecord roc;
   std::vector<bool> alarm(t.size());
   for (double k : scales) {
-    for (size_t i = 0; i < t.size(); ++i)
-      alarm[i] = active[i] > 0.5 && std::abs(r[i]) > k * tol[i];
+    for (size_t i = 0; i < t.size(); ++i) {
+      bool a = false;
+      for (size_t c = 0; c < g.residual.size() && !a; ++c) {
+        const double tol = kind == ThresholdKind::kAdaptive ? g.adaptive_tol[c][i] : g.static_level[c];
+        a = std::abs(g.residual[c][i]) > k * tol;
+      }
+      alarm[i] = active[i] > 0.5 && a;
+    }
     const DetectionResult d = EvaluateDetection(t, alarm, onset, p);
     roc.false_alarm.push_back(d.false_alarm ? 1 : 0);
     roc.delay_s.push_back(d.detected ? d.detection_delay_s : NAN);
@@ -82,7 +113,7 @@ RunRecord BaseRecord(const StudyRun& run) {
 }  // namespace
 
 bool RunRecord::SameResult(const RunRecord& o) const {
-  for (int r = 0; r < 2; ++r)
+  for (int r = 0; r < kResidualCount; ++r)
     for (int k = 0; k < 2; ++k)
       if (!SameDetection(detection[r][k], o.detection[r][k]) || !SameRoc(roc[r][k], o.roc[r][k]))
         return false;
@@ -95,7 +126,9 @@ bool RunRecord::SameResult(const RunRecord& o) const {
          SameNumber(health_min_after_onset, o.health_min_after_onset) && steps == o.steps &&
          rhs_evals == o.rhs_evals && jac_evals == o.jac_evals &&
          SameNumber(simulated_s, o.simulated_s) && sampled == o.sampled &&
-         config_yaml == o.config_yaml;
+         config_yaml == o.config_yaml && isolated_fault == o.isolated_fault &&
+         isolated_wheel == o.isolated_wheel && isolated_side == o.isolated_side &&
+         SameNumber(isolation_time_s, o.isolation_time_s);
 }
 
 RunRecord MakeRunRecord(const StudyRun& run, const RunResult& result,
@@ -115,17 +148,21 @@ RunRecord MakeRunRecord(const StudyRun& run, const RunResult& result,
     rec.health_min = result.health_min;
     rec.health_min_time_s = result.health_min_time_s;
     rec.health_min_after_onset = result.health_min_after_onset;
-    const ResidualDetection* det[2] = {&result.heading, &result.velocity};
-    const Signal rcol[2] = {Signal::kHeadingResidual, Signal::kVelocityResidual};
-    const Signal tcol[2][2] = {{Signal::kHeadingThreshold, Signal::kHeadingStaticThreshold},
-                               {Signal::kVelocityThreshold, Signal::kVelocityStaticThreshold}};
     const DetectionParams& dp = run.config.monitor.detection;
-    for (int r = 0; r < 2; ++r) {
-      rec.detection[r][0] = FromResult(det[r]->adaptive);
-      rec.detection[r][1] = FromResult(det[r]->fixed);
-      for (int k = 0; k < 2; ++k)
-        rec.roc[r][k] = Roc(result.series, rcol[r], tcol[r][k], result.fault_onset_s, dp, roc_scales);
+    for (Residual g : kResiduals) {
+      const int r = static_cast<int>(g);
+      const ResidualDetection& det = g == Residual::kAny ? result.detection.any : result.detection.family[r];
+      rec.detection[r][0] = FromResult(det.adaptive);
+      rec.detection[r][1] = FromResult(det.fixed);
+      const GroupTraces traces = TracesOf(result.series, g, run.config.monitor);
+      for (ThresholdKind k : kThresholdKinds)
+        rec.roc[r][int(k)] = Roc(result.series, traces, k, result.fault_onset_s, dp, roc_scales);
     }
+    const IsolationResult& iso = result.isolation;
+    rec.isolated_fault = iso.fault;
+    rec.isolated_wheel = iso.wheel >= 0 ? WheelName(iso.wheel) : "";
+    rec.isolated_side = iso.side >= 0 ? SideName(iso.side) : "";
+    rec.isolation_time_s = iso.time_s;
   }
   return rec;
 }

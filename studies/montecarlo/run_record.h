@@ -27,11 +27,17 @@
 
 namespace roverhm {
 
-enum class Residual { kHeading, kVelocity };
+// What a study scores: each residual family (core/monitor/residuals.h; a family alarms when any
+// of its channels does) and the monitor as a whole ("any": any channel).
+enum class Residual { kHeading, kVelocity, kWheelSpeed, kMotorCurrent, kEffort, kAny };
+constexpr int kResidualCount = 6;
 enum class ThresholdKind { kAdaptive, kStatic };
-constexpr Residual kResiduals[] = {Residual::kHeading, Residual::kVelocity};
+constexpr Residual kResiduals[] = {Residual::kHeading,      Residual::kVelocity,
+                                   Residual::kWheelSpeed,   Residual::kMotorCurrent,
+                                   Residual::kEffort,       Residual::kAny};
 constexpr ThresholdKind kThresholdKinds[] = {ThresholdKind::kAdaptive, ThresholdKind::kStatic};
-const char* ToString(Residual r);       // "heading" | "velocity"
+// "heading" | "velocity" | "wheel_speed" | "motor_current" | "effort" | "any"
+const char* ToString(Residual r);
 const char* ToString(ThresholdKind k);  // "adaptive" | "static"
 
 struct DetectionRecord {
@@ -59,8 +65,13 @@ struct RunRecord {
   bool completed = false;
   double mission_time_s = NAN;     // completion time, or the time reached
   double health_min = NAN, health_min_time_s = NAN, health_min_after_onset = NAN;
-  DetectionRecord detection[2][2];  // [Residual][ThresholdKind]
-  RocRecord roc[2][2];
+  DetectionRecord detection[kResidualCount][2];  // [Residual][ThresholdKind]
+  RocRecord roc[kResidualCount][2];
+  // Fault isolation (core/monitor/fault_isolation.h): the answer of the signature table.
+  std::string isolated_fault = "none";  // a --fault name, an ambiguity group "a|b", or "none"
+  std::string isolated_wheel;           // wheel name, "" where it does not apply
+  std::string isolated_side;            // "left" | "right", "" where it does not apply
+  double isolation_time_s = NAN;
   long steps = 0, rhs_evals = 0, jac_evals = 0;
   double wall_s = 0.0, simulated_s = 0.0;
   std::map<std::string, std::string> sampled;  // key → sampled value (text)

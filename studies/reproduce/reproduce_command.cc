@@ -152,7 +152,7 @@ plot::Panel ResidualPanel(const Case& c, const std::string& which, double scale,
     p.y_max = kClipRatio * static_level;
     p.mark_clipped = true;
   }
-  MarkOnsetAndAlarms(c, heading ? c.result.heading : c.result.velocity, p);
+  MarkOnsetAndAlarms(c, heading ? c.result.heading() : c.result.velocity(), p);
   return p;
 }
 
@@ -251,15 +251,15 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
     const RunResult& r = c.result;
     const double time = r.outcome.completed ? r.outcome.completion_time_s : r.report.t_end_s;
     md += "| " + c.mission + " | " + c.label + " | " + DescribeRunEnd(r).word + " | " +
-          Fmt(time) + " | " + cell(r.heading.adaptive) + " | " + cell(r.heading.fixed) + " | " +
-          cell(r.velocity.adaptive) + " | " + cell(r.velocity.fixed) + " | " +
+          Fmt(time) + " | " + cell(r.heading().adaptive) + " | " + cell(r.heading().fixed) + " | " +
+          cell(r.velocity().adaptive) + " | " + cell(r.velocity().fixed) + " | " +
           Fmt(r.health_min, "%.3f") + " (" + Fmt(r.health_min_time_s) + ") | " +
           (std::isfinite(r.health_min_after_onset)
                ? Fmt(r.health_min_after_onset, "%.3f") + " (" + Fmt(r.health_min_after_onset_time_s) + ")"
                : std::string("—")) + " |\n";
     csv += c.mission + "," + c.name + "," + (r.outcome.completed ? "true" : "false") + "," +
-           Fmt(time, "%.3f") + "," + csvd(r.heading.adaptive) + "," + csvd(r.heading.fixed) + "," +
-           csvd(r.velocity.adaptive) + "," + csvd(r.velocity.fixed) + "," +
+           Fmt(time, "%.3f") + "," + csvd(r.heading().adaptive) + "," + csvd(r.heading().fixed) + "," +
+           csvd(r.velocity().adaptive) + "," + csvd(r.velocity().fixed) + "," +
            Fmt(r.health_min, "%.4f") + "," + Fmt(r.health_min_time_s, "%.3f") + "," +
            (std::isfinite(r.health_min_after_onset) ? Fmt(r.health_min_after_onset, "%.4f") : "") + "," +
            (std::isfinite(r.health_min_after_onset) ? Fmt(r.health_min_after_onset_time_s, "%.3f") : "") + ",\"" +
@@ -315,7 +315,7 @@ void Reproduce(const ReproduceOptions& o) {
     const RunResult& r = c.result;
     std::printf("%-10s %-36s %s\n  heading (adaptive): %s; velocity (adaptive): %s; min H %.3f\n",
                 c.mission.c_str(), c.label.c_str(), DescribeRunEnd(r).Text().c_str(),
-                BriefVerdict(r.heading.adaptive).c_str(), BriefVerdict(r.velocity.adaptive).c_str(),
+                BriefVerdict(r.heading().adaptive).c_str(), BriefVerdict(r.velocity().adaptive).c_str(),
                 r.health_min);
   }
   std::printf("wrote %s/{summary.md,summary.csv,fig_straight.png,fig_serpentine.png} and per-run outputs\n",

@@ -37,10 +37,21 @@ nlohmann::json SummaryJson(const RunResult& r, const RunConfig& c) {
   j["fault"]["types"] = nlohmann::json::array();
   for (const FaultSpec& f : c.faults) j["fault"]["types"].push_back(ToString(f.type));
   if (r.monitored) {
-    j["detection"]["heading"]["adaptive"] = DetectionJson(r.heading.adaptive);
-    j["detection"]["heading"]["static"] = DetectionJson(r.heading.fixed);
-    j["detection"]["velocity"]["adaptive"] = DetectionJson(r.velocity.adaptive);
-    j["detection"]["velocity"]["static"] = DetectionJson(r.velocity.fixed);
+    // Every channel ("heading", "wheel_speed.front-left", …), every family of several channels
+    // ("wheel_speed": any of its wheels) and "any" (the monitor as a whole).
+    auto put = [&](const std::string& key, const ResidualDetection& d) {
+      j["detection"][key]["adaptive"] = DetectionJson(d.adaptive);
+      j["detection"][key]["static"] = DetectionJson(d.fixed);
+    };
+    for (int ch = 0; ch < c.monitor.ChannelsUsed(); ++ch) put(ChannelName(ch), r.detection.channel[ch]);
+    for (ResidualFamily f : kResidualFamilies)
+      if (ChannelCount(f) > 1 && c.monitor.actuator_residuals) put(ToString(f), r.detection.of(f));
+    put("any", r.detection.any);
+    const IsolationResult& iso = r.isolation;
+    j["isolation"]["fault"] = iso.fault;
+    j["isolation"]["wheel"] = iso.wheel >= 0 ? nlohmann::json(WheelName(iso.wheel)) : nlohmann::json();
+    j["isolation"]["side"] = iso.side >= 0 ? nlohmann::json(SideName(iso.side)) : nlohmann::json();
+    j["isolation"]["time_s"] = JsonNumber(iso.time_s);
     j["health"]["min"] = r.health_min;
     j["health"]["min_time_s"] = r.health_min_time_s;
     j["health"]["min_after_onset"] = JsonNumber(r.health_min_after_onset);

@@ -95,7 +95,7 @@ std::string FormatDetectionTable(const std::vector<FaultSpec>& faults, std::opti
   } else {
     out += "detection window: none (fault-free run: any alarm is a false alarm)\n";
   }
-  const size_t w_res = 10, w_kind = 10, w_verdict = 22, w_first = 16;
+  const size_t w_res = 15, w_kind = 10, w_verdict = 22, w_first = 16;
   out += "  " + Pad("residual", w_res) + Pad("threshold", w_kind) + Pad("verdict", w_verdict) +
          Pad("first alarm", w_first) + "delay\n";
   for (const auto& [name, rd] : rows) {
@@ -109,6 +109,14 @@ std::string FormatDetectionTable(const std::vector<FaultSpec>& faults, std::opti
     }
   }
   return out;
+}
+
+std::string IsolationText(const IsolationResult& iso) {
+  if (iso.fault == "none") return "none (no alarm)";
+  std::string out = iso.fault;
+  if (iso.wheel >= 0) out += std::string(", ") + WheelName(iso.wheel) + " wheel";
+  else if (iso.side >= 0) out += std::string(", ") + SideName(iso.side) + " side";
+  return out + ", decided by the alarm at t = " + Seconds(iso.time_s);
 }
 
 }  // namespace roverhm

@@ -55,5 +55,7 @@ using DetectionRow = std::pair<std::string, ResidualDetection>;  // residual nam
 std::string FormatDetectionTable(const std::vector<FaultSpec>& faults,
                                  std::optional<double> onset_s, double window_s,
                                  const std::vector<DetectionRow>& rows);
+// "motor-failure, middle-left wheel, decided by the alarm at t = 12.00 s" or "none (no alarm)".
+std::string IsolationText(const IsolationResult& isolation);
 
 }  // namespace roverhm

@@ -64,10 +64,10 @@ TEST(FitThresholdConstant, RecoversTheScaledResidualQuantile) {
   const HealthMonitorParams p = ConstantOnlyThresholds();
   const double z = NormalQuantile((1 + o.quantile) / 2);
   const struct {
-    ResidualChannel channel;
+    ResidualFamily channel;
     double sigma;
-  } cases[] = {{ResidualChannel::kHeading, SyntheticTraceSpec{}.heading_noise_rad},
-               {ResidualChannel::kVelocity, SyntheticTraceSpec{}.velocity_noise_m_s}};
+  } cases[] = {{ResidualFamily::kHeading, SyntheticTraceSpec{}.heading_noise_rad},
+               {ResidualFamily::kVelocity, SyntheticTraceSpec{}.velocity_noise_m_s}};
   for (const auto& c : cases) {
     const ThresholdConstantFit fit = FitThresholdConstant(runs, p, c.channel, o);
     const double expected = (1 + o.margin) * c.sigma * z;  // c* = (1 + m) σ z_{(1+q)/2}
@@ -93,13 +93,13 @@ TEST(FitThresholdConstant, EnvelopeKeepsNominalRunsAlarmFreeByTheMargin) {
   ThresholdConstantFitOptions o;
   o.quantile = 1.0;
   o.margin = 0.2;
-  for (ResidualChannel channel : {ResidualChannel::kHeading, ResidualChannel::kVelocity}) {
+  for (ResidualFamily channel : {ResidualFamily::kHeading, ResidualFamily::kVelocity}) {
     const ThresholdConstantFit fit = FitThresholdConstant(runs, p, channel, o);
     ASSERT_GT(fit.c, 0.0);
     EXPECT_EQ(fit.coverage, 1.0);
     // q = 1: the bootstrap cannot exceed the sample envelope.
     EXPECT_LE(fit.c_uncertainty.upper, fit.c);
-    const bool heading = channel == ResidualChannel::kHeading;
+    const bool heading = channel == ResidualFamily::kHeading;
     auto max_scale = [&](double c) {
       ThresholdParams tp = heading ? p.heading_threshold : p.velocity_threshold;
       tp.c = c;
@@ -125,7 +125,7 @@ TEST(FitThresholdConstant, BoundsAreReported) {
   o.c_max = 1e-4;  // far below the noise
   o.bootstrap_replicates = 20;
   const ThresholdConstantFit high =
-      FitThresholdConstant(runs, ConstantOnlyThresholds(), ResidualChannel::kHeading, o);
+      FitThresholdConstant(runs, ConstantOnlyThresholds(), ResidualFamily::kHeading, o);
   EXPECT_EQ(high.c, 1e-4);
   EXPECT_TRUE(high.at_upper_bound);
   EXPECT_LT(high.coverage, 0.1);
@@ -139,7 +139,7 @@ TEST(FitThresholdConstant, BoundsAreReported) {
   std::vector<RunTrace> constant = runs;
   for (RunTrace& r : constant)
     std::fill(r.heading_residual.begin(), r.heading_residual.end(), 0.01);
-  const ThresholdConstantFit low = FitThresholdConstant(constant, p, ResidualChannel::kHeading, {});
+  const ThresholdConstantFit low = FitThresholdConstant(constant, p, ResidualFamily::kHeading, {});
   EXPECT_EQ(low.c, 0.0);
   EXPECT_TRUE(low.at_lower_bound);
   EXPECT_EQ(low.coverage, 1.0);
@@ -149,7 +149,7 @@ TEST(FitThresholdConstant, BoundsAreReported) {
   EXPECT_FALSE(low.summary.Trusted());
   // A bootstrap over a single run is impossible: no interval, flagged.
   const ThresholdConstantFit one = FitThresholdConstant({runs[0]}, ConstantOnlyThresholds(),
-                                                        ResidualChannel::kHeading, {});
+                                                        ResidualFamily::kHeading, {});
   EXPECT_TRUE(one.summary.at_bound.empty()) << one.summary.BriefReport();
   EXPECT_TRUE(one.summary.no_covariance);
   EXPECT_EQ(one.summary.Flags(), "no covariance");
@@ -158,35 +158,35 @@ TEST(FitThresholdConstant, BoundsAreReported) {
 TEST(FitThresholdConstant, RejectsMalformedInput) {
   const std::vector<RunTrace> runs = NoiseRuns(2, 100, 0.0, 1);
   const HealthMonitorParams p;
-  ExpectInvalid([&] { FitThresholdConstant({}, p, ResidualChannel::kHeading); },
+  ExpectInvalid([&] { FitThresholdConstant({}, p, ResidualFamily::kHeading); },
                 "no nominal samples");
   std::vector<RunTrace> late = runs;
   for (RunTrace& r : late) r.onset_s = 0.0;  // every sample after onset
-  ExpectInvalid([&] { FitThresholdConstant(late, p, ResidualChannel::kHeading); },
+  ExpectInvalid([&] { FitThresholdConstant(late, p, ResidualFamily::kHeading); },
                 "no nominal samples");
   std::vector<RunTrace> bad = runs;
   bad[1].velocity_residual.pop_back();
-  ExpectInvalid([&] { FitThresholdConstant(bad, p, ResidualChannel::kVelocity); },
+  ExpectInvalid([&] { FitThresholdConstant(bad, p, ResidualFamily::kVelocity); },
                 "runs[1].velocity_residual: 99 samples, t_s has 100");
   bad = runs;
   bad[0].heading_residual[3] = NAN;
-  ExpectInvalid([&] { FitThresholdConstant(bad, p, ResidualChannel::kHeading); },
+  ExpectInvalid([&] { FitThresholdConstant(bad, p, ResidualFamily::kHeading); },
                 "runs[0].heading_residual[3]: nan is not finite");
   bad = runs;
   bad[0].t_s[50] += 0.001;
-  ExpectInvalid([&] { FitThresholdConstant(bad, p, ResidualChannel::kHeading); },
+  ExpectInvalid([&] { FitThresholdConstant(bad, p, ResidualFamily::kHeading); },
                 "runs[0].t_s[50]");
   HealthMonitorParams zero = p;
   zero.initial_state = FilterInit::kZero;
-  ExpectInvalid([&] { FitThresholdConstant(runs, zero, ResidualChannel::kHeading); },
+  ExpectInvalid([&] { FitThresholdConstant(runs, zero, ResidualFamily::kHeading); },
                 "steady-state");
   ThresholdConstantFitOptions o;
   o.quantile = 0.0;
-  ExpectInvalid([&] { FitThresholdConstant(runs, p, ResidualChannel::kHeading, o); },
+  ExpectInvalid([&] { FitThresholdConstant(runs, p, ResidualFamily::kHeading, o); },
                 "threshold_constant_fit.quantile = 0");
   o = {};
   o.margin = -0.1;
-  ExpectInvalid([&] { FitThresholdConstant(runs, p, ResidualChannel::kHeading, o); },
+  ExpectInvalid([&] { FitThresholdConstant(runs, p, ResidualFamily::kHeading, o); },
                 "margin = -0.1");
 }
 

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "mission failed: %s\n", result.BriefReport().c_str());
       return 1;
     }
-    const roverhm::DetectionResult& d = result.heading.adaptive;
+    const roverhm::DetectionResult& d = result.heading().adaptive;
     if (d.any_alarm)  // no alarm: any_alarm false, first_alarm_s NaN
       std::printf("first alarm at %.2f s (delay %.2f s)\n", d.first_alarm_s, d.detection_delay_s);
     else

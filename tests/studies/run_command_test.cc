@@ -217,7 +217,7 @@ TEST(RunReport, PrintedVerdictOfRealRuns) {
   c.monitor.detection.window_s = 2.0;
   const RunResult missed = RunMission(c);
   ASSERT_TRUE(missed.monitored);
-  const std::string t1 = FormatDetectionTable(c.faults, missed.fault_onset_s, 2.0, {{"heading", missed.heading}});
+  const std::string t1 = FormatDetectionTable(c.faults, missed.fault_onset_s, 2.0, {{"heading", missed.heading()}});
   EXPECT_THAT(Row(t1, "heading", "adaptive"), HasSubstr("missed")) << t1;
   EXPECT_THAT(t1, HasSubstr("gyro-offset 0.01 deg, onset 2.00 s")) << t1;
   // Fault-free with a static level of 1e-9 m/s: the velocity residual's noise crosses it.
@@ -225,7 +225,7 @@ TEST(RunReport, PrintedVerdictOfRealRuns) {
   ff.mission.duration_s = 3.0;
   ff.monitor.velocity_static.level = 1e-9;
   const RunResult alarmed = RunMission(ff);
-  const std::string t2 = FormatDetectionTable(ff.faults, alarmed.fault_onset_s, 10.0, {{"velocity", alarmed.velocity}});
+  const std::string t2 = FormatDetectionTable(ff.faults, alarmed.fault_onset_s, 10.0, {{"velocity", alarmed.velocity()}});
   EXPECT_THAT(Row(t2, "velocity", "static"), HasSubstr("false alarm")) << t2;
   // The mission ran out of time: "time limit", not "completed".
   const RunEnd end = DescribeRunEnd(alarmed);

@@ -25,6 +25,9 @@
 namespace {
 std::atomic<long> g_new_calls{0};
 }  // namespace
+// g++ 12 inlines the replaced operators into callers and then reports free() on memory from
+// "operator new" as mismatched: it is the replacement pair itself, so the pairing is right.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t n) {
   ++g_new_calls;
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -73,13 +76,13 @@ TEST(HealthMonitor, StateLayoutAndNames) {
   HealthMonitorParams p;
   const HealthMonitor a(p);
   EXPECT_EQ(a.StateSize(), 6);  // health 2 | heading HPF 1 + LPF 1 | velocity 1 + 1
-  EXPECT_EQ(a.layout().heading_offset, 2);
-  EXPECT_EQ(a.layout().velocity_offset, 4);
+  EXPECT_EQ(a.layout().channel_offset[0], 2);
+  EXPECT_EQ(a.layout().channel_offset[1], 4);
   p.heading_threshold.hpf = FilterSpec::HighPass(2, 0.5);
   p.velocity_threshold.lpf = FilterSpec::LowPass(2, 1.0);
   const HealthMonitor b(p);
   EXPECT_EQ(b.StateSize(), 8);
-  EXPECT_EQ(b.layout().velocity_offset, 5);
+  EXPECT_EQ(b.layout().channel_offset[1], 5);
   const std::vector<std::string> names = b.StateNames();
   ASSERT_EQ(names.size(), 8u);
   EXPECT_EQ(names[0], "health_filter.x1");

@@ -68,9 +68,9 @@ TEST(MissionRunner, FaultFreeRunsRaiseNoAdaptiveAlarm) {
     const RunResult r = Simulate(Straight(20.0, seed));
     ASSERT_TRUE(r.ok()) << r.BriefReport();
     EXPECT_EQ(r.status, RunStatus::kTimeLimit) << r.BriefReport();  // 20 s of a ~50 s mission
-    EXPECT_FALSE(r.heading.adaptive.any_alarm) << "seed " << seed << " at " << r.heading.adaptive.first_alarm_s;
-    EXPECT_FALSE(r.velocity.adaptive.any_alarm) << "seed " << seed << " at " << r.velocity.adaptive.first_alarm_s;
-    EXPECT_FALSE(r.heading.adaptive.false_alarm);
+    EXPECT_FALSE(r.heading().adaptive.any_alarm) << "seed " << seed << " at " << r.heading().adaptive.first_alarm_s;
+    EXPECT_FALSE(r.velocity().adaptive.any_alarm) << "seed " << seed << " at " << r.velocity().adaptive.first_alarm_s;
+    EXPECT_FALSE(r.heading().adaptive.false_alarm);
   }
 }
 
@@ -81,8 +81,8 @@ TEST(MissionRunner, SerpentineFaultFreeRaisesNoAdaptiveAlarm) {
   const RunResult r = Simulate(c);
   ASSERT_TRUE(r.ok()) << r.BriefReport();
   EXPECT_GE(r.series.Column(Signal::kTargetIndex).back(), 2);  // two waypoints collected
-  EXPECT_FALSE(r.heading.adaptive.any_alarm) << r.heading.adaptive.first_alarm_s;
-  EXPECT_FALSE(r.velocity.adaptive.any_alarm) << r.velocity.adaptive.first_alarm_s;
+  EXPECT_FALSE(r.heading().adaptive.any_alarm) << r.heading().adaptive.first_alarm_s;
+  EXPECT_FALSE(r.velocity().adaptive.any_alarm) << r.velocity().adaptive.first_alarm_s;
 }
 
 struct GyroCase {
@@ -98,12 +98,12 @@ TEST_P(GyroOffsetDetection, HeadingAlarmWithinOneSecondAndNoneBefore) {
   c.faults = {GyroOffset(g.onset_s, g.magnitude_deg)};
   const RunResult r = Simulate(c);
   ASSERT_TRUE(r.ok()) << r.BriefReport();
-  const DetectionResult& d = r.heading.adaptive;
+  const DetectionResult& d = r.heading().adaptive;
   EXPECT_TRUE(d.detected);
   EXPECT_FALSE(d.false_alarm) << "alarm before onset at " << d.first_alarm_s;
   EXPECT_GE(d.first_alarm_s, g.onset_s);
   EXPECT_LE(d.detection_delay_s, kMaxDelay_s);
-  EXPECT_FALSE(r.velocity.adaptive.false_alarm);
+  EXPECT_FALSE(r.velocity().adaptive.false_alarm);
 }
 
 INSTANTIATE_TEST_SUITE_P(OnsetsMagnitudesSeeds, GyroOffsetDetection,
@@ -144,8 +144,8 @@ TEST(MissionRunner, MotorFailureLowersHealthAtOnsetAndLocksTheWheel) {
     // A clear reduction: at least 0.05 below the pre-fault mean within 2 s.
     EXPECT_LT(dip, before - 0.05) << WheelName(w) << ": before " << before << " dip " << dip;
     EXPECT_EQ(r.series.Column(std::string("omega_") + WheelName(w)).back(), 0.0);
-    EXPECT_FALSE(r.heading.adaptive.false_alarm);
-    EXPECT_FALSE(r.velocity.adaptive.false_alarm);
+    EXPECT_FALSE(r.heading().adaptive.false_alarm);
+    EXPECT_FALSE(r.velocity().adaptive.false_alarm);
   }
 }
 
@@ -156,7 +156,7 @@ TEST(MissionRunner, OpenLoopObserverFollowsTheRoversCommands) {
   ASSERT_TRUE(r.ok()) << r.BriefReport();
   const auto vl = r.series.Column(Signal::kLeftVoltage), ovl = r.series.Column(Signal::kObserverLeftVoltage);
   for (size_t i = 0; i < vl.size(); ++i) ASSERT_EQ(vl[i], ovl[i]) << "row " << i;
-  EXPECT_FALSE(r.heading.adaptive.any_alarm);
+  EXPECT_FALSE(r.heading().adaptive.any_alarm);
 }
 
 TEST(MissionRunner, SameConfigGivesBitIdenticalSeries) {

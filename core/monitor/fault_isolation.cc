@@ -1,5 +1,6 @@
 #include "core/monitor/fault_isolation.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "core/config/validation.h"
@@ -101,7 +102,8 @@ IsolationResult IsolateFault(const IsolationTraces& tr, const IsolationParams& p
     if (e.alarmed && e.residual > 0 && (loaded < 0 || e.z > at(F::kMotorCurrent, loaded).z)) loaded = w;
   }
   if (loaded >= 0) {
-    const bool braked = at(F::kWheelSpeed, loaded).residual < 0;
+    // Braked: the wheel runs slow by at least half its wheel-speed threshold.
+    const bool braked = at(F::kWheelSpeed, loaded).z <= -0.5;
     return Located(braked ? "friction" : "motor-degradation", loaded, loaded / 3,
                    at(F::kMotorCurrent, loaded).first_alarm_s);
   }
@@ -116,9 +118,15 @@ IsolationResult IsolateFault(const IsolationTraces& tr, const IsolationParams& p
   // 4. Heading only: a gyro fault, step or ramp.
   const ChannelEvidence& h = ev[ChannelIndex(F::kHeading, 0)];
   if (h.alarmed) {
+    // Step or ramp: R_ψ at the first alarm against its mean over the 5 samples before it (a
+    // step of m arrives within one sample; a ramp that has just crossed the threshold is
+    // within ~5·T·rate of it, far below half its value).
     const long k = h.first_alarm_k;
     const std::vector<double>& r = tr.residual[ChannelIndex(F::kHeading, 0)];
-    const double step = k > 0 ? std::abs(r[k] - r[k - 1]) : std::abs(r[k]);
+    double before = 0.0;
+    int m = 0;
+    for (long j = std::max(0L, k - 5); j < k; ++j, ++m) before += r[j];
+    const double step = m > 0 ? std::abs(r[k] - before / m) : std::abs(r[k]);
     const bool is_step = step >= p.step_fraction * std::abs(r[k]);
     return Located(is_step ? "gyro-offset" : "gyro-drift", -1, -1, h.first_alarm_s);
   }

@@ -14,13 +14,13 @@
 //   a wheel_speed alarm whose peak R_ω,w < −locked_fraction·|U_ω,w|  motor-failure      wheel w
 //     (the wheel stopped: R ≈ −ω_obs); w = the most negative z_ω on the alarming side
 //   a motor_current alarm with peak R_i,w > 0 (more current than      motor-degradation  wheel w
-//     expected), w = the largest z_i; R_ω,w ≥ 0 (the weakened wheel
+//     expected), w = the largest z_i; z_ω,w > −0.5 (the weakened wheel
 //     is dragged along, not braked)
-//   the same with R_ω,w < 0 (the wheel is braked: more current AND    friction           wheel w
+//   the same with z_ω,w ≤ −0.5 (the wheel is braked: more current AND  friction           wheel w
 //     less speed), or a wheel_speed alarm with R_ω,w < 0 short of the
 //     locked level
 //   a heading alarm, no wheel alarm; the step of R_ψ into its first   gyro-offset        —
-//     alarm sample |R_ψ,k − R_ψ,k−1| ≥ step_fraction·|R_ψ,k|
+//     alarm sample |R_ψ,k − mean(R_ψ,k−5…k−1)| ≥ step_fraction·|R_ψ,k|
 //   the same without the step (a ramp)                               gyro-drift         —
 //   an effort alarm only (no wheel, no heading alarm)                motor-degradation|friction  side
 //   a velocity alarm only                                            motor-degradation|friction  —

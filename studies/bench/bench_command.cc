@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "mission/run_config.h"
 #include "studies/bench/block_rover_problem.h"
 #include "studies/bench/mission_bench.h"
+#include "studies/bench/tolerance_study.h"
 #include "studies/montecarlo/result_store.h"
 #include "studies/montecarlo/study_runner.h"
 #include "studies/io/atomic_file.h"
@@ -29,6 +31,12 @@ struct BenchOptions {
   double atol = 1e-6;
   std::string out_dir = "results/bench";
   bool quick = false;
+  // --tolerance: the tolerance study alone (studies/bench/tolerance_study.h).
+  bool tolerance = false;
+  bool duration_given = false;  // --duration on the command line (else the study's 25 s, quick 20 s)
+  long runs = 17;               // per (mission, fault) group
+  int threads = 2;
+  std::vector<double> rtols;    // empty: the study's candidates (quick: 1e-3, 1e-4)
 };
 
 using Clock = std::chrono::steady_clock;
@@ -234,6 +242,34 @@ void RunBench(const BenchOptions& bo_in) {
   std::printf("wrote %s/bench_montecarlo.csv, %s/bench_scoring.csv\n", bo.out_dir.c_str(), bo.out_dir.c_str());
 }
 
+// `bench --tolerance`: the study, its table on stdout, tolerance.csv and the README section.
+void RunToleranceBench(const BenchOptions& bo) {
+  ToleranceStudyOptions o;
+  o.runs_per_group = bo.quick ? 1 : bo.runs;
+  o.duration_s = bo.duration_given ? bo.duration_s : (bo.quick ? 20.0 : ToleranceStudyOptions{}.duration_s);
+  if (!bo.rtols.empty()) o.rtols = bo.rtols;
+  else if (bo.quick) o.rtols = {1e-3, 1e-4};
+  o.threads = bo.threads;
+  o.progress = true;
+  o.Validate();
+  std::printf("roverhm bench --tolerance%s: which rtol does detection need?\n", bo.quick ? " (quick)" : "");
+  std::fflush(stdout);
+  const ToleranceStudyReport rep = RunToleranceStudy(o);
+  std::printf("%s", ToleranceTable(rep).c_str());
+  std::filesystem::create_directories(bo.out_dir);
+  WriteFileAtomically(bo.out_dir + "/tolerance.csv", ToleranceCsv(rep));
+  const std::string readme_path = bo.out_dir + "/README.md";
+  std::string readme;
+  if (std::filesystem::exists(readme_path)) {
+    std::ifstream in(readme_path, std::ios::binary);
+    readme.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (!in.good() && !in.eof()) throw std::runtime_error("cannot read " + readme_path);
+  }
+  WriteFileAtomically(readme_path, ReplaceToleranceSection(readme, ToleranceReadmeSection(rep)));
+  std::printf("wrote %s/tolerance.csv and the tolerance section of %s\n", bo.out_dir.c_str(),
+              readme_path.c_str());
+}
+
 }  // namespace
 
 void AddBenchCommand(CLI::App& app) {
@@ -249,8 +285,28 @@ void AddBenchCommand(CLI::App& app) {
   cmd->add_option("--atol", opts->atol, "Absolute tolerance of positions/speeds (currents x100)")
       ->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--out", opts->out_dir, "Directory for bench CSV files")->capture_default_str();
-  cmd->add_flag("--quick", opts->quick, "CI size: 5 s mission, one repetition");
-  cmd->callback([opts]() { RunBench(*opts); });
+  cmd->add_flag("--quick", opts->quick,
+                "CI size: 5 s mission, one repetition (with --tolerance: 12 runs of 20 s at rtol 1e-3, 1e-4)");
+  CLI::Option* tol = cmd->add_flag(
+      "--tolerance", opts->tolerance,
+      "Run only the tolerance study: first alarms and R_psi, R_V, H errors at each candidate rtol "
+      "against rtol 1e-8 over a Monte Carlo ensemble (every fault type, both missions; 25 s "
+      "missions unless --duration); writes tolerance.csv and a README.md section");
+  cmd->add_option("--runs", opts->runs, "With --tolerance: runs per (mission, fault) group (12 groups)")
+      ->capture_default_str()->check(CLI::Range(1L, 100000L))->needs(tol);
+  cmd->add_option("--threads", opts->threads, "With --tolerance: worker threads")
+      ->capture_default_str()->check(CLI::Range(1, 256))->needs(tol);
+  cmd->add_option("--rtols", opts->rtols,
+                  "With --tolerance: candidate rtols (default 1e-3,3e-4,1e-4,3e-5,1e-5,1e-6)")
+      ->delimiter(',')->check(CLI::PositiveNumber)->needs(tol);
+  cmd->callback([opts, cmd]() {
+    if (opts->tolerance) {
+      opts->duration_given = cmd->count("--duration") > 0;
+      RunToleranceBench(*opts);
+    } else {
+      RunBench(*opts);
+    }
+  });
 }
 
 }  // namespace roverhm

@@ -1,0 +1,424 @@
+#include "studies/bench/tolerance_study.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+#include "core/guidance/angles.h"
+#include "core/sim/signals.h"
+#include "mission/mission_runner.h"
+#include "studies/montecarlo/study_runner.h"
+#include "studies/montecarlo/study_spec.h"
+
+namespace roverhm {
+
+namespace {
+
+bool StartsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
+std::string Number(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
+}
+
+// The per-group variation of the fault's parameters (onset always).
+std::string FaultVary(FaultType f, const ToleranceStudyOptions& o) {
+  const std::string wheels =
+      "fault.wheel: {choice: [front-left, middle-left, rear-left, front-right, middle-right, rear-right]}, ";
+  std::string v = "{fault.onset_s: {uniform: [" + Number(o.onset_min_s) + ", " + Number(o.onset_max_s) + "]}";
+  switch (f) {
+    case FaultType::kNone: return "{}";
+    case FaultType::kGyroOffset: return v + ", fault.magnitude_deg: {uniform: [5, 15]}}";
+    case FaultType::kGyroDrift: return v + ", fault.magnitude_deg: {uniform: [0.2, 1.0]}}";
+    case FaultType::kMotorFailure: return v + ", " + wheels.substr(0, wheels.size() - 2) + "}";
+    case FaultType::kMotorDegradation: return v + ", " + wheels + "fault.magnitude: {uniform: [0.5, 0.9]}}";
+    case FaultType::kFriction: return v + ", " + wheels + "fault.magnitude: {uniform: [0.5, 2.0]}}";
+  }
+  return v + "}";
+}
+
+// The ensemble as a Monte Carlo study: one group per (mission, fault), the per-run variation
+// of studies/montecarlo/paper.yaml (terrain, start pose, soil, observer model error).
+StudySpec MakeToleranceStudySpec(const ToleranceStudyOptions& o) {
+  std::string y = "seed: " + std::to_string(o.seed) +
+                  "\n"
+                  "vary:\n"
+                  "  terrain.seed: {uniform_int: [1, 4]}\n"
+                  "  start.x_m: {uniform: [-1, 1]}\n"
+                  "  start.y_m: {uniform: [-1, 1]}\n"
+                  "  start.heading_deg: {normal: [0, 5]}\n"
+                  "  soil.peak_friction_coefficient: {uniform: [0.5, 0.7]}\n"
+                  "  mismatch.mass_scale: {truncated_normal: [1, 0.02, 0.95, 1.05]}\n"
+                  "  mismatch.motor_resistance_scale: {truncated_normal: [1, 0.03, 0.9, 1.1]}\n"
+                  "  mismatch.motor_torque_scale: {truncated_normal: [1, 0.02, 0.95, 1.05]}\n"
+                  "  mismatch.friction_scale: {truncated_normal: [1, 0.1, 0.7, 1.3]}\n"
+                  "groups:\n";
+  for (MissionKind m : o.missions)
+    for (FaultType f : o.faults) {
+      const std::string faults =
+          f == FaultType::kNone ? "" : std::string(", faults: [{type: ") + ToString(f) + "}]";
+      y += std::string("  - {name: ") + ToString(f) + "-" + ToString(m) +
+           ", runs: " + std::to_string(o.runs_per_group) + ", config: {mission: {kind: " +
+           ToString(m) + "}" + faults + "}, vary: " + FaultVary(f, o) + "}\n";
+    }
+  return ParseStudySpec(y, "bench --tolerance", ".");
+}
+
+// What one run at one tolerance leaves for the comparison.
+struct Trace {
+  RunStatus status = RunStatus::kError;
+  std::vector<std::string> columns;  // alarm columns present
+  std::vector<long> first_alarm;     // per column
+  std::vector<double> R_psi, R_V, H;
+  long steps = 0;
+  double wall_s = 0.0, simulated_s = 0.0;
+};
+
+Trace RunTrace(RunConfig c, double rtol, double atol_scale, const TerrainProvider& terrain) {
+  c.integrator.rtol = rtol;
+  if (atol_scale > 0) c.atol_scale = atol_scale;
+  Trace t;
+  try {
+    c.Validate();
+    RunOptions ro;
+    if (terrain) ro.terrain = terrain(c);
+    RunResult r = RunMission(c, ro);
+    t.status = r.status;
+    t.steps = r.report.stats.steps;
+    t.wall_s = r.report.wall_s;
+    t.simulated_s = r.report.t_end_s;
+    if (r.monitored) {
+      t.columns = AlarmColumns(r.series);
+      t.first_alarm = FirstAlarmSamples(r.series, t.columns);
+      t.R_psi = r.series.Column(Signal::kHeadingResidual);
+      t.R_V = r.series.Column(Signal::kVelocityResidual);
+      t.H = r.series.Column(Signal::kHealth);
+    }
+  } catch (const std::invalid_argument&) {
+    t.status = RunStatus::kInvalidConfiguration;
+  } catch (const std::exception&) {
+    t.status = RunStatus::kError;
+  }
+  return t;
+}
+
+// max_k |a_k − b_k| over the common samples; a NaN against a number is infinite.
+double MaxError(const std::vector<double>& a, const std::vector<double>& b, bool angle) {
+  double e = 0.0;
+  for (size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
+    if (std::isnan(a[k]) || std::isnan(b[k])) {
+      if (std::isnan(a[k]) != std::isnan(b[k])) return std::numeric_limits<double>::infinity();
+      continue;
+    }
+    const double d = angle ? WrapAngle(a[k] - b[k]) : a[k] - b[k];
+    e = std::max(e, std::abs(d));
+  }
+  return e;
+}
+
+// One run compared at one candidate tolerance.
+struct Comparison {
+  bool status_differs = false;
+  std::vector<std::pair<std::string, bool>> same_column;  // alarm column, same first alarm
+  double e_psi = 0, e_V = 0, e_H = 0;
+  long steps = 0;
+  double wall_s = 0;
+};
+
+Comparison Compare(const Trace& ref, const Trace& c) {
+  Comparison out;
+  out.status_differs = ref.status != c.status;
+  for (size_t i = 0; i < ref.columns.size(); ++i) {
+    const auto it = std::find(c.columns.begin(), c.columns.end(), ref.columns[i]);
+    const bool same = it != c.columns.end() &&
+                      c.first_alarm[static_cast<size_t>(it - c.columns.begin())] == ref.first_alarm[i];
+    out.same_column.emplace_back(ref.columns[i], same);
+  }
+  for (const std::string& name : c.columns)  // a column the reference lacks never agrees
+    if (std::find(ref.columns.begin(), ref.columns.end(), name) == ref.columns.end())
+      out.same_column.emplace_back(name, false);
+  out.e_psi = MaxError(ref.R_psi, c.R_psi, /*angle=*/true);
+  out.e_V = MaxError(ref.R_V, c.R_V, false);
+  out.e_H = MaxError(ref.H, c.H, false);
+  if (ref.H.size() != c.H.size()) {  // one stopped early: its missing samples are not compared,
+    out.status_differs = true;       // but the run cannot count as identical
+  }
+  out.steps = c.steps;
+  out.wall_s = c.wall_s;
+  return out;
+}
+
+struct RunOutcome {
+  RunStatus reference_status = RunStatus::kError;
+  long reference_steps = 0;
+  double reference_wall_s = 0;
+  std::vector<std::string> reference_columns;
+  std::vector<Comparison> candidates;  // per options.rtols
+};
+
+}  // namespace
+
+void ToleranceStudyOptions::Validate() const {
+  auto fail = [](const std::string& m) { throw std::invalid_argument("bench --tolerance: " + m); };
+  if (rtols.empty()) fail("rtols is empty (give at least one candidate)");
+  for (double r : rtols)
+    if (!(r > 0 && r < 1)) fail("rtols: " + Number(r) + " is not in (0, 1)");
+  if (!(reference_rtol > 0 && reference_rtol < 1)) fail("reference_rtol = " + Number(reference_rtol) + " is not in (0, 1)");
+  if (!(reference_atol_scale >= 0 && reference_atol_scale <= 1))
+    fail("reference_atol_scale = " + Number(reference_atol_scale) + " is not in [0, 1]");
+  if (missions.empty() || faults.empty()) fail("missions and faults must not be empty");
+  if (runs_per_group < 1) fail("runs_per_group = " + std::to_string(runs_per_group) + " (must be >= 1)");
+  if (!(onset_min_s >= 0 && onset_min_s < onset_max_s))
+    fail("onsets [" + Number(onset_min_s) + ", " + Number(onset_max_s) + "] s: need 0 <= min < max");
+  if (!(duration_s > onset_max_s))
+    fail("duration " + Number(duration_s) + " s must exceed the latest onset " + Number(onset_max_s) + " s");
+  if (threads < 1) fail("threads = " + std::to_string(threads) + " (must be >= 1)");
+}
+
+std::optional<double> RecommendRtol(const std::vector<ToleranceRow>& rows, const ToleranceRule& rule) {
+  std::optional<double> best;
+  for (const ToleranceRow& r : rows) {
+    const bool passes = r.runs > 0 && r.IdenticalShare() >= rule.min_identical_share &&
+                        r.max_error_H <= rule.max_health_error;  // false for NaN
+    if (passes && (!best || r.rtol > *best)) best = r.rtol;
+  }
+  return best;
+}
+
+std::vector<std::string> AlarmColumns(const TimeSeries& series) {
+  std::vector<std::string> names;
+  for (const SignalColumn& col : SignalColumns(/*observer=*/true, /*monitor=*/true)) {
+    const SignalSpec& spec = Spec(col.signal);
+    if (spec.block != SignalBlock::kMonitor) continue;
+    if (!StartsWith(spec.name, "alarm_") && !StartsWith(spec.name, "static_alarm_")) continue;
+    if (series.Find(col.name) >= 0) names.push_back(col.name);
+  }
+  std::sort(names.begin(), names.end(),
+            [&](const std::string& a, const std::string& b) { return series.Find(a) < series.Find(b); });
+  return names;
+}
+
+std::vector<long> FirstAlarmSamples(const TimeSeries& series, const std::vector<std::string>& columns) {
+  std::vector<long> first(columns.size(), -1);
+  const int active = series.Find(Signal::kMonitorActive);
+  for (size_t i = 0; i < columns.size(); ++i) {
+    const int c = series.Find(columns[i]);
+    if (c < 0 || active < 0) continue;
+    for (long k = 0; k < series.RowCount(); ++k)
+      if (series.At(k, active) > 0.5 && series.At(k, c) > 0.5) {
+        first[i] = k;
+        break;
+      }
+  }
+  return first;
+}
+
+ToleranceStudyReport RunToleranceStudy(const ToleranceStudyOptions& options) {
+  options.Validate();
+  const StudySpec spec = MakeToleranceStudySpec(options);
+  const std::vector<uint64_t> indices = spec.RunIndices();
+  std::map<uint64_t, size_t> slot;
+  for (size_t i = 0; i < indices.size(); ++i) slot[indices[i]] = i;
+  std::vector<RunOutcome> outcomes(indices.size());
+
+  StudyExecutionOptions eo;
+  eo.threads = options.threads;
+  eo.progress = options.progress;
+  eo.label = "bench --tolerance";
+  const auto start = std::chrono::steady_clock::now();
+  ForEachRun(
+      indices,
+      [&](uint64_t index, const TerrainProvider& terrain) {
+        StudyRun run = MakeStudyRun(spec, index);
+        run.config.mission.duration_s = options.duration_s;
+        RunOutcome& out = outcomes[slot.at(index)];  // one slot per worker call: no sharing
+        const Trace ref = RunTrace(run.config, options.reference_rtol, options.reference_atol_scale, terrain);
+        out.reference_status = ref.status;
+        out.reference_steps = ref.steps;
+        out.reference_wall_s = ref.wall_s;
+        out.reference_columns = ref.columns;
+        double simulated = ref.simulated_s;
+        for (double rtol : options.rtols) {
+          const Trace c = RunTrace(run.config, rtol, 0.0, terrain);
+          simulated += c.simulated_s;
+          out.candidates.push_back(Compare(ref, c));
+        }
+        RunRecord rec;
+        rec.run_index = index;
+        rec.status = ref.status;
+        rec.simulated_s = simulated;
+        return rec;
+      },
+      eo);
+
+  ToleranceStudyReport report;
+  report.options = options;
+  report.runs = static_cast<long>(indices.size());
+  report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const RunOutcome& o : outcomes) {
+    for (const std::string& c : o.reference_columns)
+      if (std::find(report.alarm_columns.begin(), report.alarm_columns.end(), c) == report.alarm_columns.end())
+        report.alarm_columns.push_back(c);
+    if (!RanToEnd(o.reference_status)) ++report.reference_not_to_end;
+    report.reference_steps += static_cast<double>(o.reference_steps);
+    report.reference_wall_s += o.reference_wall_s;
+  }
+  for (size_t j = 0; j < options.rtols.size(); ++j) {
+    ToleranceRow row;
+    row.rtol = options.rtols[j];
+    row.identical_per_column.assign(report.alarm_columns.size(), 0);
+    for (const RunOutcome& o : outcomes) {
+      const Comparison& c = o.candidates[j];
+      ++row.runs;
+      bool all_same = !c.status_differs;
+      for (const auto& [name, same] : c.same_column) {
+        all_same = all_same && same;
+        const auto it = std::find(report.alarm_columns.begin(), report.alarm_columns.end(), name);
+        if (same && it != report.alarm_columns.end())
+          ++row.identical_per_column[static_cast<size_t>(it - report.alarm_columns.begin())];
+      }
+      if (all_same) ++row.identical;
+      if (c.status_differs) ++row.status_differs;
+      row.max_error_R_psi_rad = std::max(row.max_error_R_psi_rad, c.e_psi);
+      row.max_error_R_V_m_s = std::max(row.max_error_R_V_m_s, c.e_V);
+      row.max_error_H = std::max(row.max_error_H, c.e_H);
+      row.steps += c.steps;
+      row.wall_s += c.wall_s;
+    }
+    report.rows.push_back(row);
+  }
+  report.recommended_rtol = RecommendRtol(report.rows, report.rule);
+  return report;
+}
+
+namespace {
+
+std::string RuleText(const ToleranceRule& r) {
+  char b[160];
+  std::snprintf(b, sizeof b, "the loosest rtol with >= %.1f %% identical first alarms and H error <= %.0e",
+                100 * r.min_identical_share, r.max_health_error);
+  return b;
+}
+
+std::string RecommendationText(const ToleranceStudyReport& rep) {
+  if (!rep.recommended_rtol) return "no candidate meets the rule (keep the current default)";
+  char b[64];
+  std::snprintf(b, sizeof b, "recommended rtol %.0e", *rep.recommended_rtol);
+  return b;
+}
+
+std::string Setup(const ToleranceStudyReport& rep) {
+  const ToleranceStudyOptions& o = rep.options;
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "%ld runs (%zu missions x %zu fault types x %ld), %.0f s missions, onsets uniform "
+                "[%.0f, %.0f] s, study seed %llu; reference rtol %.0e%s; every candidate with the "
+                "default atol scale",
+                rep.runs, o.missions.size(), o.faults.size(), o.runs_per_group, o.duration_s,
+                o.onset_min_s, o.onset_max_s, static_cast<unsigned long long>(o.seed), o.reference_rtol,
+                o.reference_atol_scale > 0 ? (", atol scale " + Number(o.reference_atol_scale)).c_str()
+                                           : " (same atol scale)");
+  return b;
+}
+
+std::string Cost(const ToleranceStudyReport& rep) {
+  char b[256];
+  std::snprintf(b, sizeof b, "cost: %.1f s wall on %d thread(s) for %ld missions at %zu tolerances "
+                "(reference runs: %.0f s of integration, %.0f steps per run)",
+                rep.wall_s, rep.options.threads, rep.runs, rep.rows.size() + 1, rep.reference_wall_s,
+                rep.runs > 0 ? rep.reference_steps / static_cast<double>(rep.runs) : 0.0);
+  return b;
+}
+
+}  // namespace
+
+std::string ToleranceTable(const ToleranceStudyReport& rep) {
+  std::string s = Setup(rep) + "\nalarm columns: ";
+  for (size_t i = 0; i < rep.alarm_columns.size(); ++i) s += (i ? ", " : "") + rep.alarm_columns[i];
+  s += "\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%8s %6s %9s %9s %7s %11s %11s %10s %10s %8s\n", "rtol", "runs",
+                "identical", "share %", "status", "R_psi err", "R_V err", "H err", "steps/run", "wall s");
+  s += line;
+  for (const ToleranceRow& r : rep.rows) {
+    std::snprintf(line, sizeof line, "%8.0e %6ld %9ld %9.2f %7ld %11.2e %11.2e %10.2e %10.0f %8.1f%s\n",
+                  r.rtol, r.runs, r.identical, 100 * r.IdenticalShare(), r.status_differs,
+                  r.max_error_R_psi_rad, r.max_error_R_V_m_s, r.max_error_H,
+                  r.runs ? static_cast<double>(r.steps) / r.runs : 0.0, r.wall_s,
+                  rep.recommended_rtol && *rep.recommended_rtol == r.rtol ? "  <- recommended" : "");
+    s += line;
+  }
+  s += "rule: " + RuleText(rep.rule) + ": " + RecommendationText(rep) + "\n" + Cost(rep) + "\n";
+  if (rep.reference_not_to_end > 0)
+    s += std::to_string(rep.reference_not_to_end) +
+         " reference run(s) stopped early (tip-over, left terrain, solver failure); compared over "
+         "the samples they recorded\n";
+  return s;
+}
+
+std::string ToleranceCsv(const ToleranceStudyReport& rep) {
+  std::string s = "rtol,reference_rtol,runs,identical,identical_share,status_differs,max_error_R_psi_rad,"
+                  "max_error_R_V_m_s,max_error_H,steps,wall_s";
+  for (const std::string& c : rep.alarm_columns) s += ",identical_" + c;
+  s += ",recommended\n";
+  char b[512];
+  for (const ToleranceRow& r : rep.rows) {
+    std::snprintf(b, sizeof b, "%.6g,%.6g,%ld,%ld,%.6f,%ld,%.6e,%.6e,%.6e,%ld,%.6g", r.rtol,
+                  rep.options.reference_rtol, r.runs, r.identical, r.IdenticalShare(), r.status_differs,
+                  r.max_error_R_psi_rad, r.max_error_R_V_m_s, r.max_error_H, r.steps, r.wall_s);
+    s += b;
+    for (long n : r.identical_per_column) s += "," + std::to_string(n);
+    s += rep.recommended_rtol && *rep.recommended_rtol == r.rtol ? ",1\n" : ",0\n";
+  }
+  return s;
+}
+
+std::string ToleranceReadmeSection(const ToleranceStudyReport& rep) {
+  std::string s = std::string(kToleranceSectionBegin) + "\n";
+  s += "## Tolerance chosen by detection (`tolerance.csv`)\n\n";
+  s += "```sh\n./build/roverhm bench --tolerance          # writes tolerance.csv and this section\n```\n\n";
+  s += "Each run of the ensemble is integrated at the reference tolerance and at every candidate "
+       "rtol (same seed, so the same sensor noise). A run counts as identical when every alarm "
+       "column (each `alarm_*` and `static_alarm_*` column of the monitor block, scored where "
+       "`monitor_active` is 1) has its first alarm at the same sample as the reference, and the "
+       "run ends the same way. Errors are the largest differences from the reference over all "
+       "samples of all runs.\n\n";
+  s += Setup(rep) + ". Alarm columns: ";
+  for (size_t i = 0; i < rep.alarm_columns.size(); ++i) s += (i ? ", `" : "`") + rep.alarm_columns[i] + "`";
+  s += ".\n\n| rtol | identical first alarms | share | R_ψ error [rad] | R_V error [m/s] | H error | steps / run |\n"
+       "|---|---|---|---|---|---|---|\n";
+  char b[256];
+  for (const ToleranceRow& r : rep.rows) {
+    const bool rec = rep.recommended_rtol && *rep.recommended_rtol == r.rtol;
+    std::snprintf(b, sizeof b, "| %s%.0e%s | %ld / %ld | %.2f %% | %.2e | %.2e | %.2e | %.0f |\n",
+                  rec ? "**" : "", r.rtol, rec ? "**" : "", r.identical, r.runs, 100 * r.IdenticalShare(),
+                  r.max_error_R_psi_rad, r.max_error_R_V_m_s, r.max_error_H,
+                  r.runs ? static_cast<double>(r.steps) / r.runs : 0.0);
+    s += b;
+  }
+  s += "\nRule: " + RuleText(rep.rule) + ". Result: **" + RecommendationText(rep) +
+       "**. The study does not change the default (`integrator.rtol`); that is a separate commit.\n\n";
+  s += Cost(rep) + ".\n" + kToleranceSectionEnd + "\n";
+  return s;
+}
+
+std::string ReplaceToleranceSection(const std::string& readme, const std::string& section) {
+  const size_t begin = readme.find(kToleranceSectionBegin);
+  const size_t end = begin == std::string::npos ? std::string::npos : readme.find(kToleranceSectionEnd, begin);
+  if (begin == std::string::npos || end == std::string::npos) {
+    if (readme.empty()) return section;
+    std::string s = readme;
+    if (s.back() != '\n') s += '\n';
+    return s + "\n" + section;
+  }
+  size_t after = end + std::string(kToleranceSectionEnd).size();
+  if (after < readme.size() && readme[after] == '\n') ++after;
+  return readme.substr(0, begin) + section + readme.substr(after);
+}
+
+}  // namespace roverhm

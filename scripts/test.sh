@@ -11,6 +11,7 @@ cmake --build --preset release -j "$jobs"
 ctest --preset release
 # The CLI's own smoke checks (fast sizes).
 ./build/roverhm bench --quick --out build/bench-smoke > /dev/null
+./build/roverhm bench --tolerance --quick --out build/bench-smoke > /dev/null
 ./build/roverhm montecarlo studies/montecarlo/paper.yaml --quick --out build/mc-smoke --force --quiet
 echo "== sanitizers (ASan + UBSan) =="
 cmake --preset asan

@@ -33,7 +33,7 @@ roverhm_test(core core LABELS core LIBS roverhm_core roverhm_integrators)
 roverhm_test(integrators integrators LABELS integrators LIBS roverhm_integrators)
 roverhm_test(mission mission LABELS mission EXCLUDE runs LIBS roverhm_mission)
 roverhm_test(calibration calibration LABELS calibration LIBS roverhm_calibration)
-roverhm_test(studies studies LABELS studies LIBS roverhm_studies)
+roverhm_test(studies studies LABELS studies EXCLUDE runs LIBS roverhm_studies)
 # The seeded mutation loop over the YAML and DTM readers (tests/fuzz/*_test.cc).
 roverhm_test(fuzz fuzz LABELS fuzz LIBS roverhm_studies)
 # Whole missions and the command line as a process (kill/resume, mpirun: needs the roverhm
@@ -41,6 +41,8 @@ roverhm_test(fuzz fuzz LABELS fuzz LIBS roverhm_studies)
 # mpirun test cannot run, so the asan build does not define them at all.
 if(NOT ROVERHM_SANITIZE)
   roverhm_test(simulation mission/runs LABELS simulation LIBS roverhm_mission)
+  # Whole-mission ensembles of the studies layer (bench --tolerance), same label.
+  roverhm_test(studies_simulation studies/runs LABELS simulation LIBS roverhm_studies)
   roverhm_test(cli cli LABELS cli LIBS roverhm_studies)
   add_dependencies(roverhm_cli_test roverhm)
 endif()

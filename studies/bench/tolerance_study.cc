@@ -327,11 +327,13 @@ std::string Setup(const ToleranceStudyReport& rep) {
 }
 
 std::string Cost(const ToleranceStudyReport& rep) {
-  char b[256];
-  std::snprintf(b, sizeof b, "cost: %.1f s wall on %d thread(s) for %ld missions at %zu tolerances "
-                "(reference runs: %.0f s of integration, %.0f steps per run)",
-                rep.wall_s, rep.options.threads, rep.runs, rep.rows.size() + 1, rep.reference_wall_s,
-                rep.runs > 0 ? rep.reference_steps / static_cast<double>(rep.runs) : 0.0);
+  double integration_s = rep.reference_wall_s;
+  for (const ToleranceRow& r : rep.rows) integration_s += r.wall_s;
+  char b[320];
+  std::snprintf(b, sizeof b, "cost: %.0f s wall on %d thread(s) for %ld missions at %zu tolerances; "
+                "integration %.0f thread-seconds in all (reference runs %.0f s, %.0f steps per run)",
+                rep.wall_s, rep.options.threads, rep.runs, rep.rows.size() + 1, integration_s,
+                rep.reference_wall_s, rep.runs > 0 ? rep.reference_steps / static_cast<double>(rep.runs) : 0.0);
   return b;
 }
 

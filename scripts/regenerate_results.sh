@@ -3,7 +3,7 @@
 # dependency order, with the commands each results/*/README.md gives. Run it after a change that
 # alters the simulations, the reports or the figures, then read each README against the new
 # numbers. It needs the Release build (bash scripts/main.sh builds it). On the 2-core
-# development machine it takes about 45 minutes; `--only NAME[,NAME...]` runs a subset:
+# development machine it takes about 45 minutes (plus 10-25 for bench --tolerance); `--only NAME[,NAME...]` runs a subset:
 # paper, accuracy, calibration, tuning, identification, montecarlo, motor_failure_1s, bench.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -63,5 +63,6 @@ fi
 if want bench; then
   step bench
   "$R" bench --repeat 5
+  "$R" bench --tolerance   # tolerance.csv and its README section (10-25 min)
 fi
 step done

@@ -74,7 +74,7 @@ struct Trace {
   RunStatus status = RunStatus::kError;
   std::vector<std::string> columns;  // alarm columns present
   std::vector<long> first_alarm;     // per column
-  std::vector<double> R_psi, R_V, H;
+  std::vector<double> t, R_psi, R_V, H;
   long steps = 0;
   double wall_s = 0.0, simulated_s = 0.0;
 };
@@ -95,6 +95,7 @@ Trace RunTrace(RunConfig c, double rtol, double atol_scale, const TerrainProvide
     if (r.monitored) {
       t.columns = AlarmColumns(r.series);
       t.first_alarm = FirstAlarmSamples(r.series, t.columns);
+      t.t = r.series.Column(Signal::kTime);
       t.R_psi = r.series.Column(Signal::kHeadingResidual);
       t.R_V = r.series.Column(Signal::kVelocityResidual);
       t.H = r.series.Column(Signal::kHealth);
@@ -122,9 +123,20 @@ double MaxError(const std::vector<double>& a, const std::vector<double>& b, bool
 }
 
 // One run compared at one candidate tolerance.
+struct ColumnComparison {
+  std::string name;
+  bool same = false;
+  long reference_sample = -1, candidate_sample = -1;
+  double reference_time_s = NAN, candidate_time_s = NAN;
+};
+
+double TimeOf(const Trace& tr, long k) {
+  return k >= 0 && static_cast<size_t>(k) < tr.t.size() ? tr.t[static_cast<size_t>(k)] : NAN;
+}
+
 struct Comparison {
   bool status_differs = false;
-  std::vector<std::pair<std::string, bool>> same_column;  // alarm column, same first alarm
+  std::vector<ColumnComparison> same_column;
   double e_psi = 0, e_V = 0, e_H = 0;
   long steps = 0;
   double wall_s = 0;
@@ -135,13 +147,13 @@ Comparison Compare(const Trace& ref, const Trace& c) {
   out.status_differs = ref.status != c.status;
   for (size_t i = 0; i < ref.columns.size(); ++i) {
     const auto it = std::find(c.columns.begin(), c.columns.end(), ref.columns[i]);
-    const bool same = it != c.columns.end() &&
-                      c.first_alarm[static_cast<size_t>(it - c.columns.begin())] == ref.first_alarm[i];
-    out.same_column.emplace_back(ref.columns[i], same);
+    const long k = it != c.columns.end() ? c.first_alarm[static_cast<size_t>(it - c.columns.begin())] : -1;
+    out.same_column.push_back({ref.columns[i], it != c.columns.end() && k == ref.first_alarm[i],
+                               ref.first_alarm[i], k, TimeOf(ref, ref.first_alarm[i]), TimeOf(c, k)});
   }
-  for (const std::string& name : c.columns)  // a column the reference lacks never agrees
-    if (std::find(ref.columns.begin(), ref.columns.end(), name) == ref.columns.end())
-      out.same_column.emplace_back(name, false);
+  for (size_t i = 0; i < c.columns.size(); ++i)  // a column the reference lacks never agrees
+    if (std::find(ref.columns.begin(), ref.columns.end(), c.columns[i]) == ref.columns.end())
+      out.same_column.push_back({c.columns[i], false, -1, c.first_alarm[i], NAN, TimeOf(c, c.first_alarm[i])});
   out.e_psi = MaxError(ref.R_psi, c.R_psi, /*angle=*/true);
   out.e_V = MaxError(ref.R_V, c.R_V, false);
   out.e_H = MaxError(ref.H, c.H, false);
@@ -154,6 +166,7 @@ Comparison Compare(const Trace& ref, const Trace& c) {
 }
 
 struct RunOutcome {
+  std::string group;
   RunStatus reference_status = RunStatus::kError;
   long reference_steps = 0;
   double reference_wall_s = 0;
@@ -237,6 +250,7 @@ ToleranceStudyReport RunToleranceStudy(const ToleranceStudyOptions& options) {
         StudyRun run = MakeStudyRun(spec, index);
         run.config.mission.duration_s = options.duration_s;
         RunOutcome& out = outcomes[slot.at(index)];  // one slot per worker call: no sharing
+        out.group = run.group;
         const Trace ref = RunTrace(run.config, options.reference_rtol, options.reference_atol_scale, terrain);
         out.reference_status = ref.status;
         out.reference_steps = ref.steps;
@@ -272,15 +286,20 @@ ToleranceStudyReport RunToleranceStudy(const ToleranceStudyOptions& options) {
     ToleranceRow row;
     row.rtol = options.rtols[j];
     row.identical_per_column.assign(report.alarm_columns.size(), 0);
-    for (const RunOutcome& o : outcomes) {
+    for (size_t i = 0; i < outcomes.size(); ++i) {
+      const RunOutcome& o = outcomes[i];
       const Comparison& c = o.candidates[j];
       ++row.runs;
       bool all_same = !c.status_differs;
-      for (const auto& [name, same] : c.same_column) {
-        all_same = all_same && same;
-        const auto it = std::find(report.alarm_columns.begin(), report.alarm_columns.end(), name);
-        if (same && it != report.alarm_columns.end())
+      if (c.status_differs) report.mismatches.push_back({row.rtol, indices[i], o.group, "status", -1, -1, NAN, NAN});
+      for (const ColumnComparison& cc : c.same_column) {
+        all_same = all_same && cc.same;
+        const auto it = std::find(report.alarm_columns.begin(), report.alarm_columns.end(), cc.name);
+        if (cc.same && it != report.alarm_columns.end())
           ++row.identical_per_column[static_cast<size_t>(it - report.alarm_columns.begin())];
+        if (!cc.same)
+          report.mismatches.push_back({row.rtol, indices[i], o.group, cc.name, cc.reference_sample,
+                                       cc.candidate_sample, cc.reference_time_s, cc.candidate_time_s});
       }
       if (all_same) ++row.identical;
       if (c.status_differs) ++row.status_differs;
@@ -337,6 +356,27 @@ std::string Cost(const ToleranceStudyReport& rep) {
   return b;
 }
 
+// One line per mismatch (the first 20): which run, which column, which samples.
+std::string MismatchText(const ToleranceStudyReport& rep, const char* bullet) {
+  std::string s;
+  size_t shown = 0;
+  for (const ToleranceMismatch& m : rep.mismatches) {
+    if (++shown > 20) break;
+    char b[256];
+    if (m.column == "status")
+      std::snprintf(b, sizeof b, "%srtol %.0e: run %llu (%s) ended differently from the reference\n", bullet,
+                    m.rtol, static_cast<unsigned long long>(m.run_index), m.group.c_str());
+    else
+      std::snprintf(b, sizeof b, "%srtol %.0e: run %llu (%s) %s first alarm at sample %ld (%.2f s), reference %ld (%.2f s)\n",
+                    bullet, m.rtol, static_cast<unsigned long long>(m.run_index), m.group.c_str(),
+                    m.column.c_str(), m.candidate_sample, m.candidate_time_s, m.reference_sample,
+                    m.reference_time_s);
+    s += b;
+  }
+  if (rep.mismatches.size() > 20) s += std::string(bullet) + "... " + std::to_string(rep.mismatches.size() - 20) + " more\n";
+  return s;
+}
+
 }  // namespace
 
 std::string ToleranceTable(const ToleranceStudyReport& rep) {
@@ -355,6 +395,7 @@ std::string ToleranceTable(const ToleranceStudyReport& rep) {
                   rep.recommended_rtol && *rep.recommended_rtol == r.rtol ? "  <- recommended" : "");
     s += line;
   }
+  s += MismatchText(rep, "");
   s += "rule: " + RuleText(rep.rule) + ": " + RecommendationText(rep) + "\n" + Cost(rep) + "\n";
   if (rep.reference_not_to_end > 0)
     s += std::to_string(rep.reference_not_to_end) +
@@ -403,6 +444,7 @@ std::string ToleranceReadmeSection(const ToleranceStudyReport& rep) {
                   r.runs ? static_cast<double>(r.steps) / r.runs : 0.0);
     s += b;
   }
+  if (!rep.mismatches.empty()) s += "\nFirst alarms that moved:\n\n" + MismatchText(rep, "- ");
   s += "\nRule: " + RuleText(rep.rule) + ". Result: **" + RecommendationText(rep) +
        "**. The study does not change the default (`integrator.rtol`); that is a separate commit.\n\n";
   s += Cost(rep) + ".\n" + kToleranceSectionEnd + "\n";

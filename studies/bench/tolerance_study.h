@@ -25,6 +25,7 @@
 // The study reports it; it never changes the default (RunConfig::DefaultMissionIntegratorOptions).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -87,10 +88,22 @@ std::vector<std::string> AlarmColumns(const TimeSeries& series);
 std::vector<long> FirstAlarmSamples(const TimeSeries& series,
                                     const std::vector<std::string>& columns);
 
+// A run whose first alarm in one column differs from the reference's (or that ended differently:
+// column "status").
+struct ToleranceMismatch {
+  double rtol = 0.0;
+  uint64_t run_index = 0;
+  std::string group;
+  std::string column;
+  long reference_sample = -1, candidate_sample = -1;  // first-alarm samples (−1: none)
+  double reference_time_s = NAN, candidate_time_s = NAN;  // their times t (NaN: none)
+};
+
 struct ToleranceStudyReport {
   ToleranceStudyOptions options;
   std::vector<std::string> alarm_columns;  // union over the reference runs, first-seen order
   std::vector<ToleranceRow> rows;          // in options.rtols order
+  std::vector<ToleranceMismatch> mismatches;  // by rtol, then run
   long runs = 0;
   long reference_not_to_end = 0;   // reference runs that did not run to their end (still compared)
   double reference_steps = 0, reference_wall_s = 0;  // summed over the runs

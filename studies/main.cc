@@ -12,6 +12,7 @@
 #include "studies/calibrate/calibrate_command.h"
 #include "studies/calibrate/identify_command.h"
 #include "studies/calibrate/tune_command.h"
+#include "studies/detectability/detectability_command.h"
 #include "studies/io/exit_codes.h"
 #include "studies/montecarlo/montecarlo_command.h"
 #include "studies/reproduce/reproduce_command.h"
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
   roverhm::AddRunCommand(app);
   roverhm::AddReproduceCommand(app);
   roverhm::AddMonteCarloCommand(app);
+  roverhm::AddDetectabilityCommand(app);
   roverhm::AddCalibrateCommand(app);
   roverhm::AddTuneCommand(app);
   roverhm::AddIdentifyCommand(app);

@@ -14,6 +14,7 @@
 #include "studies/montecarlo/study_options.h"
 #include "studies/montecarlo/study_report.h"
 #include "studies/montecarlo/study_runner.h"
+#include "studies/montecarlo/study_store.h"
 #include "studies/run/run_outputs.h"
 
 namespace roverhm {
@@ -29,58 +30,21 @@ struct MonteCarloOptions {
   long config_of = -1;
 };
 
-std::string StorePath(const std::string& dir) { return dir + "/study.sqlite"; }
+std::string StorePath(const std::string& dir) { return StudyStorePath(dir); }
 std::string ShardPath(const std::string& dir, int rank) {
   return dir + "/study.rank-" + std::to_string(rank) + ".sqlite";
-}
-
-std::vector<std::string> LeftoverShards(const std::string& dir) {
-  std::vector<std::string> out;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("study.rank-", 0) == 0 && name.size() > 7 &&
-        name.compare(name.size() - 7, 7, ".sqlite") == 0)
-      out.push_back(e.path().string());
-  }
-  return out;
 }
 
 // A stored study must have been written by this study definition (study file, base config,
 // --config overlay: the fingerprint), whatever reads it (`flag`: --resume, --report-only).
 void CheckFingerprint(const ResultStore& store, const StudySpec& spec, const std::string& flag) {
-  const std::string fp = store.GetMeta("fingerprint");
-  if (!fp.empty() && fp != spec.Fingerprint())
-    throw std::runtime_error(store.path() + " was written by a different study definition (fingerprint " +
-                             fp + ", this study " + spec.Fingerprint() + "): " + flag +
-                             " needs the same study file, base config and --config; use another --out" +
-                             (flag == "--resume" ? " or --force" : ""));
+  CheckStoreFingerprint(store, spec.Fingerprint(), flag);
 }
 
-// Rank 0, holding the directory lock: creates or reopens the store and checks it belongs to
-// this study. Returns the store.
+// Rank 0, holding the directory lock: creates or reopens the store (study_store.h) and merges
+// the shards a killed MPI run left. Returns the store.
 std::unique_ptr<ResultStore> PrepareStore(const MonteCarloOptions& o, const StudySpec& spec) {
-  const std::string store_path = StorePath(o.out_dir);
-  const bool exists = fs::exists(store_path);
-  if (exists && !o.resume) {
-    if (!o.force)
-      throw OutputRefusedError("--out " + o.out_dir +
-                               " already holds a study (use --resume to continue it, --force to start over)");
-    for (const std::string& s : LeftoverShards(o.out_dir))
-      for (const char* suf : {"", "-wal", "-shm"}) fs::remove(s + suf);
-    for (const char* suf : {"", "-wal", "-shm"}) fs::remove(store_path + suf);
-  }
-  // A directory without a store may hold an earlier report (e.g. the committed
-  // results/montecarlo/paper/) or anything else: only --force lets the study write there.
-  if (!exists && !o.force && DirectoryHoldsOutputs(o.out_dir))
-    throw OutputRefusedError("--out " + o.out_dir +
-                             " is not empty and holds no study (use --force to write the study there, "
-                             "replacing its report files, or another --out)");
-  // Checks the directory is writable (the lock has created it).
-  if (!fs::exists(store_path)) PrepareOutputDirectory(o.out_dir, true);
-  auto store = std::make_unique<ResultStore>(store_path);
-  CheckFingerprint(*store, spec, "--resume");
-  store->SetMeta("fingerprint", spec.Fingerprint());
+  auto store = OpenStudyStore({o.out_dir, o.resume, o.force}, spec.Fingerprint());
   store->SetMeta("source", spec.source);
   store->SetMeta("seed", std::to_string(spec.seed));
   store->SetMeta("roc_scales", nlohmann::json(spec.roc_scales).dump());

@@ -39,7 +39,8 @@ std::shared_ptr<const Terrain> TerrainCache::Get(const TerrainConfig& config,
 StudyExecution ForEachRun(const std::vector<uint64_t>& indices, const RunVisitor& visit,
                           const StudyExecutionOptions& options) {
   if (options.threads < 1) throw std::invalid_argument("--threads must be >= 1");
-  TerrainCache terrains;
+  TerrainCache own_terrains;
+  TerrainCache& terrains = options.terrains ? *options.terrains : own_terrains;
   const TerrainProvider terrain = [&](const RunConfig& c) {
     return terrains.Get(c.terrain, TerrainCache::KeyOf(c));
   };

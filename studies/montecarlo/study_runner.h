@@ -46,6 +46,9 @@ struct StudyExecutionOptions {
   // Test hook: stop taking new runs after this many have been stored (< 0: no limit). Runs
   // already started finish and are stored: what a kill between runs leaves behind.
   long stop_after = -1;
+  // Terrains shared across calls (a study that runs in rounds, e.g. detectability); null: a
+  // cache for this call only.
+  TerrainCache* terrains = nullptr;
 };
 
 struct StudyExecution {

@@ -271,6 +271,30 @@ void ApplyAll(const std::map<std::string, SampledValue>& sampled, RunConfig& c) 
 
 }  // namespace
 
+std::string FingerprintHash(const std::string& text) { return Hash(text); }
+
+StudyLayers ReadStudyLayers(YamlMap& root, const std::string& base_dir) {
+  StudyLayers layers;
+  RunConfig& base = layers.config;
+  if (root.Has("base")) {
+    std::string path;
+    root.Read("base", path);
+    std::filesystem::path p(path);
+    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+    std::string text;
+    try {
+      text = ReadConfigFileText(p.string());
+    } catch (const ConfigError& e) {
+      root.Fail("base", e.what());
+    }
+    YamlMap base_map = YamlMap::LoadString(text, p.string());
+    ReadRunConfig(base_map, base, /*complete=*/false);
+  }
+  ReadConfigOverrides(root, base);
+  layers.vary = ParseVary(root);
+  return layers;
+}
+
 const std::vector<std::string>& StudyVaryKeys() {
   static const std::vector<std::string> keys = {
       "terrain.seed", "start.x_m", "start.y_m", "start.heading_deg", "target.x_m", "target.y_m",
@@ -409,22 +433,8 @@ StudySpec ParseStudySpec(const std::string& yaml_text, const std::string& source
   spec.source = source_name;
   root.Read("seed", spec.seed);
   root.Read("quick_runs", spec.quick_runs, 1, 1000000);
-  RunConfig base;
-  if (root.Has("base")) {
-    std::string path;
-    root.Read("base", path);
-    std::filesystem::path p(path);
-    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-    std::string text;
-    try {
-      text = ReadConfigFileText(p.string());
-    } catch (const ConfigError& e) {
-      root.Fail("base", e.what());
-    }
-    YamlMap base_map = YamlMap::LoadString(text, p.string());
-    ReadRunConfig(base_map, base, /*complete=*/false);
-  }
-  ReadConfigOverrides(root, base);
+  StudyLayers layers = ReadStudyLayers(root, base_dir);
+  RunConfig& base = layers.config;
   if (root.Has("roc_scales")) {
     root.Read("roc_scales", spec.roc_scales);
     if (spec.roc_scales.empty()) root.Fail("roc_scales", "expected a non-empty list");
@@ -434,7 +444,7 @@ StudySpec ParseStudySpec(const std::string& yaml_text, const std::string& source
   } else {
     for (int i = 0; i <= 16; ++i) spec.roc_scales.push_back(std::pow(2.0, -2.0 + i * 0.25));
   }
-  const std::map<std::string, Distribution> top_vary = ParseVary(root);
+  const std::map<std::string, Distribution>& top_vary = layers.vary;
   if (!root.Has("groups")) root.Fail("groups", "a study needs a list of groups");
   const YAML::Node groups = root.Raw("groups");
   if (!groups.IsSequence() || groups.size() == 0)

@@ -60,6 +60,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/yaml_reader.h"
 #include "mission/run_config.h"
 
 namespace roverhm {
@@ -120,6 +121,18 @@ struct StudySpec {
 
 // The valid KEY names (for messages and docs).
 const std::vector<std::string>& StudyVaryKeys();
+
+// The layers a study file shares with other study kinds (detectability): `base` (a path relative
+// to base_dir), the top-level `config` over it and the top-level `vary`, read from `root` with
+// the same rules and messages as a Monte Carlo study. Throws ConfigError (file:line:col).
+struct StudyLayers {
+  RunConfig config;                            // defaults < base < config
+  std::map<std::string, Distribution> vary;
+};
+StudyLayers ReadStudyLayers(YamlMap& root, const std::string& base_dir);
+
+// The short hash (16 hex digits, FNV-1a) that Fingerprint() uses, of any text.
+std::string FingerprintHash(const std::string& text);
 
 // Parses a study file; throws ConfigError (file:line:col) or std::invalid_argument.
 StudySpec LoadStudySpec(const std::string& path);

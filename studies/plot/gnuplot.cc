@@ -247,6 +247,7 @@ std::string AxisCommands(const Figure& figure, const Panel& panel) {
       }
   for (const Marker& m : panel.markers) xr.Add(m.x);
   for (const TickLabel& t : panel.x_tick_labels) xr.Add(t.at);
+  for (const TickLabel& t : panel.y_tick_labels) yr.Add(t.at);
   if (std::isfinite(panel.x_min)) xr.lo = panel.x_min;
   if (std::isfinite(panel.x_max)) xr.hi = panel.x_max;
   if (std::isfinite(panel.y_min)) yr.lo = panel.y_min;
@@ -282,7 +283,13 @@ std::string AxisCommands(const Figure& figure, const Panel& panel) {
     if (!fixed_hi) r.hi = std::ceil(r.hi / t.step - 1e-9) * t.step;
     return r;
   };
-  if (!panel.log_y) {
+  if (!panel.y_tick_labels.empty()) {
+    os << "set yrange [" << Number(yr.lo) << ":" << Number(yr.hi) << "]\nset ytics (";
+    for (size_t i = 0; i < panel.y_tick_labels.size(); ++i)
+      os << (i ? ", " : "") << QuoteGnuplotString(panel.y_tick_labels[i].text) << " "
+         << Number(panel.y_tick_labels[i].at);
+    os << ")\n";
+  } else if (!panel.log_y) {
     // Extending to whole ticks changes the span a little: choose again on the final range.
     Range e = extend(yr, yt, std::isfinite(panel.y_min), std::isfinite(panel.y_max));
     yt = ChooseTicks(e.lo, e.hi, h * (e.hi - e.lo) / (yr.hi - yr.lo), false);
@@ -351,10 +358,36 @@ std::string MakeBody(const Figure& figure, const std::string& data_path) {
     os << (panel.equal_axes ? "set size ratio -1\n" : "set size noratio\n");
     std::vector<std::string> clauses;
     if (HasRaster(panel)) {
-      os << "set palette defined (0 '#3b2a1a', 0.5 '#b0885a', 1 '#f3e3c3')\n"
-         << "set cblabel " << QuoteGnuplotString(panel.raster.label) << "\n";
-      clauses.push_back(QuoteGnuplotString(data_path) + " index " + std::to_string(block) +
-                        " using 1:2:3 with image notitle");
+      const Raster& r = panel.raster;
+      os << (r.palette == Raster::Palette::kHeat
+                 ? "set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')\n"
+                 : "set palette defined (0 '#3b2a1a', 0.5 '#b0885a', 1 '#f3e3c3')\n")
+         << "set cblabel " << QuoteGnuplotString(r.label) << "\n";
+      if (std::isfinite(r.value_min) || std::isfinite(r.value_max))
+        os << "set cbrange [" << (std::isfinite(r.value_min) ? Number(r.value_min) : std::string("*"))
+           << ":" << (std::isfinite(r.value_max) ? Number(r.value_max) : std::string("*")) << "]\n";
+      else
+        os << "set cbrange [*:*]\n";
+      if (r.cell_labels.size() == r.values.size()) {
+        int label = 1;
+        for (int j = 0; j < r.ny; ++j)
+          for (int i = 0; i < r.nx; ++i) {
+            const std::string& text = r.cell_labels[static_cast<size_t>(j) * r.nx + i];
+            if (text.empty()) continue;
+            os << "set label " << label++ << " " << QuoteGnuplotString(text) << " at "
+               << Number(r.x0 + i * r.dx) << "," << Number(r.y0 + j * r.dy)
+               << " center front textcolor rgb '#000000' boxed\n";
+          }
+        if (label > 1) os << "set style textbox opaque fillcolor rgb '#ffffff' noborder\n";
+      }
+      // A heat map is drawn as filled boxes (gnuplot's image needs a grid of at least 2 x 2,
+      // and a cell without a value stays blank); a height map as an image.
+      clauses.push_back(
+          QuoteGnuplotString(data_path) + " index " + std::to_string(block) +
+          (r.palette == Raster::Palette::kHeat
+               ? " using 1:2:(" + Number(0.5 * std::abs(r.dx)) + "):(" + Number(0.5 * std::abs(r.dy)) +
+                     "):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle"
+               : std::string(" using 1:2:3 with image notitle")));
       ++block;
     }
     for (const Series& s : panel.series) {

@@ -80,6 +80,14 @@ struct Raster {
   int nx = 0, ny = 0;
   std::vector<double> values;  // nx * ny, non-finite = not drawn
   std::string label;           // colour-bar label
+  // Colour scale: kTerrain (brown, height maps) or kHeat (dark blue = low … yellow = high,
+  // heat maps of a study's cells); fixed bounds (NaN = the data's), e.g. to share one scale
+  // between the panels of a figure.
+  enum class Palette { kTerrain, kHeat } palette = Palette::kTerrain;
+  double value_min = NAN, value_max = NAN;
+  // Text printed at each cell's centre (nx * ny in the order of values; empty = none), e.g.
+  // the value a heat-map cell stands for.
+  std::vector<std::string> cell_labels;
 };
 
 struct Panel {
@@ -97,6 +105,7 @@ struct Panel {
   std::vector<Marker> markers;
   std::vector<std::string> notes;        // key lines without a sample
   std::vector<TickLabel> x_tick_labels;  // replaces the numeric x ticks when non-empty
+  std::vector<TickLabel> y_tick_labels;  // replaces the numeric y ticks when non-empty
 };
 
 struct Figure {

@@ -43,7 +43,7 @@ struct Outcome {
   std::string out;  // stdout and stderr
 };
 
-Outcome Run(const std::string& args) {
+Outcome Roverhm(const std::string& args) {
   Outcome o;
   FILE* pipe = ::popen((kRoverhm + " " + args + " 2>&1").c_str(), "r");
   if (!pipe) return o;
@@ -75,7 +75,7 @@ TEST_F(DetectabilityCli, QuickRunWritesTheMapRefusesOverwriteAndResumes) {
   std::ofstream(study) << kStudy;
   const std::string out = Path("map");
   const std::string args = "detectability " + study + " --quick --threads 2 --out " + out;
-  const Outcome first = Run(args);
+  const Outcome first = Roverhm(args);
   ASSERT_EQ(first.code, kExitDone) << first.out;
   for (const char* f : {"study.sqlite", "summary.md", "summary.csv", "summary.json", "map_gyro-offset.gp",
                         "map_gyro-offset.dat", "map_motor-failure.gp"})
@@ -90,18 +90,18 @@ TEST_F(DetectabilityCli, QuickRunWritesTheMapRefusesOverwriteAndResumes) {
   // 2 faults x 1 setting x 2 families x 2 windows rows + the header.
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 9);
 
-  const Outcome refused = Run(args);
+  const Outcome refused = Roverhm(args);
   EXPECT_EQ(refused.code, kExitRefused) << refused.out;
   EXPECT_NE(refused.out.find("already holds a study"), std::string::npos) << refused.out;
 
-  const Outcome resumed = Run(args + " --resume --quiet");
+  const Outcome resumed = Roverhm(args + " --resume --quiet");
   ASSERT_EQ(resumed.code, kExitDone) << resumed.out;
   EXPECT_EQ(resumed.out.find("runs in "), std::string::npos) << "a complete store re-ran runs:\n" << resumed.out;
   EXPECT_EQ(Read(fs::path(out) / "summary.csv"), csv);
 
-  const Outcome both = Run(args + " --resume --force");
+  const Outcome both = Roverhm(args + " --resume --force");
   EXPECT_EQ(both.code, kExitBadInput) << both.out;
-  const Outcome report = Run(args + " --report-only --quiet");
+  const Outcome report = Roverhm(args + " --report-only --quiet");
   EXPECT_EQ(report.code, kExitDone) << report.out;
   EXPECT_EQ(Read(fs::path(out) / "summary.csv"), csv);
 }
@@ -111,7 +111,7 @@ TEST_F(DetectabilityCli, BadStudyIsBadInputNamingFileAndKey) {
   std::string text = kStudy;
   text.replace(text.find("[0.5, 30]"), 9, "[30, 0.5]");
   std::ofstream(study) << text;
-  const Outcome o = Run("detectability " + study + " --quick --out " + Path("never"));
+  const Outcome o = Roverhm("detectability " + study + " --quick --out " + Path("never"));
   EXPECT_EQ(o.code, kExitBadInput) << o.out;
   EXPECT_NE(o.out.find("bad.yaml:"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("faults[0].bracket"), std::string::npos) << o.out;

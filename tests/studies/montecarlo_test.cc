@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "studies/detectability/detectability_spec.h"
 #include "studies/montecarlo/result_store.h"
 #include "studies/montecarlo/study_report.h"
 #include "studies/montecarlo/study_runner.h"
@@ -54,7 +55,7 @@ std::string ConfigErrorOf(const std::string& text) {
 }
 
 // Every YAML file shipped under studies/ loads: study files (they have groups) as studies,
-// the others as run configs, so a renamed key cannot leave a documented command broken.
+// detectability studies (studies/detectability/) as such, the others as run configs, so a renamed key cannot leave a documented command broken.
 TEST(StudySpec, EveryShippedStudyAndConfigFileLoads) {
   int studies = 0, configs = 0;
   for (const auto& e : fs::recursive_directory_iterator(fs::path(ROVERHM_SOURCE_DIR) / "studies")) {
@@ -62,7 +63,10 @@ TEST(StudySpec, EveryShippedStudyAndConfigFileLoads) {
     std::ifstream in(e.path());
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     SCOPED_TRACE(e.path().string());
-    if (text.find("\ngroups:") != std::string::npos) {
+    if (e.path().parent_path().filename() == "detectability") {
+      EXPECT_GT(LoadDetectabilitySpec(e.path().string()).settings.size(), 0u);
+      ++studies;
+    } else if (text.find("\ngroups:") != std::string::npos) {
       const StudySpec s = LoadStudySpec(e.path().string());
       EXPECT_GT(s.TotalRuns(), 0);
       ++studies;

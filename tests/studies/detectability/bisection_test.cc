@@ -37,7 +37,8 @@ TEST(Bisection, FindsTheClosedFormThresholdOfANormalCdf) {
     EXPECT_GE(r.magnitude, answer) << steps;
     EXPECT_NEAR(std::log(r.magnitude / r.lower), std::log(o.hi / o.lo) / std::pow(2.0, steps), kRatioTolerance)
         << steps;
-    EXPECT_FALSE(r.at_floor);
+    // One step only halves [0.1, 100] once: √10 meets p*, nothing below was evaluated.
+    EXPECT_EQ(r.at_floor, steps == 1) << steps;
   }
   // 9 steps on a ratio of 1000: within 1.4 % of the exact answer.
   o.steps = 9;

@@ -4,13 +4,14 @@
 # alters the simulations, the reports or the figures, then read each README against the new
 # numbers. It needs the Release build (bash scripts/main.sh builds it). On the 2-core
 # development machine it takes about 45 minutes; `--only NAME[,NAME...]` runs a subset:
-# paper, accuracy, calibration, tuning, identification, montecarlo, motor_failure_1s, bench.
+# paper, accuracy, calibration, tuning, identification, montecarlo, motor_failure_1s, detectability,
+# bench.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 R=./build/roverhm
 [ -x "$R" ] || { echo "regenerate_results: $R not built (run bash scripts/main.sh first)" >&2; exit 1; }
 only="${2:-}"
-[ "${1:-}" = "--only" ] || only="paper,accuracy,calibration,tuning,identification,montecarlo,motor_failure_1s,bench"
+[ "${1:-}" = "--only" ] || only="paper,accuracy,calibration,tuning,identification,montecarlo,motor_failure_1s,detectability,bench"
 want() { [[ ",$only," == *",$1,"* ]]; }
 step() { echo "== $1 ($(date +%H:%M:%S))"; }
 
@@ -59,6 +60,11 @@ if want motor_failure_1s; then
   "$R" montecarlo studies/montecarlo/motor_failure_1s.yaml --out "$base/command_input_heading" --force \
       --quiet --config studies/montecarlo/thresholds_command_input_heading.yaml
   rm -f "$base"/*/study.sqlite*
+fi
+if want detectability; then
+  step detectability
+  "$R" detectability studies/detectability/default.yaml --threads 2 --force --quiet
+  rm -f results/detectability/default/study.sqlite*
 fi
 if want bench; then
   step bench

@@ -5,9 +5,9 @@
 # studies/montecarlo/paper.yaml, in its sensor noise, terrain (10 synthetic seeds at the cell's
 # roughness), start pose, soil friction and observer model error; run j of a cell keeps its
 # draws at every magnitude. Format: studies/detectability/detectability_spec.h.
-# Cost (measured, results/detectability/README.md): 10 runs per evaluation, 4 bisection steps.
+# Cost (measured, results/detectability/README.md): 20 runs per evaluation, 4 bisection steps.
 seed: 2024
-runs: 10
+runs: 20
 quick_runs: 2
 probability: 0.95
 windows_s: [1, 5]

@@ -73,8 +73,8 @@ Evaluation FromRecords(const std::string& label, const std::vector<RunRecord>& r
   double delay_sum = 0, detected_delay_sum = 0;
   for (const RunRecord& r : records) {
     if (!r.ok()) continue;
-    const DetectionRecord a = CombinedDetection(r, ThresholdKind::kAdaptive);
-    const DetectionRecord s = CombinedDetection(r, ThresholdKind::kStatic);
+    const DetectionRecord a = r.at(Residual::kAny, ThresholdKind::kAdaptive);
+    const DetectionRecord s = r.at(Residual::kAny, ThresholdKind::kStatic);
     bool fa = a.false_alarm, det = a.detected;
     double delay = a.delay_s;
     if (detector == DetectorKind::kStatic) {

@@ -9,10 +9,17 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/number_format.h"
 #include "studies/plot/gnuplot.h"
+#include "core/monitor/fault_isolation.h"
+#include "core/plant/rover_state.h"
 
 namespace roverhm {
 
 namespace {
+
+// Report order of the residual rows: the monitor as a whole first.
+constexpr Residual kResidualOrder[] = {Residual::kAny,        Residual::kHeading,
+                                       Residual::kVelocity,   Residual::kWheelSpeed,
+                                       Residual::kMotorCurrent, Residual::kEffort};
 
 bool IsFaulty(const RunRecord& r) { return r.fault_type != "none"; }
 
@@ -23,25 +30,26 @@ double NearestRank(const std::vector<double>& sorted, double q) {
   return sorted[std::min(n, std::max<size_t>(rank, 1)) - 1];
 }
 
-double MinNan(double a, double b) {
-  if (std::isnan(a)) return b;
-  if (std::isnan(b)) return a;
-  return std::min(a, b);
-}
-
-DetectionRecord Pick(const RunRecord& r, const std::string& residual, ThresholdKind kind) {
-  if (residual == "any") return CombinedDetection(r, kind);
-  return r.at(residual == "heading" ? Residual::kHeading : Residual::kVelocity, kind);
-}
 
 // ROC point of one run at scale j, residual "any".
 void RocAt(const RunRecord& r, ThresholdKind kind, size_t j, bool& false_alarm, bool& detected) {
-  const RocRecord& h = r.roc[int(Residual::kHeading)][int(kind)];
-  const RocRecord& v = r.roc[int(Residual::kVelocity)][int(kind)];
-  false_alarm = (j < h.false_alarm.size() && h.false_alarm[j]) ||
-                (j < v.false_alarm.size() && v.false_alarm[j]);
-  detected = (j < h.delay_s.size() && !std::isnan(h.delay_s[j])) ||
-             (j < v.delay_s.size() && !std::isnan(v.delay_s[j]));
+  const RocRecord& a = r.roc[int(Residual::kAny)][int(kind)];
+  false_alarm = j < a.false_alarm.size() && a.false_alarm[j];
+  detected = j < a.delay_s.size() && !std::isnan(a.delay_s[j]);
+}
+
+int WheelIndexOf(const std::string& name) {
+  if (name.empty()) return -1;
+  return Index(ParseWheel(name));
+}
+
+IsolationResult IsolationOf(const RunRecord& r) {
+  IsolationResult iso;
+  iso.fault = r.isolated_fault;
+  iso.wheel = WheelIndexOf(r.isolated_wheel);
+  iso.side = r.isolated_side.empty() ? -1 : r.isolated_side == "left" ? 0 : 1;
+  iso.time_s = r.isolation_time_s;
+  return iso;
 }
 
 
@@ -70,17 +78,6 @@ RateEstimate EstimateRate(long successes, long trials) {
   return e;
 }
 
-DetectionRecord CombinedDetection(const RunRecord& r, ThresholdKind kind) {
-  const DetectionRecord& h = r.at(Residual::kHeading, kind);
-  const DetectionRecord& v = r.at(Residual::kVelocity, kind);
-  DetectionRecord c;
-  c.first_alarm_s = MinNan(h.first_alarm_s, v.first_alarm_s);
-  c.delay_s = MinNan(h.delay_s, v.delay_s);
-  c.false_alarm = h.false_alarm || v.false_alarm;
-  c.detected = h.detected || v.detected;
-  return c;
-}
-
 StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vector<double>& roc_scales) {
   StudyReport rep;
   std::vector<const RunRecord*> ok;
@@ -101,29 +98,33 @@ StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vecto
 
   for (const std::string& fault : faults)
     for (const std::string& mission : mission_keys)
-      for (const char* residual : {"any", "heading", "velocity"})
+      for (Residual residual : kResidualOrder)
         for (ThresholdKind kind : kThresholdKinds) {
           ReportRow row;
           row.fault_type = fault;
           row.mission = mission;
-          row.residual = residual;
+          row.residual = ToString(residual);
           row.kind = ToString(kind);
-          long fa = 0, det = 0;
+          long fa = 0, det = 0, det1 = 0, det5 = 0;
           std::vector<double> delays;
           for (const RunRecord* r : ok) {
             if (r->fault_type != fault || (mission != "all" && r->mission_kind != mission)) continue;
             ++row.runs;
-            const DetectionRecord d = Pick(*r, residual, kind);
+            const DetectionRecord& d = r->at(residual, kind);
             fa += d.false_alarm;
             if (d.detected) {
               ++det;
               delays.push_back(d.delay_s);
+              det1 += d.delay_s <= 1.0;
+              det5 += d.delay_s <= 5.0;
             }
           }
           if (row.runs == 0) continue;
           row.false_alarm = EstimateRate(fa, row.runs);
           if (fault != "none") {
             row.detection = EstimateRate(det, row.runs);
+            row.within_1s = EstimateRate(det1, row.runs);
+            row.within_5s = EstimateRate(det5, row.runs);
             row.missed = row.runs - det;
             std::sort(delays.begin(), delays.end());
             row.delay_median_s = NearestRank(delays, 0.5);
@@ -149,6 +150,44 @@ StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vecto
       h.median = NearestRank(h.values, 0.5);
     }
     rep.health.push_back(h);
+  }
+
+  // Isolation accuracy and the confusion matrix.
+  for (const std::string& fault : faults)
+    for (const std::string& mission : mission_keys) {
+      IsolationRow row;
+      row.fault_type = fault;
+      row.mission = mission;
+      long f = 0, w = 0, s = 0;
+      for (const RunRecord* r : ok) {
+        if (r->fault_type != fault || (mission != "all" && r->mission_kind != mission)) continue;
+        ++row.runs;
+        const IsolationScore score = ScoreIsolation(IsolationOf(*r), fault, WheelIndexOf(r->fault_wheel));
+        f += score.fault;
+        w += score.wheel;
+        s += score.side;
+      }
+      if (row.runs == 0) continue;
+      row.fault = EstimateRate(f, row.runs);
+      row.wheel = EstimateRate(w, row.runs);
+      row.side = EstimateRate(s, row.runs);
+      rep.isolation.push_back(row);
+    }
+  {
+    std::set<std::string> answers;
+    for (const RunRecord* r : ok) answers.insert(r->isolated_fault);
+    ConfusionMatrix& m = rep.confusion;
+    m.injected.assign(faults.begin(), faults.end());
+    // Columns: every injected class in the same order, then any other answer (ambiguity groups).
+    m.isolated = m.injected;
+    for (const std::string& a : answers)
+      if (!faults.count(a)) m.isolated.push_back(a);
+    m.counts.assign(m.injected.size(), std::vector<long>(m.isolated.size(), 0));
+    for (const RunRecord* r : ok) {
+      const size_t i = static_cast<size_t>(std::find(m.injected.begin(), m.injected.end(), r->fault_type) - m.injected.begin());
+      const size_t j = static_cast<size_t>(std::find(m.isolated.begin(), m.isolated.end(), r->isolated_fault) - m.isolated.begin());
+      ++m.counts[i][j];
+    }
   }
 
   // ROC: false-alarm reference = fault-free runs if any, else faulty runs (pre-onset alarms).
@@ -198,9 +237,17 @@ nlohmann::json StudyReport::ToJson() const {
                               {"false_alarm", RateJson(r.false_alarm)},
                               {"detection", RateJson(r.detection)},
                               {"missed", r.missed},
+                              {"within_1s", RateJson(r.within_1s)},
+                              {"within_5s", RateJson(r.within_5s)},
                               {"delay_s", {{"median", JsonNumber(r.delay_median_s)},
                                            {"p90", JsonNumber(r.delay_p90_s)},
                                            {"max", JsonNumber(r.delay_max_s)}}}});
+  for (const IsolationRow& i : isolation)
+    j["isolation"].push_back({{"fault_type", i.fault_type}, {"mission", i.mission}, {"runs", i.runs},
+                              {"fault", RateJson(i.fault)}, {"wheel", RateJson(i.wheel)},
+                              {"side", RateJson(i.side)}});
+  j["confusion"] = {{"injected", confusion.injected}, {"isolated", confusion.isolated},
+                    {"counts", confusion.counts}};
   for (const HealthRow& h : health)
     j["health_min"].push_back({{"fault_type", h.fault_type}, {"runs", h.runs}, {"min", JsonNumber(h.min)},
                                {"p10", JsonNumber(h.p10)}, {"median", JsonNumber(h.median)}});
@@ -216,6 +263,22 @@ nlohmann::json StudyReport::ToJson() const {
 
 std::string StudyReport::ToMarkdown() const {
   std::ostringstream os;
+  // Headline: one row per fault type, both missions, the monitor as a whole (adaptive).
+  os << "| fault | runs | false alarms | detected within 1 s | detected within 5 s | "
+        "isolated (class) | isolated (wheel) | isolated (side) |\n|---|---|---|---|---|---|---|---|\n";
+  for (const ReportRow& r : rows) {
+    if (r.mission != "all" || r.residual != "any" || r.kind != "adaptive") continue;
+    const IsolationRow* iso = nullptr;
+    for (const IsolationRow& i : isolation)
+      if (i.fault_type == r.fault_type && i.mission == "all") iso = &i;
+    const bool faulty = r.fault_type != "none";
+    os << "| " << r.fault_type << " | " << r.runs << " | " << RateText(r.false_alarm) << " | "
+       << (faulty ? RateText(r.within_1s) : "–") << " | " << (faulty ? RateText(r.within_5s) : "–") << " | "
+       << (iso ? RateText(iso->fault) : "–") << " | " << (iso && faulty ? RateText(iso->wheel) : "–")
+       << " | " << (iso && faulty ? RateText(iso->side) : "–") << " |\n";
+  }
+  os << "\nRates with Wilson 95 % intervals (successes/trials). Wheel and side columns: for sensor "
+        "faults, the class is the whole answer; a side-level answer counts for the side only.\n\n";
   os << "Runs: " << total_runs << " (";
   const char* sep = "";
   for (const auto& [s, n] : runs_by_status) {
@@ -224,13 +287,29 @@ std::string StudyReport::ToMarkdown() const {
   }
   os << "); " << ok_runs << " ran to their end and enter the statistics below.\n\n";
   os << "| fault | mission | residual | threshold | runs | detection rate [Wilson 95%] | "
-        "false-alarm rate [Wilson 95%] | missed | delay median / p90 / max [s] |\n"
-     << "|---|---|---|---|---|---|---|---|---|\n";
+        "within 1 s | within 5 s | false-alarm rate [Wilson 95%] | missed | delay median / p90 / max [s] |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ReportRow& r : rows)
     os << "| " << r.fault_type << " | " << r.mission << " | " << r.residual << " | " << r.kind
-       << " | " << r.runs << " | " << RateText(r.detection) << " | " << RateText(r.false_alarm)
+       << " | " << r.runs << " | " << RateText(r.detection) << " | " << RateText(r.within_1s) << " | "
+       << RateText(r.within_5s) << " | " << RateText(r.false_alarm)
        << " | " << (r.fault_type == "none" ? "–" : std::to_string(r.missed)) << " | "
        << FormatNumber(r.delay_median_s, "%.3g") << " / " << FormatNumber(r.delay_p90_s, "%.3g") << " / " << FormatNumber(r.delay_max_s, "%.3g") << " |\n";
+  os << "\nFault isolation (signature table, core/monitor/fault_isolation.h):\n\n"
+     << "| fault | mission | runs | class right | wheel right | side right |\n|---|---|---|---|---|---|\n";
+  for (const IsolationRow& i : isolation)
+    os << "| " << i.fault_type << " | " << i.mission << " | " << i.runs << " | " << RateText(i.fault)
+       << " | " << RateText(i.wheel) << " | " << RateText(i.side) << " |\n";
+  os << "\nConfusion matrix (rows: injected fault; columns: isolated answer; counts, both missions):\n\n| injected \\ isolated |";
+  for (const std::string& c : confusion.isolated) os << " " << c << " |";
+  os << "\n|---|";
+  for (size_t j = 0; j < confusion.isolated.size(); ++j) os << "---|";
+  os << "\n";
+  for (size_t i = 0; i < confusion.injected.size(); ++i) {
+    os << "| " << confusion.injected[i] << " |";
+    for (long n : confusion.counts[i]) os << " " << n << " |";
+    os << "\n";
+  }
   os << "\nMinimum health per run (after onset for faulty runs):\n\n"
      << "| fault | runs | min | p10 | median |\n|---|---|---|---|---|\n";
   for (const HealthRow& h : health)
@@ -266,6 +345,37 @@ void WriteStudyReport(const StudyReport& report, const std::string& dir, const s
     const plot::RenderReport rr = plot::RenderFigure(f, dir + "/" + stem);
     if (!rr.ok) std::fprintf(stderr, "montecarlo: %s not rendered: %s\n", stem.c_str(), rr.message.c_str());
   };
+  // Confusion matrix: the share of each injected fault's runs per isolated answer, as a heat
+  // map with the counts printed in the cells.
+  if (!report.confusion.injected.empty()) {
+    const ConfusionMatrix& m = report.confusion;
+    plot::Panel p;
+    p.title = "fault isolation: injected (rows) vs isolated (columns), share of the row's runs";
+    p.key = plot::KeyPlacement::kNone;
+    plot::Raster& ra = p.raster;
+    ra.palette = plot::Raster::Palette::kHeat;
+    ra.nx = static_cast<int>(m.isolated.size());
+    ra.ny = static_cast<int>(m.injected.size());
+    ra.value_min = 0;
+    ra.value_max = 1;
+    ra.label = "share of runs";
+    for (size_t i = 0; i < m.injected.size(); ++i) {
+      long row = 0;
+      for (long n : m.counts[i]) row += n;
+      for (size_t j = 0; j < m.isolated.size(); ++j) {
+        ra.values.push_back(row ? double(m.counts[i][j]) / row : NAN);
+        ra.cell_labels.push_back(std::to_string(m.counts[i][j]));
+      }
+    }
+    for (size_t j = 0; j < m.isolated.size(); ++j) p.x_tick_labels.push_back({double(j), m.isolated[j]});
+    for (size_t i = 0; i < m.injected.size(); ++i) p.y_tick_labels.push_back({double(i), m.injected[i]});
+    plot::Figure f;
+    f.title = title;
+    f.panels.push_back(p);
+    f.panel_width_px = 1100;
+    f.panel_height_px = 560;
+    render(f, "confusion");
+  }
   // ROC: one panel per fault type, adaptive vs static, each with its default operating point
   // (threshold scale factor 1, the thresholds as configured) marked.
   if (!report.roc.empty()) {

@@ -2,13 +2,20 @@
 // kind, minimum-health distributions and ROC curves, from the stored run records.
 //
 // Only runs with status ok enter the statistics; the others are counted per status.
-// Per row (fault type × mission ("all" pools both) × residual (heading, velocity, or "any" =
-// an alarm on either) × threshold kind (adaptive, static)):
+// Per row (fault type × mission ("all" pools both) × residual (each family of
+// core/monitor/residuals.h, or "any" = an alarm on any residual) × threshold kind):
 //   false-alarm rate   runs with an alarm before onset (any alarm in a fault-free run) / runs
 //   detection rate     faulty runs with an alarm within the missed-detection window after
 //                      onset / faulty runs; missed = faulty runs − detected
 //   delay              median, p90 (nearest rank: the ⌈0.9 n⌉-th smallest) and max over the
 //                      detected runs
+//   within 1 s / 5 s   faulty runs detected with a delay ≤ 1 s / ≤ 5 s / faulty runs
+// Isolation (fault type × mission, the adaptive detector's signature table, fault_isolation.h):
+//   accuracy           runs whose isolated class is the injected one / runs (an undetected run
+//                      is isolated as "none": wrong), and of those with the right wheel / side;
+//   confusion matrix   injected fault type (rows) × isolated answer (columns), counts.
+// Headline (summary.md opens with it): per fault type, both missions pooled, the monitor as a
+// whole (residual "any", adaptive): false alarms, detection within 1 s and 5 s, isolation.
 // Rates carry Wilson 95 % score intervals (core/monitor/detection_metrics.h).
 // Health: distribution (min, p10, median) of the per-run minimum of H — after onset for faulty
 // runs (the start-up turn dominates the whole-run minimum), over the run for fault-free runs.
@@ -42,6 +49,18 @@ struct ReportRow {
   RateEstimate detection;  // faulty rows only (trials = 0 for fault-free rows)
   long missed = 0;
   double delay_median_s = NAN, delay_p90_s = NAN, delay_max_s = NAN;
+  RateEstimate within_1s, within_5s;  // faulty rows only
+};
+
+struct IsolationRow {
+  std::string fault_type, mission;
+  long runs = 0;
+  RateEstimate fault, wheel, side;  // right class; and right wheel; and right side
+};
+
+struct ConfusionMatrix {
+  std::vector<std::string> injected, isolated;  // row and column labels
+  std::vector<std::vector<long>> counts;        // [injected][isolated]
 };
 
 struct HealthRow {
@@ -62,15 +81,14 @@ struct StudyReport {
   std::vector<ReportRow> rows;
   std::vector<HealthRow> health;
   std::vector<RocCurve> roc;
+  std::vector<IsolationRow> isolation;
+  ConfusionMatrix confusion;  // all missions
   double wall_s_sum = 0.0, simulated_s_sum = 0.0;  // over stored runs
 
   nlohmann::json ToJson() const;
   std::string ToMarkdown() const;
   std::string ToCsv() const;
 };
-
-// Detection of either residual (the "any" row): earliest alarm / delay, false alarm if either.
-DetectionRecord CombinedDetection(const RunRecord& r, ThresholdKind kind);
 
 StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vector<double>& roc_scales);
 

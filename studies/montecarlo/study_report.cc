@@ -367,6 +367,11 @@ void WriteStudyReport(const StudyReport& report, const std::string& dir, const s
         ra.cell_labels.push_back(std::to_string(m.counts[i][j]));
       }
     }
+    // Cells centred on the integer ticks: the axes span half a cell beyond the first and last.
+    p.x_min = -0.5;
+    p.x_max = static_cast<double>(m.isolated.size()) - 0.5;
+    p.y_min = -0.5;
+    p.y_max = static_cast<double>(m.injected.size()) - 0.5;
     for (size_t j = 0; j < m.isolated.size(); ++j) p.x_tick_labels.push_back({double(j), m.isolated[j]});
     for (size_t i = 0; i < m.injected.size(); ++i) p.y_tick_labels.push_back({double(i), m.injected[i]});
     plot::Figure f;

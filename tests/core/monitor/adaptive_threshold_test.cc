@@ -176,10 +176,23 @@ TEST(StaticThreshold, StrictlyGreater) {
 }
 
 TEST(ThresholdParams, ValidateNamesTheField) {
+  // Defaults (docs/model.md §7): command input, c_ψ = 1°, κ = 0.3; the paper figure's
+  // wiring keeps the residual input, κ = 1 and the original c_ψ = 2°, c_V = 0.02 m/s.
   ThresholdParams p = ThresholdParams::HeadingDefaults();
-  EXPECT_NEAR(p.c, 2.0 * M_PI / 180.0, 1e-15);
+  EXPECT_NEAR(p.c, 1.0 * M_PI / 180.0, 1e-15);
+  EXPECT_EQ(p.kappa, 0.3);
+  EXPECT_EQ(p.input, ThresholdInput::kCommand);
   EXPECT_TRUE(p.unwrap_angle);
   EXPECT_FALSE(ThresholdParams::VelocityDefaults().unwrap_angle);
+  EXPECT_EQ(ThresholdParams::VelocityDefaults().input, ThresholdInput::kCommand);
+  const ThresholdParams ph = ThresholdParams::PaperFigureHeading(), pv = ThresholdParams::PaperFigureVelocity();
+  EXPECT_NEAR(ph.c, 2.0 * M_PI / 180.0, 1e-15);
+  EXPECT_EQ(ph.kappa, 1.0);
+  EXPECT_EQ(ph.input, ThresholdInput::kResidual);
+  EXPECT_TRUE(ph.unwrap_angle);
+  EXPECT_EQ(pv.c, 0.02);
+  EXPECT_EQ(pv.kappa, 1.0);
+  EXPECT_EQ(pv.input, ThresholdInput::kResidual);
   p.c = -0.1;
   try {
     p.Validate("monitor.heading_threshold");

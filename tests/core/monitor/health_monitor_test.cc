@@ -73,11 +73,26 @@ void Integrate(const HealthMonitor& m, Eigen::VectorXd& x, double T) {
 }
 
 TEST(HealthMonitor, StateLayoutAndNames) {
-  HealthMonitorParams p;
+  // Defaults: every residual channel (residuals.h) has a first-order HPF and LPF.
+  const HealthMonitor d{HealthMonitorParams{}};
+  EXPECT_EQ(d.StateSize(), 2 + 2 * kResidualChannelCount);  // health 2 | 16 channels × (1 + 1)
+  for (int c = 0; c < kResidualChannelCount; ++c) {
+    EXPECT_EQ(d.layout().channel_offset[c], 2 + 2 * c) << c;
+    EXPECT_EQ(d.layout().channel_size[c], 2) << c;
+  }
+  const std::vector<std::string> dn = d.StateNames();
+  ASSERT_EQ(dn.size(), static_cast<size_t>(d.StateSize()));
+  EXPECT_EQ(dn[6], "wheel_speed_threshold.front-left.hpf.x1");
+  EXPECT_EQ(dn[2 + 2 * ChannelIndex(ResidualFamily::kMotorCurrent, 5) + 1],
+            "motor_current_threshold.rear-right.lpf.x1");
+  EXPECT_EQ(dn.back(), "effort_threshold.right.lpf.x1");
+  // The paper's two residuals only (actuator_residuals off): the old 6-state layout.
+  HealthMonitorParams p = MonitorPreset("paper");
   const HealthMonitor a(p);
   EXPECT_EQ(a.StateSize(), 6);  // health 2 | heading HPF 1 + LPF 1 | velocity 1 + 1
   EXPECT_EQ(a.layout().channel_offset[0], 2);
   EXPECT_EQ(a.layout().channel_offset[1], 4);
+  EXPECT_EQ(a.layout().channel_size[kPaperChannelCount], 0);  // channels not run have no block
   p.heading_threshold.hpf = FilterSpec::HighPass(2, 0.5);
   p.velocity_threshold.lpf = FilterSpec::LowPass(2, 1.0);
   const HealthMonitor b(p);
@@ -92,19 +107,29 @@ TEST(HealthMonitor, StateLayoutAndNames) {
 }
 
 TEST(HealthMonitor, SteadyStateInitialisationHasNoTransient) {
-  HealthMonitor m{HealthMonitorParams{}};
+  // ΔR_tol,0 = c + κ H_0 |R_0| for both the default (command input: c = 1°, κ = 0.3) and the
+  // paper preset (residual input: c = 2°, κ = 1), and every filter at rest.
+  for (const char* preset : {"default", "paper"}) {
+    const HealthMonitorParams p = MonitorPreset(preset);
+    HealthMonitor m{p};
+    const MonitorInputs in0 = Nominal(0.0);
+    Eigen::VectorXd x(m.StateSize()), xdot(m.StateSize());
+    m.CalcInitialState(in0, x);
+    const MonitorSample s = m.OnSample(0, 0.0, x, in0);
+    EXPECT_NEAR(s.health_filtered, s.health_raw, kTight) << preset;
+    EXPECT_NEAR(s.heading.adaptive.th_d, 0.0, kTight) << preset;
+    const double c = std::string(preset) == "paper" ? DegToRad(2.0) : DegToRad(1.0);
+    const double kappa = std::string(preset) == "paper" ? 1.0 : 0.3;
+    EXPECT_NEAR(s.heading.adaptive.tolerance, c + kappa * s.health_filtered * 0.001, kTight) << preset;
+    EXPECT_FALSE(s.heading.adaptive.alarm) << preset;
+    EXPECT_FALSE(s.velocity.adaptive.alarm) << preset;
+    for (int ch = kPaperChannelCount; ch < p.ChannelsUsed(); ++ch)
+      EXPECT_FALSE(s.channel(ch).adaptive.alarm) << preset << " " << ChannelName(ch);
+    m.CalcDerivatives(0.0, x, xdot);
+    EXPECT_LT(xdot.norm(), 1e-12) << preset;
+  }
   const MonitorInputs in0 = Nominal(0.0);
-  Eigen::VectorXd x(m.StateSize()), xdot(m.StateSize());
-  m.CalcInitialState(in0, x);
-  const MonitorSample s = m.OnSample(0, 0.0, x, in0);
-  EXPECT_NEAR(s.health_filtered, s.health_raw, kTight);
-  EXPECT_NEAR(s.heading.adaptive.th_d, 0.0, kTight);
-  EXPECT_NEAR(s.heading.adaptive.tolerance,
-              DegToRad(2.0) + s.health_filtered * 0.001, kTight);
-  EXPECT_FALSE(s.heading.adaptive.alarm);
-  EXPECT_FALSE(s.velocity.adaptive.alarm);
-  m.CalcDerivatives(0.0, x, xdot);
-  EXPECT_LT(xdot.norm(), 1e-12);
+  Eigen::VectorXd x(HealthMonitor{}.StateSize());
   // Zero initialisation: the health filter starts at H = 0.
   HealthMonitorParams pz;
   pz.initial_state = FilterInit::kZero;

@@ -59,6 +59,12 @@ void ReadHealthMonitorParams(YamlMap& node, HealthMonitorParams& p) {
   {
     YamlMap m = node.Child("vitals");
     VitalParams& v = p.vitals;
+    // First: a change of reference resets its constants (σ, k, x0, form) to that reference's
+    // defaults (VitalParams::SetReference); the keys below then override them.
+    std::string ref = ToString(v.reference);
+    m.Read("reference", ref, {"raw", "observer"});
+    const VitalReference r = ParseVitalReference(ref, m.path() + ".reference");
+    if (r != v.reference) v.SetReference(r);
     m.Read("sigma_accel", v.sigma_accel, 0.0, kInf, true);
     m.Read("sigma_heading_rate", v.sigma_heading_rate, 0.0, kInf, true);
     m.Read("sigma_voltage_rate", v.sigma_voltage_rate, 0.0, kInf, true);
@@ -131,6 +137,7 @@ std::string WriteHealthMonitorParams(const HealthMonitorParams& p, int indent) {
   os << i0 << "preset: " << p.preset << "\n"
      << i0 << "actuator_residuals: " << (p.actuator_residuals ? "true" : "false") << "\n";
   os << i0 << "vitals:\n"
+     << i1 << "reference: " << ToString(v.reference) << "\n"
      << i1 << "sigma_accel: " << RoundTripText(v.sigma_accel) << "\n"
      << i1 << "sigma_heading_rate: " << RoundTripText(v.sigma_heading_rate) << "\n"
      << i1 << "sigma_voltage_rate: " << RoundTripText(v.sigma_voltage_rate) << "\n"

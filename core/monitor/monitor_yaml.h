@@ -9,14 +9,17 @@
 //                                      # HPF fed R (Fig. 5), κ = 1, no actuator residuals
 //   actuator_residuals: true           # the actuator-level residuals (docs/model.md §7a)
 //   vitals:
-//     sigma_accel: 0.4                 # σ_a > 0 [m/s²]
-//     sigma_heading_rate: 0.4          # σ_ψ̇ > 0 [rad/s]
-//     sigma_voltage_rate: 0.4          # σ_V̇ > 0 [V/s]
-//     k_distance_rate: 20              # k > 0 [s/m]
-//     x0_distance_rate_m_s: 0.1        # x0 [m/s]
-//     gaussian_form: paper             # paper | normalised
+//     reference: observer              # observer | raw (the paper preset); a change resets the
+//                                      # five constants, gaussian_form and heading_rate_source
+//                                      # to that reference's values (vitals.h SetReference)
+//     sigma_accel: 0.0721              # σ_a > 0 [m/s²]        (raw: 0.4)
+//     sigma_heading_rate: 0.1955       # σ_ψ̇ > 0 [rad/s]       (raw: 0.4)
+//     sigma_voltage_rate: 0.952        # σ_V̇ > 0 [V/s]         (raw: 0.4)
+//     k_distance_rate: 77              # k > 0 [s/m]           (raw: 20)
+//     x0_distance_rate_m_s: 0.06       # x0 [m/s]              (raw: 0.1)
+//     gaussian_form: normalised        # paper | normalised    (raw: paper)
 //     voltage_signal: common-mode      # common-mode | max-abs-side | left | right
-//     heading_rate_source: gyro        # gyro | differenced-heading
+//     heading_rate_source: differenced-heading  # gyro | differenced-heading (raw: gyro)
 //     accel_smoothing_s: 0.2           # τ ≥ 0 [s] of each discrete signal's smoothing (0 = none)
 //     distance_rate_smoothing_s: 0.5
 //     heading_rate_smoothing_s: 0.2

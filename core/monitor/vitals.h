@@ -44,6 +44,21 @@
 //   as the PID derivative filter; for a differenced signal this is D_k = (τ D_{k−1} + Δ_k)/(τ + T).
 // At the first sample (no previous one) every differenced rate is 0; a_x and the gyro yaw
 // rate pass through (they are measured directly).
+//
+// Reference (VitalReference; docs/model.md §6.7). What each vital reads:
+//   kRaw       x = s(real)                       the paper's form: a planned turn, the start from
+//                                                rest or a waypoint switch read as degradation
+//   kObserver  x = s(real) − s(observer)         the deviation from the fault-free observer at
+//                                                the same sample: planned manoeuvres cancel
+// where s(·) is the whole signal chain above (differencing with its own previous sample and
+// target, then the same smoothing): each history is differenced on its own, so ḋ_t of each is
+// to its OWN current waypoint, and since the smoothing is linear with equal τ and T,
+// smooth(s_real) − smooth(s_obs) = smooth(s_real − s_obs). For kMaxAbsSide the deviation is
+// taken per side first, max(|ΔV̇_left|, |ΔV̇_right|) (the difference of two maxima would cancel
+// a left fault against a right turn). The observer's sample is ideal (no sensor noise, no
+// sensor fault), so a heading-sensor fault shows in the deviation of ψ̇ only through what the
+// sensor itself reads (kDifferencedHeading: the offset step) and through the rover's physical
+// response (it turns by the offset, then ḋ_t and V̇_c differ).
 #pragma once
 
 #include <string>
@@ -53,24 +68,43 @@ namespace roverhm {
 enum class GaussianForm { kPaper, kNormalised };
 enum class VoltageSignal { kCommonMode, kMaxAbsSide, kLeft, kRight };
 enum class HeadingRateSource { kGyro, kDifferencedHeading };
+enum class VitalReference { kRaw, kObserver };
 
 const char* ToString(GaussianForm f);       // "paper" | "normalised"
 const char* ToString(VoltageSignal s);      // "common-mode" | "max-abs-side" | "left" | "right"
 const char* ToString(HeadingRateSource s);  // "gyro" | "differenced-heading"
+const char* ToString(VitalReference r);     // "raw" | "observer"
 // Parse the strings above; throw std::invalid_argument naming `option` and the allowed values.
 GaussianForm ParseGaussianForm(const std::string& s, const std::string& option);
 VoltageSignal ParseVoltageSignal(const std::string& s, const std::string& option);
 HeadingRateSource ParseHeadingRateSource(const std::string& s, const std::string& option);
+VitalReference ParseVitalReference(const std::string& s, const std::string& option);
+
+// Constants of the observer-referenced form (the default), calibrated on the deviations of the
+// Monte Carlo paper study; the command and the rule are in docs/model.md §6.7:
+//   σ    roverhm calibrate studies/montecarlo/paper.yaml --config OVERLAY --quantile 0.99
+//        --runs 10 (OVERLAY: reference observer, differenced-heading) gave 0.0353, 0.0959,
+//        0.467 at v_nom = 0.1; ×2.040 = √(−2 ln 0.9)/√(−2 ln 0.975) rescales them to v_nom = 0.025:
+//        99 % of nominal samples read each Gaussian vital ≤ 0.025;
+//   k,x0 V(median ḋ dev) = 0.01 and V(q95) = 0.1 on the fault-free paper runs (the Bernoulli
+//        ML fit of `calibrate` puts x0 between two overlapping classes, V(0) ≈ 0.46).
+inline constexpr double kObserverSigmaAccel = 0.0721;        // m/s²
+inline constexpr double kObserverSigmaHeadingRate = 0.1955;  // rad/s
+inline constexpr double kObserverSigmaVoltageRate = 0.952;   // V/s
+inline constexpr double kObserverKDistanceRate = 77.0;       // s/m
+inline constexpr double kObserverX0DistanceRate = 0.06;      // m/s
 
 struct VitalParams {
-  double sigma_accel = 0.4;           // σ_a [m/s²] > 0                     (paper)
-  double sigma_heading_rate = 0.4;    // σ_ψ̇ [rad/s] > 0                    (paper)
-  double sigma_voltage_rate = 0.4;    // σ_V̇ [V/s] > 0                      (paper)
-  double k_distance_rate = 20.0;      // k [s/m] > 0, logistic steepness    (paper)
-  double x0_distance_rate_m_s = 0.1;  // x0 [m/s], finite, logistic midpoint (paper)
-  GaussianForm gaussian_form = GaussianForm::kPaper;
+  // Defaults: the observer form (SetReference(kObserver)); the paper's values are Paper().
+  double sigma_accel = kObserverSigmaAccel;               // σ_a [m/s²] > 0      (paper 0.4)
+  double sigma_heading_rate = kObserverSigmaHeadingRate;  // σ_ψ̇ [rad/s] > 0     (paper 0.4)
+  double sigma_voltage_rate = kObserverSigmaVoltageRate;  // σ_V̇ [V/s] > 0       (paper 0.4)
+  double k_distance_rate = kObserverKDistanceRate;        // k [s/m] > 0, steepness (paper 20)
+  double x0_distance_rate_m_s = kObserverX0DistanceRate;  // x0 [m/s], midpoint  (paper 0.1)
+  GaussianForm gaussian_form = GaussianForm::kNormalised;                // paper: kPaper
   VoltageSignal voltage_signal = VoltageSignal::kCommonMode;
-  HeadingRateSource heading_rate_source = HeadingRateSource::kGyro;
+  HeadingRateSource heading_rate_source = HeadingRateSource::kDifferencedHeading;  // paper: kGyro
+  VitalReference reference = VitalReference::kObserver;                  // paper: kRaw
   // Smoothing time constants τ ≥ 0 of the discrete signals (0 = raw). The paper does not say
   // how noisy its signals are; with the default sensor noise (core/sensors/sensor_model.h:
   // 1 cm position, 0.2° heading) the raw differenced signals hold ḋ_t and V̇_c vitals near 1
@@ -84,6 +118,16 @@ struct VitalParams {
   // Throws std::invalid_argument naming "<name>.<field>" and its value.
   void Validate(const std::string& name = "vitals") const;
   bool operator==(const VitalParams& o) const;
+
+  // Sets `reference` and the constants that belong to it (the three σ, k, x0, gaussian_form
+  // and heading_rate_source; smoothing and voltage_signal are left as they are):
+  //   kRaw       the paper preset: σ = 0.4, 0.4, 0.4, k = 20, x0 = 0.1, form kPaper, gyro; the
+  //              vitals of a default VitalParams with SetReference(kRaw) are exactly the
+  //              toolkit's before the reference existed.
+  //   kObserver  the kObserver* constants above, form kNormalised, differenced-heading (a gyro
+  //              offset is a step in measured heading, which the observer's ideal heading lacks).
+  VitalParams& SetReference(VitalReference r);
+  static VitalParams Paper() { return VitalParams{}.SetReference(VitalReference::kRaw); }
 };
 
 // Signals fed to the vitals at one sample.
@@ -127,19 +171,23 @@ class VitalSignalDifferentiator {
   VitalSignalDifferentiator() = default;
   explicit VitalSignalDifferentiator(const VitalParams& p) : p_(p) {}
   void Reset() { primed_ = false; }
-  // Sample at time t_s (strictly after the previous one; throws std::invalid_argument if not).
-  VitalInputs Update(double t_s, const VitalRawSample& s);
-  // The same with the observer's raw sample at t_s (the fault-free expectation); the signals
-  // read it according to VitalParams (today: not at all).
+  // Sample at time t_s (strictly after the previous one; throws std::invalid_argument if not),
+  // with the observer's raw sample at t_s (the fault-free expectation), read according to
+  // VitalParams::reference (kRaw: not at all).
   VitalInputs Update(double t_s, const VitalRawSample& s, const VitalRawSample& observer);
+  // The raw signals of s alone, whatever the reference (the observer history is not advanced;
+  // do not mix with the form above on one differentiator).
+  VitalInputs Update(double t_s, const VitalRawSample& s);
   bool primed() const { return primed_; }
   const VitalParams& params() const { return p_; }
 
  private:
+  // observer == nullptr: the raw signals of s.
+  VitalInputs Step(double t_s, const VitalRawSample& s, const VitalRawSample* observer);
   VitalParams p_;
   bool primed_ = false;
   double t_prev_ = 0.0;
-  VitalRawSample prev_;
+  VitalRawSample prev_, prev_observer_;
   VitalInputs out_;  // last (smoothed) output
 };
 

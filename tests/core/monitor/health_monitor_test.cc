@@ -117,6 +117,7 @@ TEST(HealthMonitor, SteadyStateInitialisationHasNoTransient) {
 TEST(HealthMonitor, HeadingStepRaisesAlarmAndHealthFilterLags) {
   // Raw signals (no vital smoothing) so the lag measured is the health filter's alone.
   HealthMonitorParams raw;
+  raw.vitals = VitalParams::Paper();  // the raw-signal form this test was written for
   raw.vitals.accel_smoothing_s = raw.vitals.distance_rate_smoothing_s = 0.0;
   raw.vitals.heading_rate_smoothing_s = raw.vitals.voltage_rate_smoothing_s = 0.0;
   HealthMonitor m{raw};
@@ -205,7 +206,9 @@ TEST(HealthMonitor, SampleAndDerivativesDoNotAllocate) {
 #endif  // ROVERHM_COUNT_ALLOCATIONS
 
 TEST(HealthMonitor, CommonModeVoltageIgnoresHeadingCorrections) {
-  HealthMonitor m{HealthMonitorParams{}};
+  HealthMonitorParams paper;
+  paper.vitals = VitalParams::Paper();  // σ = 0.4 paper form, raw signals
+  HealthMonitor m{paper};
   Eigen::VectorXd x(m.StateSize());
   MonitorInputs in = Nominal(0.0);
   m.CalcInitialState(in, x);

@@ -16,9 +16,10 @@ constexpr double kHandTol = 1e-12;
 // Differences of exactly representable sample values: rounding only.
 constexpr double kRoundTol = 1e-9;
 
-// The differentiator tests below check the raw discrete signals: smoothing off.
+// The differentiator tests below check the raw discrete signals of the paper preset (kRaw
+// reference, gyro heading rate): smoothing off.
 VitalParams Raw() {
-  VitalParams p;
+  VitalParams p = VitalParams::Paper();
   p.accel_smoothing_s = p.distance_rate_smoothing_s = 0.0;
   p.heading_rate_smoothing_s = p.voltage_rate_smoothing_s = 0.0;
   return p;

@@ -2,7 +2,7 @@
 // a fault-free serpentine keeps H ≥ 0.8 after start-up (its planned turns read as nominal), a
 // 10° gyro offset at the paper's onset drops H by ≥ 0.15 within 2 s, and the paper preset
 // (monitor.vitals.reference: raw) reproduces the vitals and health the toolkit computed before
-// the reference existed (values from commit c274740's timeseries.csv of the straight test A).
+// the reference existed (values from the straight test A's timeseries.csv, see below).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -91,18 +91,20 @@ TEST(VitalsHealthRuns, PaperPresetReproducesThePreviousVitals) {
   c.monitor.vitals = VitalParams::Paper();
   const RunResult r = Simulate(c);
   ASSERT_TRUE(r.ok()) << r.BriefReport();
-  // t, signal a, ḋ, ψ̇, V̇, vital a, ḋ, ψ̇, V̇, H — straight A of `roverhm reproduce` at c274740.
+  // t, signal a, ḋ, ψ̇, V̇, vital a, ḋ, ψ̇, V̇, H — straight A of `roverhm reproduce` with
+  // reference: raw on main e8e886e (filtered navigation). At c274740 the raw path was checked
+  // byte-identical to the code before the reference existed on all six reproduce runs.
   const double expected[][10] = {
-      {0.5, 0.140115873, -0.131384078, 0.114869571, -1.34886282, 0.0619942798, 0.00968272914,
-       0.042933339, 0.996614892, 0.463064474},
-      {1.0, 0.0163925585, -0.192602046, 0.301426855, -0.535485276, 0.00348146435, 0.00286579115,
-       0.249172627, 0.59291135, 0.253825246},
-      {1.14, 0.00806445916, -0.18781121, 0.292342161, -0.454333233, 0.00284697693, 0.0031530588,
-       0.236408723, 0.476755378, 0.24153914},
-      {1.98, -0.00433011671, -0.253358486, 0.137878441, -0.345105349, 0.00270273582,
-       0.000851916534, 0.0601692778, 0.31259258, 0.54033685},
-      {2.98, 0.00387399076, -0.252572561, 0.0686620815, -0.115709648, 0.00269107327,
-       0.000865401501, 0.0172303852, 0.0435125007, 0.841234746}};
+      {0.5, 0.128175793, -0.12964238, 0.116005376, -1.39424337, 0.0525570286, 0.0100225203,
+       0.0437173005, 0.997705822, 0.470872945},
+      {1.0, 0.0216305763, -0.189079088, 0.304919133, -0.544687101, 0.00410149784, 0.00307435286,
+       0.254124657, 0.605361617, 0.252502267},
+      {1.16, 0.0115371765, -0.167383957, 0.293196762, -0.388901752, 0.00305907044, 0.00473664101,
+       0.23760186, 0.378293455, 0.237464835},
+      {1.98, 0.00375526256, -0.249601964, 0.134720035, -0.07435487, 0.00268825024,
+       0.000918326073, 0.0576372096, 0.0197276348, 0.542150394},
+      {2.98, 0.00363138953, -0.250551156, 0.0674095418, -0.0444534545, 0.00268539852,
+       0.000901072714, 0.0167068132, 0.00878433417, 0.866909237}};
   const Signal cols[] = {Signal::kSignalAccel,       Signal::kSignalDistanceRate,
                          Signal::kSignalHeadingRate, Signal::kSignalVoltageRate,
                          Signal::kVitalAccel,        Signal::kVitalDistanceRate,
@@ -120,7 +122,7 @@ TEST(VitalsHealthRuns, PaperPresetReproducesThePreviousVitals) {
     }
   }
   // The health minimum is still the paper's start-up spike (issue 14: 0.24 at t = 1.1 s).
-  EXPECT_NEAR(r.health_min, 0.24153914, 1e-3);
+  EXPECT_NEAR(r.health_min, 0.237464835, 1e-3);
 }
 
 }  // namespace

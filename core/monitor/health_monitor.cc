@@ -62,6 +62,7 @@ HealthMonitorParams MonitorPreset(const std::string& name) {
   p.heading_threshold = ThresholdParams::PaperFigureHeading();
   p.velocity_threshold = ThresholdParams::PaperFigureVelocity();
   p.actuator_residuals = false;
+  p.vitals = VitalParams::Paper();  // the raw vitals with the paper's σ, k, x0
   return p;
 }
 

@@ -90,7 +90,8 @@ struct HealthMonitorParams {
 
 // "default": the struct's defaults. "paper": the paper's literal monitor — heading and velocity
 // thresholds with the HPF fed the residual (Fig. 5) and κ = 1 (PaperFigureHeading/Velocity), no
-// actuator residuals. Throws std::invalid_argument for another name.
+// actuator residuals, the raw vitals (VitalParams::Paper()). Throws std::invalid_argument for
+// another name.
 HealthMonitorParams MonitorPreset(const std::string& name);
 
 // Measured and derived signals at one sample.

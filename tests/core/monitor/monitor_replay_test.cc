@@ -53,7 +53,10 @@ MonitorInputs Inputs(double t) {
 }
 
 HealthMonitorParams SecondOrderParams() {
+  // One block of each input kind: heading fed its residual (the paper figure's wiring, pinned
+  // explicitly now that the default is the command), velocity fed its command.
   HealthMonitorParams p;
+  p.heading_threshold.input = ThresholdInput::kResidual;
   p.heading_threshold.hpf = FilterSpec::HighPass(2, 0.4, 0.8);
   p.heading_threshold.lpf = FilterSpec::LowPass(2, 1.5, 0.9);
   p.velocity_threshold.input = ThresholdInput::kCommand;
@@ -215,24 +218,30 @@ TEST(ThresholdReplay, EqualsThresholdBlockDrivenWithFilterZoh) {
 // The LPF is linear with unit DC gain and starts at rest, so the constant c passes through it
 // unchanged at every sample: ΔR_tol,k(c) = c + ΔR_tol,k(0) (with kZero: c(1 − e^{−t/τ})).
 TEST(ThresholdReplay, ConstantComponentAddsExactly) {
-  ThresholdParams p = ThresholdParams::VelocityDefaults();
-  p.lpf = FilterSpec::LowPass(2, 1.0, 0.6);  // underdamped: overshoots a step, not a constant
-  std::vector<double> r, h;
-  for (int k = 0; k < 500; ++k) {
-    const MonitorInputs in = Inputs(0.02 * k);
-    r.push_back(in.velocity_residual_m_s + (k > 250 ? 0.05 : 0.0));
-    h.push_back(0.5 + 0.4 * std::sin(0.01 * k));
+  for (ThresholdInput input : {ThresholdInput::kResidual, ThresholdInput::kCommand}) {
+    ThresholdParams p = ThresholdParams::VelocityDefaults();
+    p.input = input;
+    p.lpf = FilterSpec::LowPass(2, 1.0, 0.6);  // underdamped: overshoots a step, not a constant
+    std::vector<double> r, u, h;
+    for (int k = 0; k < 500; ++k) {
+      const MonitorInputs in = Inputs(0.02 * k);
+      r.push_back(in.velocity_residual_m_s + (k > 250 ? 0.05 : 0.0));
+      u.push_back(in.velocity_command_m_s);
+      h.push_back(0.5 + 0.4 * std::sin(0.01 * k));
+    }
+    if (input == ThresholdInput::kResidual) u.clear();  // the command may be absent
+    std::vector<double> tol0, tolc;
+    p.c = 0.0;
+    ThresholdReplay(p, 0.02).CalcTolerances(r, u, h, tol0);
+    p.c = 0.037;
+    ThresholdReplay(p, 0.02).CalcTolerances(r, u, h, tolc);
+    for (size_t k = 0; k < r.size(); ++k)
+      EXPECT_NEAR(tolc[k] - tol0[k], 0.037, kRounding) << ToString(input) << " " << k;
+    std::vector<double> tolz;
+    ThresholdReplay(p, 0.02, FilterInit::kZero).CalcTolerances(r, u, h, tolz);
+    // kZero: the identity does not hold (so the test can fail).
+    EXPECT_GT(std::abs(tolz[1] - tolc[1]), 1e-3) << ToString(input);
   }
-  std::vector<double> tol0, tolc;
-  p.c = 0.0;
-  ThresholdReplay(p, 0.02).CalcTolerances(r, {}, h, tol0);
-  p.c = 0.037;
-  ThresholdReplay(p, 0.02).CalcTolerances(r, {}, h, tolc);
-  for (size_t k = 0; k < r.size(); ++k) EXPECT_NEAR(tolc[k] - tol0[k], 0.037, kRounding) << k;
-  std::vector<double> tolz;
-  ThresholdReplay(p, 0.02, FilterInit::kZero).CalcTolerances(r, {}, h, tolz);
-  // kZero: the identity does not hold (so the test can fail).
-  EXPECT_GT(std::abs(tolz[1] - tolc[1]), 1e-3);
 }
 
 TEST(ScaledThresholds, FirstAlarmsAndCriticalScaleByHand) {

@@ -55,10 +55,9 @@ if want motor_failure_1s; then
   step motor_failure_1s
   base=results/montecarlo/motor_failure_1s
   "$R" montecarlo studies/montecarlo/motor_failure_1s.yaml --out "$base/defaults" --force --quiet
-  "$R" montecarlo studies/montecarlo/motor_failure_1s.yaml --out "$base/command_input" --force --quiet \
-      --config studies/montecarlo/thresholds_command_input.yaml
-  "$R" montecarlo studies/montecarlo/motor_failure_1s.yaml --out "$base/command_input_heading" --force \
-      --quiet --config studies/montecarlo/thresholds_command_input_heading.yaml
+  "$R" montecarlo studies/montecarlo/motor_failure_1s.yaml --out "$base/paper_preset" --force --quiet \
+      --config studies/montecarlo/paper_preset.yaml
+  rm -rf "$base/command_input" "$base/command_input_heading"
   rm -f "$base"/*/study.sqlite*
 fi
 if want detectability; then

@@ -286,7 +286,7 @@ inline constexpr std::array<SignalSpec, kSignalCount> kSignals = [] {
       {S::kEffortStaticAlarmRight, "static_alarm_effort_right", "", kMonitor, kScalar, kNoState,
        "1 when |R_effort_right| > the static effort level"},
       {S::kMonitorActive, "monitor_active", "", kMonitor, kScalar, kNoState,
-       "1 while the observer is on its mission: detection is scored there only"},
+       "1 while both rovers are on their missions: detection is scored there only"},
   }};
 }();
 

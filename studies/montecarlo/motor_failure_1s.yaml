@@ -1,13 +1,11 @@
-# Is test case C (motor failure) caught within 1 s of onset, on both residuals, without false
-# alarms? Issue 4 asks for it; results/paper/README.md shows the defaults do not deliver it.
+# Is test case C (motor failure) caught within 1 s of onset, without false alarms? The defaults
+# against the paper's literal monitor (studies/montecarlo/paper_preset.yaml).
 # The randomness of paper.yaml (terrain, start pose, soil, observer model error, any wheel and
 # onset), with a 1 s detection window: "detected" in the report means an alarm within 1 s of
 # onset. Fault-free groups give the false-alarm rate of the same thresholds.
 #   roverhm montecarlo studies/montecarlo/motor_failure_1s.yaml --out results/montecarlo/motor_failure_1s/defaults
 #   roverhm montecarlo studies/montecarlo/motor_failure_1s.yaml \
-#       --config studies/montecarlo/thresholds_command_input.yaml --out results/montecarlo/motor_failure_1s/command_input
-#   roverhm montecarlo studies/montecarlo/motor_failure_1s.yaml \
-#       --config studies/montecarlo/thresholds_command_input_heading.yaml --out results/montecarlo/motor_failure_1s/command_input_heading
+#       --config studies/montecarlo/paper_preset.yaml --out results/montecarlo/motor_failure_1s/paper_preset
 seed: 2026
 quick_runs: 3
 config: {monitor: {detection: {window_s: 1}}}

@@ -30,6 +30,8 @@ FilterInit ParseFilterInit(const std::string& s, const std::string& option) {
 void ThresholdParams::Validate(const std::string& name) const {
   if (!std::isfinite(c) || !(c >= 0)) ThrowInvalidField(name, "c", c, "finite >= 0");
   if (!std::isfinite(kappa) || !(kappa >= 0)) ThrowInvalidField(name, "kappa", kappa, "finite >= 0");
+  if (!std::isfinite(demand_gain) || !(demand_gain >= 0))
+    ThrowInvalidField(name, "demand_gain", demand_gain, "finite >= 0");
   if (hpf.kind != FilterKind::kHighPass)
     throw std::invalid_argument(name + ".hpf: must be a high-pass filter, got " + ToString(hpf.kind));
   if (lpf.kind != FilterKind::kLowPass)
@@ -39,7 +41,7 @@ void ThresholdParams::Validate(const std::string& name) const {
 }
 
 bool ThresholdParams::operator==(const ThresholdParams& o) const {
-  return c == o.c && kappa == o.kappa && hpf == o.hpf && lpf == o.lpf && input == o.input &&
+  return c == o.c && kappa == o.kappa && demand_gain == o.demand_gain && hpf == o.hpf && lpf == o.lpf && input == o.input &&
          unwrap_angle == o.unwrap_angle;
 }
 
@@ -123,7 +125,7 @@ ThresholdSample ThresholdBlock::OnSample(const Eigen::Ref<const Eigen::VectorXd>
   s.residual = residual;
   const double u = HpfInput(residual, command, held);
   s.th_c = p_.c;
-  s.th_d = std::abs(hpf_.Output(x.segment(0, nh), u));
+  s.th_d = p_.demand_gain * std::abs(hpf_.Output(x.segment(0, nh), u));
   s.th_l = p_.kappa * health * std::abs(residual);
   const double w = s.th_c + s.th_d + s.th_l;
   s.tolerance = lpf_.Output(x.segment(nh, nl), w);
@@ -144,7 +146,7 @@ void ThresholdBlock::CalcInitialState(double residual, double command, double he
   const double u = p_.input == ThresholdInput::kResidual ? residual : command;
   hpf_.CalcSteadyState(u, x.segment(0, nh));
   // At rest the HPF output is (DC gain 0)·u = 0, so w_0 = c + κ H_0 |R_0|.
-  const double th_d = std::abs(hpf_.Output(x.segment(0, nh), u));
+  const double th_d = p_.demand_gain * std::abs(hpf_.Output(x.segment(0, nh), u));
   const double w = p_.c + th_d + p_.kappa * health * std::abs(residual);
   lpf_.CalcSteadyState(w, x.segment(nh, nl));
 }

@@ -1,6 +1,8 @@
 // Adaptive threshold on one residual R (paper §V, Fig. 5; docs/model.md §7).
 //
-//   ΔR_tol = LPF( th_c + th_d + th_l ),   th_c = c,   th_d = |HPF(U)|,   th_l = κ·H·|R|
+//   ΔR_tol = LPF( th_c + th_d + th_l ),   th_c = c,   th_d = g·|HPF(U)|,   th_l = κ·H·|R|
+//
+// g (demand_gain) is this toolkit's: the paper's th_d is |HPF(U)| (g = 1).
 //
 // U is the high-pass input: R itself (kResidual, default — the paper's Fig. 5 wires R into the
 // HPF) or a command signal (kCommand — the paper's text says "the input, U"). H is the filtered
@@ -55,6 +57,7 @@ FilterInit ParseFilterInit(const std::string& s, const std::string& option);
 struct ThresholdParams {
   double c = 0.0;         // th_c ≥ 0, in the residual's unit (rad or m/s); paper gives none
   double kappa = 1.0;     // κ ≥ 0, gain of th_l (dimensionless)
+  double demand_gain = 1.0;  // g ≥ 0, gain of th_d (residual unit per unit of U)
   FilterSpec hpf = FilterSpec::HighPass(1, 0.5);  // must be high-pass
   FilterSpec lpf = FilterSpec::LowPass(1, 1.0);   // must be low-pass
   ThresholdInput input = ThresholdInput::kResidual;

@@ -24,6 +24,7 @@ void ReadThreshold(YamlMap& parent, const char* key, ThresholdParams& t) {
   YamlMap m = parent.Child(key);
   m.Read("c", t.c, 0.0);
   m.Read("kappa", t.kappa, 0.0);
+  m.Read("demand_gain", t.demand_gain, 0.0);
   std::string input = ToString(t.input);
   m.Read("input", input, {"residual", "command"});
   t.input = ParseThresholdInput(input, m.path() + ".input");
@@ -166,6 +167,7 @@ std::string WriteHealthMonitorParams(const HealthMonitorParams& p, int indent) {
     os << i0 << key << ":\n"
        << i1 << "c: " << RoundTripText(t.c) << "\n"
        << i1 << "kappa: " << RoundTripText(t.kappa) << "\n"
+       << i1 << "demand_gain: " << RoundTripText(t.demand_gain) << "\n"
        << i1 << "input: " << ToString(t.input) << "\n"
        << i1 << "unwrap_angle: " << (t.unwrap_angle ? "true" : "false") << "\n";
     filter("hpf", t.hpf);

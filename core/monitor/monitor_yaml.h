@@ -34,6 +34,7 @@
 //                                      # ThresholdParams, adaptive_threshold.h)
 //     c: 0.01745                       # th_c ≥ 0, the residual's unit (rad, m/s, rad/s, A, V)
 //     kappa: 0.3                       # κ ≥ 0
+//     demand_gain: 1                   # g ≥ 0: th_d = g·|HPF(U)| (heading default 0.1)
 //     input: command                   # residual | command (HPF input U)
 //     unwrap_angle: true               # unwrap the HPF input (heading only by default)
 //     hpf: {order: 1, cutoff_hz: 0.5, damping: 0.7071}   # order 1|2, f > 0, ζ > 0

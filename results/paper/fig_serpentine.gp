@@ -10,7 +10,7 @@ set yrange [*:*]
 set yrange [0:20]
 set ytics 2
 set format y '%.0f'
-set xrange [-4:6]
+set xrange [-4:8]
 set xtics 2
 set format x '%.0f'
 set title 'Rover paths and waypoints'
@@ -31,7 +31,7 @@ set yrange [*:*]
 set yrange [0:40]
 set ytics 5
 set format y '%.0f'
-set xrange [0:111.18]
+set xrange [0:112.04]
 set xtics 10
 set format x '%.0f'
 set title 'Test case B: heading residual (serpentine)'
@@ -43,13 +43,11 @@ set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
 set arrow 2 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 set arrow 3 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 4 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 101)', \
+plot 'results/paper/fig_serpentine.dat' index 4 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 100)', \
      'results/paper/fig_serpentine.dat' index 5 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
      'results/paper/fig_serpentine.dat' index 6 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 7 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold (clipped; peak 106)', \
-     'results/paper/fig_serpentine.dat' index 8 using 1:2 with lines linewidth 4 linecolor rgb '#d62728' notitle, \
-     'results/paper/fig_serpentine.dat' index 9 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#d62728' notitle, \
-     'results/paper/fig_serpentine.dat' index 10 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+     'results/paper/fig_serpentine.dat' index 7 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 8 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
      keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.00 s', \
      keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 5.00 s'
@@ -58,10 +56,10 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.35]
-set ytics 0.05
-set format y '%.2f'
-set xrange [0:111.18]
+set yrange [0:0.275]
+set ytics 0.025
+set format y '%.3f'
+set xrange [0:112.04]
 set xtics 10
 set format x '%.0f'
 set title 'Test case B: velocity residual (serpentine)'
@@ -71,12 +69,14 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 11 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
-     'results/paper/fig_serpentine.dat' index 12 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
-     'results/paper/fig_serpentine.dat' index 13 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+set arrow 2 from 14.92, graph 0 to 14.92, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 3 from 65.82, graph 0 to 65.82, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+plot 'results/paper/fig_serpentine.dat' index 9 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
+     'results/paper/fig_serpentine.dat' index 10 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 11 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor bgnd title 'no adaptive alarm', \
-     keyentry with lines linecolor bgnd title 'no static alarm'
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 14.92 s', \
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 65.82 s'
 unset logscale
 unset label
 unset arrow
@@ -95,9 +95,9 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 14 using 1:2 with lines linecolor rgb '#2ca02c' dashtype 1 title 'A: no fault', \
-     'results/paper/fig_serpentine.dat' index 15 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title 'B: gyro offset 10 deg at 5 s', \
-     'results/paper/fig_serpentine.dat' index 16 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'C: front-left motor failure at 5 s', \
+plot 'results/paper/fig_serpentine.dat' index 12 using 1:2 with lines linecolor rgb '#2ca02c' dashtype 1 title 'A: no fault', \
+     'results/paper/fig_serpentine.dat' index 13 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title 'B: gyro offset 10 deg at 5 s', \
+     'results/paper/fig_serpentine.dat' index 14 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'C: front-left motor failure at 5 s', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset (B, C) 5.00 s'
 unset logscale
 unset label
@@ -117,24 +117,22 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 15.02, graph 0 to 15.02, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 2 from 5.64, graph 0 to 5.64, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 set arrow 3 from 14.88, graph 0 to 14.88, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 17 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 180)', \
-     'results/paper/fig_serpentine.dat' index 18 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 19 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 20 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold (clipped; peak 137)', \
-     'results/paper/fig_serpentine.dat' index 21 using 1:2 with lines linewidth 4 linecolor rgb '#d62728' notitle, \
-     'results/paper/fig_serpentine.dat' index 22 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#d62728' notitle, \
-     'results/paper/fig_serpentine.dat' index 23 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+plot 'results/paper/fig_serpentine.dat' index 15 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 180)', \
+     'results/paper/fig_serpentine.dat' index 16 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
+     'results/paper/fig_serpentine.dat' index 17 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
+     'results/paper/fig_serpentine.dat' index 18 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 19 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 15.02 s', \
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.64 s', \
      keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 14.88 s'
 unset logscale
 unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.3]
+set yrange [0:0.35]
 set ytics 0.05
 set format y '%.2f'
 set xrange [0:130]
@@ -147,14 +145,14 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 40.4, graph 0 to 40.4, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 40.42, graph 0 to 40.42, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 24 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
-     'results/paper/fig_serpentine.dat' index 25 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
-     'results/paper/fig_serpentine.dat' index 26 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+set arrow 2 from 5.28, graph 0 to 5.28, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 3 from 40.38, graph 0 to 40.38, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+plot 'results/paper/fig_serpentine.dat' index 20 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
+     'results/paper/fig_serpentine.dat' index 21 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 22 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 40.40 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 40.42 s'
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.28 s', \
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 40.38 s'
 unset multiplot
 set terminal svg size 1800,1000 noenhanced dynamic font 'Sans,10'
 set output 'results/paper/fig_serpentine.svg'
@@ -167,7 +165,7 @@ set yrange [*:*]
 set yrange [0:20]
 set ytics 2
 set format y '%.0f'
-set xrange [-4:6]
+set xrange [-4:8]
 set xtics 2
 set format x '%.0f'
 set title 'Rover paths and waypoints'
@@ -188,7 +186,7 @@ set yrange [*:*]
 set yrange [0:40]
 set ytics 5
 set format y '%.0f'
-set xrange [0:111.18]
+set xrange [0:112.04]
 set xtics 10
 set format x '%.0f'
 set title 'Test case B: heading residual (serpentine)'
@@ -200,13 +198,11 @@ set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
 set arrow 2 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 set arrow 3 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 4 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 101)', \
+plot 'results/paper/fig_serpentine.dat' index 4 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 100)', \
      'results/paper/fig_serpentine.dat' index 5 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
      'results/paper/fig_serpentine.dat' index 6 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 7 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold (clipped; peak 106)', \
-     'results/paper/fig_serpentine.dat' index 8 using 1:2 with lines linewidth 4 linecolor rgb '#d62728' notitle, \
-     'results/paper/fig_serpentine.dat' index 9 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#d62728' notitle, \
-     'results/paper/fig_serpentine.dat' index 10 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+     'results/paper/fig_serpentine.dat' index 7 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 8 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
      keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.00 s', \
      keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 5.00 s'
@@ -215,10 +211,10 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.35]
-set ytics 0.05
-set format y '%.2f'
-set xrange [0:111.18]
+set yrange [0:0.275]
+set ytics 0.025
+set format y '%.3f'
+set xrange [0:112.04]
 set xtics 10
 set format x '%.0f'
 set title 'Test case B: velocity residual (serpentine)'
@@ -228,12 +224,14 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 11 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
-     'results/paper/fig_serpentine.dat' index 12 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
-     'results/paper/fig_serpentine.dat' index 13 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+set arrow 2 from 14.92, graph 0 to 14.92, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 3 from 65.82, graph 0 to 65.82, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+plot 'results/paper/fig_serpentine.dat' index 9 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
+     'results/paper/fig_serpentine.dat' index 10 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 11 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor bgnd title 'no adaptive alarm', \
-     keyentry with lines linecolor bgnd title 'no static alarm'
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 14.92 s', \
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 65.82 s'
 unset logscale
 unset label
 unset arrow
@@ -252,9 +250,9 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 14 using 1:2 with lines linecolor rgb '#2ca02c' dashtype 1 title 'A: no fault', \
-     'results/paper/fig_serpentine.dat' index 15 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title 'B: gyro offset 10 deg at 5 s', \
-     'results/paper/fig_serpentine.dat' index 16 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'C: front-left motor failure at 5 s', \
+plot 'results/paper/fig_serpentine.dat' index 12 using 1:2 with lines linecolor rgb '#2ca02c' dashtype 1 title 'A: no fault', \
+     'results/paper/fig_serpentine.dat' index 13 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title 'B: gyro offset 10 deg at 5 s', \
+     'results/paper/fig_serpentine.dat' index 14 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'C: front-left motor failure at 5 s', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset (B, C) 5.00 s'
 unset logscale
 unset label
@@ -274,24 +272,22 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 15.02, graph 0 to 15.02, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 2 from 5.64, graph 0 to 5.64, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 set arrow 3 from 14.88, graph 0 to 14.88, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 17 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 180)', \
-     'results/paper/fig_serpentine.dat' index 18 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 19 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 20 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold (clipped; peak 137)', \
-     'results/paper/fig_serpentine.dat' index 21 using 1:2 with lines linewidth 4 linecolor rgb '#d62728' notitle, \
-     'results/paper/fig_serpentine.dat' index 22 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#d62728' notitle, \
-     'results/paper/fig_serpentine.dat' index 23 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+plot 'results/paper/fig_serpentine.dat' index 15 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 180)', \
+     'results/paper/fig_serpentine.dat' index 16 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
+     'results/paper/fig_serpentine.dat' index 17 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
+     'results/paper/fig_serpentine.dat' index 18 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 19 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 15.02 s', \
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.64 s', \
      keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 14.88 s'
 unset logscale
 unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.3]
+set yrange [0:0.35]
 set ytics 0.05
 set format y '%.2f'
 set xrange [0:130]
@@ -304,13 +300,13 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 40.4, graph 0 to 40.4, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 40.42, graph 0 to 40.42, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 24 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
-     'results/paper/fig_serpentine.dat' index 25 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
-     'results/paper/fig_serpentine.dat' index 26 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+set arrow 2 from 5.28, graph 0 to 5.28, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 3 from 40.38, graph 0 to 40.38, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+plot 'results/paper/fig_serpentine.dat' index 20 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
+     'results/paper/fig_serpentine.dat' index 21 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 22 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 40.40 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 40.42 s'
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.28 s', \
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 40.38 s'
 unset multiplot
 unset output

@@ -28,10 +28,10 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:40]
+set yrange [0:35]
 set ytics 5
 set format y '%.0f'
-set xrange [0:50.04]
+set xrange [0:50.06]
 set xtics 5
 set format x '%.0f'
 set title 'Test case B: heading residual (straight)'
@@ -54,10 +54,10 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.35]
-set ytics 0.05
-set format y '%.2f'
-set xrange [0:50.04]
+set yrange [0:0.275]
+set ytics 0.025
+set format y '%.3f'
+set xrange [0:50.06]
 set xtics 5
 set format x '%.0f'
 set title 'Test case B: velocity residual (straight)'
@@ -81,7 +81,7 @@ set yrange [*:*]
 set yrange [0:1]
 set ytics 0.1
 set format y '%.1f'
-set xrange [0:50.04]
+set xrange [0:50.06]
 set xtics 5
 set format x '%.0f'
 set title 'Rover health H (straight)'
@@ -100,10 +100,10 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:6]
-set ytics 0.5
-set format y '%.1f'
-set xrange [0:49.18]
+set yrange [0:9]
+set ytics 1
+set format y '%.0f'
+set xrange [0:49.24]
 set xtics 5
 set format x '%.0f'
 set title 'Test case C: heading residual (straight)'
@@ -113,21 +113,22 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
+set arrow 2 from 5.56, graph 0 to 5.56, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 plot 'results/paper/fig_straight.dat' index 13 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_straight.dat' index 14 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_straight.dat' index 15 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor bgnd title 'no adaptive alarm', \
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.56 s', \
      keyentry with lines linecolor bgnd title 'no static alarm'
 unset logscale
 unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.24]
-set ytics 0.02
+set yrange [0:0.11]
+set ytics 0.01
 set format y '%.2f'
-set xrange [0:49.18]
+set xrange [0:49.24]
 set xtics 5
 set format x '%.0f'
 set title 'Test case C: velocity residual (straight)'
@@ -137,11 +138,12 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
+set arrow 2 from 5.28, graph 0 to 5.28, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 plot 'results/paper/fig_straight.dat' index 16 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_straight.dat' index 17 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_straight.dat' index 18 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor bgnd title 'no adaptive alarm', \
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.28 s', \
      keyentry with lines linecolor bgnd title 'no static alarm'
 unset multiplot
 set terminal svg size 1800,1000 noenhanced dynamic font 'Sans,10'
@@ -173,10 +175,10 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:40]
+set yrange [0:35]
 set ytics 5
 set format y '%.0f'
-set xrange [0:50.04]
+set xrange [0:50.06]
 set xtics 5
 set format x '%.0f'
 set title 'Test case B: heading residual (straight)'
@@ -199,10 +201,10 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.35]
-set ytics 0.05
-set format y '%.2f'
-set xrange [0:50.04]
+set yrange [0:0.275]
+set ytics 0.025
+set format y '%.3f'
+set xrange [0:50.06]
 set xtics 5
 set format x '%.0f'
 set title 'Test case B: velocity residual (straight)'
@@ -226,7 +228,7 @@ set yrange [*:*]
 set yrange [0:1]
 set ytics 0.1
 set format y '%.1f'
-set xrange [0:50.04]
+set xrange [0:50.06]
 set xtics 5
 set format x '%.0f'
 set title 'Rover health H (straight)'
@@ -245,10 +247,10 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:6]
-set ytics 0.5
-set format y '%.1f'
-set xrange [0:49.18]
+set yrange [0:9]
+set ytics 1
+set format y '%.0f'
+set xrange [0:49.24]
 set xtics 5
 set format x '%.0f'
 set title 'Test case C: heading residual (straight)'
@@ -258,21 +260,22 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
+set arrow 2 from 5.56, graph 0 to 5.56, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 plot 'results/paper/fig_straight.dat' index 13 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_straight.dat' index 14 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_straight.dat' index 15 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor bgnd title 'no adaptive alarm', \
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.56 s', \
      keyentry with lines linecolor bgnd title 'no static alarm'
 unset logscale
 unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.24]
-set ytics 0.02
+set yrange [0:0.11]
+set ytics 0.01
 set format y '%.2f'
-set xrange [0:49.18]
+set xrange [0:49.24]
 set xtics 5
 set format x '%.0f'
 set title 'Test case C: velocity residual (straight)'
@@ -282,11 +285,12 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
+set arrow 2 from 5.28, graph 0 to 5.28, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 plot 'results/paper/fig_straight.dat' index 16 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_straight.dat' index 17 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_straight.dat' index 18 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor bgnd title 'no adaptive alarm', \
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.28 s', \
      keyentry with lines linecolor bgnd title 'no static alarm'
 unset multiplot
 unset output

@@ -38,6 +38,9 @@ TEST(RunTrace, ReplayFromLoggedSignalsReproducesTheMonitor) {
   HealthMonitorParams p;
   p.health.mode = HealthMode::kMonotone;
   p.vitals.gaussian_form = GaussianForm::kNormalised;  // the form calibration fits
+  // The trace's fault is on the gyro yaw rate (Inputs): read ψ̇ from the gyro, not from the
+  // differenced heading (the observer-referenced default), so that σ_ψ̇ sees the fault.
+  p.vitals.heading_rate_source = HeadingRateSource::kGyro;
   MonitorReplay monitor(p);
   RunTrace trace;
   trace.onset_s = 6.0;

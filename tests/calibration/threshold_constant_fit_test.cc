@@ -89,11 +89,17 @@ TEST(FitThresholdConstant, RecoversTheScaledResidualQuantile) {
 
 TEST(FitThresholdConstant, EnvelopeKeepsNominalRunsAlarmFreeByTheMargin) {
   const std::vector<RunTrace> runs = NoiseRuns(8, 1500, 0.3, 5);
-  HealthMonitorParams p;  // default thresholds: κ = 1, HPF on the residual, heading unwrapped
+  // Both wirings: the defaults (HPF on the command, κ = 0.3) and the paper figure's (HPF on the
+  // residual, κ = 1); heading unwrapped in both.
+  HealthMonitorParams paper;
+  paper.heading_threshold = ThresholdParams::PaperFigureHeading();
+  paper.velocity_threshold = ThresholdParams::PaperFigureVelocity();
   ThresholdConstantFitOptions o;
   o.quantile = 1.0;
   o.margin = 0.2;
+  for (const HealthMonitorParams& p : {HealthMonitorParams{}, paper})
   for (ResidualFamily channel : {ResidualFamily::kHeading, ResidualFamily::kVelocity}) {
+    SCOPED_TRACE(std::string(ToString(p.Threshold(channel).input)) + " " + ToString(channel));
     const ThresholdConstantFit fit = FitThresholdConstant(runs, p, channel, o);
     ASSERT_GT(fit.c, 0.0);
     EXPECT_EQ(fit.coverage, 1.0);
@@ -107,8 +113,9 @@ TEST(FitThresholdConstant, EnvelopeKeepsNominalRunsAlarmFreeByTheMargin) {
       for (const RunTrace& r : runs) {
         std::vector<double> tol;
         const auto& res = heading ? r.heading_residual : r.velocity_residual;
+        const auto& cmd = heading ? r.heading_command : r.velocity_command;
         ThresholdReplay(tp, r.sample_period_s)
-            .CalcTolerances(res, {}, ReplayTraceHealth(r, p), tol);
+            .CalcTolerances(res, cmd, ReplayTraceHealth(r, p), tol);
         s = std::max(s, CalcCriticalScale(r.t_s, res, tol, r.active, r.onset_s));
       }
       return s;  // max |R|/ΔR_tol over the nominal samples

@@ -82,17 +82,14 @@ std::vector<bool> AlarmSeries(const RunTrace& r, const HealthMonitorParams& p, D
   return alarm;
 }
 
-TEST(TraceScorer, AgreesWithEvaluateDetectionOnReplayedAlarmSeries) {
-  const std::vector<RunTrace> runs = MixedRuns(30, 2);
-  HealthMonitorParams p;  // tight thresholds, so that some runs false-alarm
-  p.heading_threshold.c = 0.02;
-  p.heading_threshold.kappa = 0.3;
-  p.velocity_threshold.lpf = FilterSpec::LowPass(2, 2.0, 0.5);  // exercise an order-2 LPF
-  p.heading_static.level = 0.035;
-  p.velocity_static.level = 0.012;
+// Scorer against EvaluateDetection on the replayed alarm series for one candidate; both outcomes
+// (false alarm and none) must occur so that the comparison covers them.
+void ExpectScorerAgrees(const std::vector<RunTrace>& runs, const HealthMonitorParams& p,
+                        const std::string& label) {
   const TraceScorer scorer(runs, p);
   for (DetectorKind d :
        {DetectorKind::kAdaptive, DetectorKind::kStatic, DetectorKind::kAdaptiveOrStatic}) {
+    SCOPED_TRACE(label + " " + ToString(d));
     ScoringWorkspace ws;
     const CandidateScore score = scorer.Score(p, d, ws);
     long fa = 0, detected = 0, faulty = 0;
@@ -102,7 +99,7 @@ TEST(TraceScorer, AgreesWithEvaluateDetectionOnReplayedAlarmSeries) {
       const std::optional<double> onset =
           r.fault_free() ? std::nullopt : std::optional<double>(r.onset_s);
       const DetectionResult e = EvaluateDetection(r.t_s, AlarmSeries(r, p, d), onset, p.detection);
-      EXPECT_EQ(ws.critical_scale[i] > 1.0, e.false_alarm) << ToString(d) << " run " << i;
+      EXPECT_EQ(ws.critical_scale[i] > 1.0, e.false_alarm) << "run " << i;
       fa += e.false_alarm;
       if (!onset) {
         EXPECT_TRUE(std::isnan(ws.delay_s[i]));
@@ -111,20 +108,41 @@ TEST(TraceScorer, AgreesWithEvaluateDetectionOnReplayedAlarmSeries) {
       ++faulty;
       detected += e.detected;
       const double expected = e.detected ? e.detection_delay_s : p.detection.window_s;
-      EXPECT_NEAR(ws.delay_s[i], expected, 1e-12) << ToString(d) << " run " << i;
+      EXPECT_NEAR(ws.delay_s[i], expected, 1e-12) << "run " << i;
       delay_sum += expected;
     }
-    EXPECT_EQ(score.runs, 30);
+    const long n = static_cast<long>(runs.size());
+    EXPECT_EQ(score.runs, n);
     EXPECT_EQ(score.faulty_runs, faulty);
     EXPECT_EQ(score.false_alarm_runs, fa);
     EXPECT_EQ(score.detected_runs, detected);
     EXPECT_NEAR(score.mean_delay_s, delay_sum / faulty, 1e-12);
-    EXPECT_DOUBLE_EQ(score.false_alarm_interval.upper, WilsonScoreInterval(fa, 30).upper);
-    // Both outcomes occur, so the comparison covers them.
-    EXPECT_GT(fa, 0) << ToString(d);
-    EXPECT_LT(fa, 30) << ToString(d);
-    EXPECT_GT(detected, 0) << ToString(d);
+    EXPECT_DOUBLE_EQ(score.false_alarm_interval.upper, WilsonScoreInterval(fa, n).upper);
+    EXPECT_GT(fa, 0);
+    EXPECT_LT(fa, n);
+    EXPECT_GT(detected, 0);
   }
+}
+
+TEST(TraceScorer, AgreesWithEvaluateDetectionOnReplayedAlarmSeries) {
+  const std::vector<RunTrace> runs = MixedRuns(30, 2);
+  // The paper figure's wiring (U = R) with tight constants, so that some runs false-alarm.
+  HealthMonitorParams p;
+  p.heading_threshold = ThresholdParams::PaperFigureHeading();
+  p.velocity_threshold = ThresholdParams::PaperFigureVelocity();
+  p.heading_threshold.c = 0.02;
+  p.heading_threshold.kappa = 0.3;
+  p.velocity_threshold.lpf = FilterSpec::LowPass(2, 2.0, 0.5);  // exercise an order-2 LPF
+  p.heading_static.level = 0.035;
+  p.velocity_static.level = 0.012;
+  ExpectScorerAgrees(runs, p, "residual input");
+  // The default wiring (U = the command): no th_d on these constant commands, so a wider c.
+  HealthMonitorParams q;
+  q.heading_threshold.c = 0.03;
+  q.velocity_threshold.lpf = FilterSpec::LowPass(2, 2.0, 0.5);
+  q.heading_static.level = 0.035;
+  q.velocity_static.level = 0.012;
+  ExpectScorerAgrees(runs, q, "command input");
 }
 
 TEST(TraceScorer, StaticDetectorAndCriticalScaleByHand) {
@@ -205,8 +223,15 @@ TEST(TraceScorer, NoAllocationPerSampleOrPerRun) {
   const long m1 = g_mallocs.load();
   b.Score(p, DetectorKind::kAdaptiveOrStatic, wb);
   const long m2 = g_mallocs.load();
+  // Score validates the candidate first; HealthMonitorParams::Validate builds its field-name
+  // strings ("monitor.<family>_threshold", …) for every residual family and allocates a fixed
+  // amount per candidate. The bound is on what Score itself allocates besides that.
+  p.Validate();
+  const long v0 = g_mallocs.load();
+  p.Validate();
+  const long validate_mallocs = g_mallocs.load() - v0;
   EXPECT_EQ(m2 - m1, m1 - m0);
-  EXPECT_LT(m1 - m0, 50);
+  EXPECT_LT(m1 - m0 - validate_mallocs, 50);
   // The counter works (so the assertions above can fail).
   std::vector<double>* probe = new std::vector<double>(8);
   EXPECT_GT(g_mallocs.load(), m2);

@@ -208,10 +208,11 @@ TEST(MissionRunner, FilteredNavigationCompletesTheMissionsWithFewerSteps) {
   // noise cause, so CVODE restarts into smoother intervals: fewer steps on the same mission.
   // (Alarms are not asserted here: the thresholds were set for the raw loop.)
   for (MissionKind kind : {MissionKind::kStraight, MissionKind::kSerpentine}) {
-    RunConfig raw;
-    raw.mission = MakeMission(kind);
-    RunConfig filtered = raw;
-    filtered.navigation.mode = NavigationMode::kFiltered;
+    RunConfig filtered;  // navigation filtered by default
+    filtered.mission = MakeMission(kind);
+    ASSERT_EQ(filtered.navigation.mode, NavigationMode::kFiltered);
+    RunConfig raw = filtered;
+    raw.navigation.mode = NavigationMode::kRaw;
     const RunResult a = Simulate(raw), b = Simulate(filtered);
     ASSERT_TRUE(a.ok() && b.ok()) << a.BriefReport() << " / " << b.BriefReport();
     EXPECT_TRUE(b.outcome.completed) << ToString(kind) << ": " << b.BriefReport();

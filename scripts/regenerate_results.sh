@@ -5,13 +5,13 @@
 # numbers. It needs the Release build (bash scripts/main.sh builds it). On the 2-core
 # development machine it takes about 45 minutes (plus 10-25 for bench --tolerance and ~10-20
 # for detectability); `--only NAME[,NAME...]` runs a subset: paper, accuracy, calibration,
-# tuning, identification, montecarlo, motor_failure_1s, detectability, bench.
+# tuning, identification, montecarlo, detectability, bench.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 R=./build/roverhm
 [ -x "$R" ] || { echo "regenerate_results: $R not built (run bash scripts/main.sh first)" >&2; exit 1; }
 only="${2:-}"
-[ "${1:-}" = "--only" ] || only="paper,accuracy,calibration,tuning,identification,montecarlo,motor_failure_1s,detectability,bench"
+[ "${1:-}" = "--only" ] || only="paper,accuracy,calibration,tuning,identification,montecarlo,detectability,bench"
 want() { [[ ",$only," == *",$1,"* ]]; }
 step() { echo "== $1 ($(date +%H:%M:%S))"; }
 
@@ -50,15 +50,6 @@ if want montecarlo; then
   step montecarlo
   "$R" montecarlo studies/montecarlo/paper.yaml --force --quiet
   rm -f results/montecarlo/paper/study.sqlite*
-fi
-if want motor_failure_1s; then
-  step motor_failure_1s
-  base=results/montecarlo/motor_failure_1s
-  "$R" montecarlo studies/montecarlo/motor_failure_1s.yaml --out "$base/defaults" --force --quiet
-  "$R" montecarlo studies/montecarlo/motor_failure_1s.yaml --out "$base/paper_preset" --force --quiet \
-      --config studies/montecarlo/paper_preset.yaml
-  rm -rf "$base/command_input" "$base/command_input_heading"
-  rm -f "$base"/*/study.sqlite*
 fi
 if want detectability; then
   step detectability

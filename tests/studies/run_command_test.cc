@@ -140,7 +140,20 @@ TEST(Summary, CarriesTheRequiredFields) {
   EXPECT_TRUE(j["health"].contains("min"));
   EXPECT_TRUE(j["health"].contains("min_time_s"));
   EXPECT_EQ(j["config"]["faults"][0]["type"], "gyro-offset");
-  EXPECT_EQ(j["config"]["monitor"]["vitals"]["sigma_accel"], 0.4);
+  // The configuration is written resolved: the default σ_a of the observer-referenced vitals.
+  EXPECT_EQ(j["config"]["monitor"]["vitals"]["sigma_accel"], VitalParams{}.sigma_accel);
+  EXPECT_EQ(j["config"]["monitor"]["preset"], "default");
+  // Every channel, every family of several channels and "any"; the isolation object.
+  for (int ch = 0; ch < kResidualChannelCount; ++ch)
+    for (const char* kind : {"adaptive", "static"})
+      EXPECT_TRUE(j["detection"][ChannelName(ch)][kind].contains("first_alarm_s")) << ChannelName(ch) << " " << kind;
+  for (const char* family : {"wheel_speed", "motor_current", "effort", "any"})
+    EXPECT_TRUE(j["detection"][family]["adaptive"].contains("false_alarm")) << family;
+  EXPECT_NEAR(j["detection"]["any"]["adaptive"]["first_alarm_s"].get<double>(), 3.0, 1e-9);
+  EXPECT_EQ(j["isolation"]["fault"], "gyro-offset");
+  EXPECT_TRUE(j["isolation"]["wheel"].is_null());
+  EXPECT_TRUE(j["isolation"]["side"].is_null());
+  EXPECT_NEAR(j["isolation"]["time_s"].get<double>(), 3.0, 1e-9);
 }
 
 using ::testing::HasSubstr;

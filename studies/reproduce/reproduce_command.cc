@@ -225,15 +225,17 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
       "Detection window " + Fmt(cases.front().config.monitor.detection.window_s, "%.3g") +
       " s after the onset.\n\n"
       "| mission | case | outcome | time [s] | heading adaptive: verdict (first alarm [s] / delay [s]) | "
-      "heading static | velocity adaptive | velocity static | min health (t [s]) | min health after onset (t [s]) |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n";
+      "heading static | velocity adaptive | velocity static | any residual adaptive | isolation | "
+      "min health (t [s]) | min health after onset (t [s]) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string csv =
       "mission,case,completed,time_s,heading_adaptive_first_alarm_s,heading_adaptive_delay_s,"
       "heading_adaptive_false_alarm,heading_static_first_alarm_s,heading_static_delay_s,"
       "heading_static_false_alarm,velocity_adaptive_first_alarm_s,velocity_adaptive_delay_s,"
       "velocity_adaptive_false_alarm,velocity_static_first_alarm_s,velocity_static_delay_s,"
       "velocity_static_false_alarm,health_min,health_min_time_s,health_min_after_onset,"
-      "health_min_after_onset_time_s,status\n";
+      "health_min_after_onset_time_s,any_adaptive_first_alarm_s,any_adaptive_delay_s,any_adaptive_false_alarm,"
+      "isolated_fault,isolated_wheel,isolated_side,isolation_time_s,status\n";
   // The verdict in run's words (studies/run/run_report.h); a delay beyond the window is a miss.
   auto cell = [](const DetectionResult& d) {
     const std::string verdict = DetectionVerdict(d);
@@ -253,6 +255,7 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
     md += "| " + c.mission + " | " + c.label + " | " + DescribeRunEnd(r).word + " | " +
           Fmt(time) + " | " + cell(r.heading().adaptive) + " | " + cell(r.heading().fixed) + " | " +
           cell(r.velocity().adaptive) + " | " + cell(r.velocity().fixed) + " | " +
+          cell(r.detection.any.adaptive) + " | " + IsolationText(r.isolation) + " | " +
           Fmt(r.health_min, "%.3f") + " (" + Fmt(r.health_min_time_s) + ") | " +
           (std::isfinite(r.health_min_after_onset)
                ? Fmt(r.health_min_after_onset, "%.3f") + " (" + Fmt(r.health_min_after_onset_time_s) + ")"
@@ -262,7 +265,11 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
            csvd(r.velocity().adaptive) + "," + csvd(r.velocity().fixed) + "," +
            Fmt(r.health_min, "%.4f") + "," + Fmt(r.health_min_time_s, "%.3f") + "," +
            (std::isfinite(r.health_min_after_onset) ? Fmt(r.health_min_after_onset, "%.4f") : "") + "," +
-           (std::isfinite(r.health_min_after_onset) ? Fmt(r.health_min_after_onset_time_s, "%.3f") : "") + ",\"" +
+           (std::isfinite(r.health_min_after_onset) ? Fmt(r.health_min_after_onset_time_s, "%.3f") : "") + "," +
+           csvd(r.detection.any.adaptive) + "," + r.isolation.fault + "," +
+           (r.isolation.wheel >= 0 ? WheelName(r.isolation.wheel) : "") + "," +
+           (r.isolation.side >= 0 ? SideName(r.isolation.side) : "") + "," +
+           (std::isfinite(r.isolation.time_s) ? Fmt(r.isolation.time_s, "%.3f") : "") + ",\"" +
            DescribeRunEnd(r).Text() + "\"\n";
   }
   md += "\nOutcome: completed = every waypoint reached; time limit = the mission duration ran out "

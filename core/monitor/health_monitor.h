@@ -85,7 +85,10 @@ struct HealthMonitorParams {
   // Static levels of the actuator families: see the ThresholdParams defaults (adaptive_threshold.h).
   static constexpr double kWheelSpeedStaticLevel = 0.5;
   static constexpr double kMotorCurrentStaticLevel = 0.15;
-  static constexpr double kEffortStaticLevel = 0.6;
+  // Each level sits above the family's nominal maximum (docs/model.md §7.4). Effort: 0.8 V, above
+  // the 0.63 V a fault-free serpentine reaches when the real rover collects a waypoint three
+  // samples after its observer (seed 1, t = 91 s; 0.6 V false-alarmed there).
+  static constexpr double kEffortStaticLevel = 0.8;
 };
 
 // "default": the struct's defaults. "paper": the paper's literal monitor — heading and velocity

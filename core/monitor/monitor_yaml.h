@@ -44,7 +44,7 @@
 //     velocity_m_s: 0.05               # ≥ 0
 //     wheel_speed_rad_s: 0.5           # ≥ 0
 //     motor_current_A: 0.15            # ≥ 0
-//     effort_V: 0.6                    # ≥ 0
+//     effort_V: 0.8                    # ≥ 0
 //   initial_state: steady-state        # steady-state | zero
 //   detection:
 //     window_s: 10                     # > 0, missed-detection window after onset

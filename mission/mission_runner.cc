@@ -113,6 +113,30 @@ IsolationTraces IsolationTracesOf(const TimeSeries& s) {
   return tr;
 }
 
+void ScoreMonitoredRun(const RunConfig& config, RunResult& result) {
+  const double onset = config.FirstFaultOnset();
+  if (onset >= 0) result.fault_onset_s = onset;
+  if (result.monitored && result.series.RowCount() > 0) {
+    const DetectionParams& dp = config.monitor.detection;
+    result.detection = ScoreDetection(result.series, result.fault_onset_s, dp);
+    result.isolation = IsolateFault(IsolationTracesOf(result.series), config.monitor.isolation);
+    const auto h = result.series.Column(Signal::kHealth);
+    const auto t = result.series.Column(Signal::kTime);
+    result.health_min = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < h.size(); ++i) {
+      if (h[i] < result.health_min) {
+        result.health_min = h[i];
+        result.health_min_time_s = t[i];
+      }
+      if (result.fault_onset_s && t[i] >= *result.fault_onset_s &&
+          !(h[i] >= result.health_min_after_onset)) {
+        result.health_min_after_onset = h[i];
+        result.health_min_after_onset_time_s = t[i];
+      }
+    }
+  }
+}
+
 RunResult RunMission(const RunConfig& config, const RunOptions& options) {
   config.Validate();
   RunResult result;
@@ -158,27 +182,7 @@ RunResult RunMission(const RunConfig& config, const RunOptions& options) {
   result.status = RunStatusOf(result.report, result.outcome);
   result.series = system.series();
   result.monitored = system.monitor() != nullptr;
-  const double onset = config.FirstFaultOnset();
-  if (onset >= 0) result.fault_onset_s = onset;
-  if (result.monitored && result.series.RowCount() > 0) {
-    const DetectionParams& dp = config.monitor.detection;
-    result.detection = ScoreDetection(result.series, result.fault_onset_s, dp);
-    result.isolation = IsolateFault(IsolationTracesOf(result.series), config.monitor.isolation);
-    const auto h = result.series.Column(Signal::kHealth);
-    const auto t = result.series.Column(Signal::kTime);
-    result.health_min = std::numeric_limits<double>::infinity();
-    for (size_t i = 0; i < h.size(); ++i) {
-      if (h[i] < result.health_min) {
-        result.health_min = h[i];
-        result.health_min_time_s = t[i];
-      }
-      if (result.fault_onset_s && t[i] >= *result.fault_onset_s &&
-          !(h[i] >= result.health_min_after_onset)) {
-        result.health_min_after_onset = h[i];
-        result.health_min_after_onset_time_s = t[i];
-      }
-    }
-  }
+  ScoreMonitoredRun(config, result);
   return result;
 }
 

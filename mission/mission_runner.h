@@ -80,6 +80,11 @@ struct RunOptions {
 
 RunResult RunMission(const RunConfig& config, const RunOptions& options = {});
 
+// Fills result.fault_onset_s (config's first fault), and for a monitored series
+// (result.monitored) the detection, isolation and health statistics: the scoring RunMission
+// and MonitorTelemetry share.
+void ScoreMonitoredRun(const RunConfig& config, RunResult& result);
+
 // The RunResult::status of a run from the driver's report and the mission's outcome.
 RunStatus RunStatusOf(const HybridReport& report, const MissionOutcome& outcome);
 

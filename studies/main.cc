@@ -14,6 +14,7 @@
 #include "studies/calibrate/tune_command.h"
 #include "studies/detectability/detectability_command.h"
 #include "studies/io/exit_codes.h"
+#include "studies/monitor/monitor_command.h"
 #include "studies/montecarlo/montecarlo_command.h"
 #include "studies/reproduce/reproduce_command.h"
 #include "studies/run/run_command.h"
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   roverhm::AddSimulateCommand(app);
   roverhm::AddRunCommand(app);
+  roverhm::AddMonitorCommand(app);
   roverhm::AddReproduceCommand(app);
   roverhm::AddMonteCarloCommand(app);
   roverhm::AddDetectabilityCommand(app);

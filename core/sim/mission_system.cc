@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/guidance/angles.h"
+#include "core/sim/monitor_feed.h"
 
 namespace roverhm {
 
@@ -159,47 +160,9 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
     observer_->OnSample(k, t, x, open ? &forced : nullptr, min_target);
   }
   if (monitor_) {
-    const AgentSample& os = observer_->last_sample();
-    MonitorInputs in;
-    in.forward_accel_m_s2 = rs.measurement.forward_accel_m_s2;
-    in.x_m = rs.measurement.x_m;
-    in.y_m = rs.measurement.y_m;
-    in.target_x_m = rs.guidance.target.x_m;
-    in.target_y_m = rs.guidance.target.y_m;
-    in.target_index = rs.guidance.target_index;
-    in.heading_rad = rs.measurement.heading_rad;
-    in.yaw_rate_rad_s = rs.measurement.yaw_rate_rad_s;
-    in.v_left_V = real_.inputs().LeftVoltage_V();
-    in.v_right_V = real_.inputs().RightVoltage_V();
-    in.heading_residual_rad = WrapAngle(rs.measurement.heading_rad - os.measurement.heading_rad);
-    in.velocity_residual_m_s = rs.measurement.speed_m_s - os.measurement.speed_m_s;
-    in.heading_command_rad = rs.control.heading_cmd_filtered_rad;
-    in.velocity_command_m_s = rs.guidance.speed_ref_m_s;
-    in.observer.forward_accel_m_s2 = os.measurement.forward_accel_m_s2;
-    in.observer.x_m = os.measurement.x_m;
-    in.observer.y_m = os.measurement.y_m;
-    in.observer.target_x_m = os.guidance.target.x_m;
-    in.observer.target_y_m = os.guidance.target.y_m;
-    in.observer.target_index = os.guidance.target_index;
-    in.observer.heading_rad = os.measurement.heading_rad;
-    in.observer.yaw_rate_rad_s = os.measurement.yaw_rate_rad_s;
-    in.observer.v_left_V = observer_->inputs().LeftVoltage_V();
-    in.observer.v_right_V = observer_->inputs().RightVoltage_V();
-    // Actuator-level residuals (docs/model.md §7a): encoder and current sensor against the
-    // observer's own wheel speeds and currents (its ideal measurements), effort per side.
-    ActuatorSignals real_act, observer_act;
-    for (int w = 0; w < kWheelCount; ++w) {
-      real_act.wheel_speed_rad_s[w] = rs.measurement.wheel_speed_rad_s[w];
-      real_act.motor_current_A[w] = rs.measurement.motor_current_A[w];
-      observer_act.wheel_speed_rad_s[w] = os.measurement.wheel_speed_rad_s[w];
-      observer_act.motor_current_A[w] = os.measurement.motor_current_A[w];
-    }
-    real_act.voltage_V[0] = in.v_left_V;
-    real_act.voltage_V[1] = in.v_right_V;
-    observer_act.voltage_V[0] = in.observer.v_left_V;
-    observer_act.voltage_V[1] = in.observer.v_right_V;
-    CalcActuatorResiduals(real_act, observer_act, in.actuator_residual.data(),
-                          in.actuator_expected.data());
+    const MonitorInputs in =
+        MakeMonitorInputs(MonitoredSignalsOf(rs, real_.inputs()),
+                          MonitoredSignalsOf(observer_->last_sample(), observer_->inputs()));
     const int m = monitor_->StateSize();
     auto xm = x.segment(monitor_offset_, m);
     if (k == 0) {
@@ -245,7 +208,6 @@ double MissionSystem::SignalValue(Signal signal, int wheel, double t,
   auto flag = [](bool b) { return b ? 1.0 : 0.0; };
   // Only called for the blocks present: observer_ (monitor_) is non-null for their signals.
   const AgentSample* o = observer_ ? &observer_->last_sample() : nullptr;
-  const MonitorSample& m = monitor_sample_;
   switch (signal) {
     case Signal::kTime: return t;
     case Signal::kX: return a.truth.x_m;
@@ -275,63 +237,10 @@ double MissionSystem::SignalValue(Signal signal, int wheel, double t,
     case Signal::kWheelSpeedMeasured: return a.measurement.wheel_speed_rad_s[static_cast<size_t>(wheel)];
     case Signal::kMotorCurrentMeasured: return a.measurement.motor_current_A[static_cast<size_t>(wheel)];
     case Signal::kContactsValid: return flag(a.contacts_valid);
-    case Signal::kObserverX: return o->truth.x_m;
-    case Signal::kObserverY: return o->truth.y_m;
-    case Signal::kObserverYaw: return o->truth.heading_rad;
-    case Signal::kObserverU: return o->truth.speed_m_s;
-    case Signal::kObserverLeftVoltage: return observer_->inputs().LeftVoltage_V();
-    case Signal::kObserverRightVoltage: return observer_->inputs().RightVoltage_V();
-    case Signal::kObserverTargetIndex: return o->guidance.target_index;
-    case Signal::kObserverWheelSpeed: return o->truth.wheel_speed_rad_s[static_cast<size_t>(wheel)];
-    case Signal::kObserverMotorCurrent: return o->truth.motor_current_A[static_cast<size_t>(wheel)];
-    case Signal::kSignalAccel: return m.signals.forward_accel_m_s2;
-    case Signal::kSignalDistanceRate: return m.signals.distance_rate_m_s;
-    case Signal::kSignalHeadingRate: return m.signals.heading_rate_rad_s;
-    case Signal::kSignalVoltageRate: return m.signals.voltage_rate_V_s;
-    case Signal::kHeadingCommand: return monitor_inputs_.heading_command_rad;
-    case Signal::kVelocityCommand: return monitor_inputs_.velocity_command_m_s;
-    case Signal::kVitalAccel: return m.vitals.forward_accel;
-    case Signal::kVitalDistanceRate: return m.vitals.distance_rate;
-    case Signal::kVitalHeadingRate: return m.vitals.heading_rate;
-    case Signal::kVitalVoltageRate: return m.vitals.voltage_rate;
-    case Signal::kProbability: return m.probability;
-    case Signal::kHealthRaw: return m.health_raw;
-    case Signal::kHealth: return m.health_filtered;
-    case Signal::kHeadingResidual: return m.heading.adaptive.residual;
-    case Signal::kHeadingThreshold: return m.heading.adaptive.tolerance;
-    case Signal::kHeadingThresholdDemand: return m.heading.adaptive.th_d;
-    case Signal::kHeadingThresholdLevel: return m.heading.adaptive.th_l;
-    case Signal::kHeadingStaticThreshold: return m.heading.static_threshold;
-    case Signal::kHeadingAlarm: return flag(m.heading.adaptive.alarm);
-    case Signal::kHeadingStaticAlarm: return flag(m.heading.static_alarm);
-    case Signal::kVelocityResidual: return m.velocity.adaptive.residual;
-    case Signal::kVelocityThreshold: return m.velocity.adaptive.tolerance;
-    case Signal::kVelocityThresholdDemand: return m.velocity.adaptive.th_d;
-    case Signal::kVelocityThresholdLevel: return m.velocity.adaptive.th_l;
-    case Signal::kVelocityStaticThreshold: return m.velocity.static_threshold;
-    case Signal::kVelocityAlarm: return flag(m.velocity.adaptive.alarm);
-    case Signal::kVelocityStaticAlarm: return flag(m.velocity.static_alarm);
-    case Signal::kWheelSpeedResidual: return Actuator(ResidualFamily::kWheelSpeed, wheel).adaptive.residual;
-    case Signal::kWheelSpeedThreshold: return Actuator(ResidualFamily::kWheelSpeed, wheel).adaptive.tolerance;
-    case Signal::kWheelSpeedAlarm: return flag(Actuator(ResidualFamily::kWheelSpeed, wheel).adaptive.alarm);
-    case Signal::kWheelSpeedStaticAlarm: return flag(Actuator(ResidualFamily::kWheelSpeed, wheel).static_alarm);
-    case Signal::kMotorCurrentResidual: return Actuator(ResidualFamily::kMotorCurrent, wheel).adaptive.residual;
-    case Signal::kMotorCurrentThreshold: return Actuator(ResidualFamily::kMotorCurrent, wheel).adaptive.tolerance;
-    case Signal::kMotorCurrentAlarm: return flag(Actuator(ResidualFamily::kMotorCurrent, wheel).adaptive.alarm);
-    case Signal::kMotorCurrentStaticAlarm: return flag(Actuator(ResidualFamily::kMotorCurrent, wheel).static_alarm);
-    case Signal::kEffortResidualLeft: return Actuator(ResidualFamily::kEffort, 0).adaptive.residual;
-    case Signal::kEffortThresholdLeft: return Actuator(ResidualFamily::kEffort, 0).adaptive.tolerance;
-    case Signal::kEffortAlarmLeft: return flag(Actuator(ResidualFamily::kEffort, 0).adaptive.alarm);
-    case Signal::kEffortStaticAlarmLeft: return flag(Actuator(ResidualFamily::kEffort, 0).static_alarm);
-    case Signal::kEffortResidualRight: return Actuator(ResidualFamily::kEffort, 1).adaptive.residual;
-    case Signal::kEffortThresholdRight: return Actuator(ResidualFamily::kEffort, 1).adaptive.tolerance;
-    case Signal::kEffortAlarmRight: return flag(Actuator(ResidualFamily::kEffort, 1).adaptive.alarm);
-    case Signal::kEffortStaticAlarmRight: return flag(Actuator(ResidualFamily::kEffort, 1).static_alarm);
-    // Residuals compare against the observer's mission: once either rover has collected its
-    // last waypoint (and stops) there is no common reference left, so detection is scored
-    // only while both are still under way.
-    case Signal::kMonitorActive: return flag(!o->guidance.complete && !a.guidance.complete);
     case Signal::kCount: break;
+    default:  // observer and monitor blocks: the same values as for telemetry (monitor_feed.h)
+      return ObserverOrMonitorSignalValue(signal, wheel, *o, observer_->inputs(), monitor_sample_,
+                                          monitor_inputs_, a.guidance.complete);
   }
   throw std::logic_error("MissionSystem::SignalValue: Signal::kCount is not a signal");
 }

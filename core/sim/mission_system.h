@@ -109,9 +109,6 @@ class MissionSystem final : public HybridSystem {
   double SignalValue(Signal signal, int wheel, double t,
                      const Eigen::Ref<const Eigen::VectorXd>& x) const;
   DiscreteOutcome Stop(RunStatus status, std::string reason);
-  const ResidualSample& Actuator(ResidualFamily f, int index) const {
-    return monitor_sample_.channel(ChannelIndex(f, index));
-  }
 
   MissionSpec mission_;
   MissionSystemOptions options_;

@@ -1,0 +1,264 @@
+#include "studies/monitor/monitor_command.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "core/config/yaml_reader.h"
+#include "mission/telemetry_runner.h"
+#include "studies/io/atomic_file.h"
+#include "studies/io/directory_lock.h"
+#include "studies/io/exit_codes.h"
+#include "studies/io/number_format.h"
+#include "studies/io/progress.h"
+#include "studies/plot/gnuplot.h"
+#include "studies/run/run_outputs.h"
+#include "studies/run/run_report.h"
+
+namespace roverhm {
+
+namespace {
+
+struct MonitorFlags {
+  std::string log_path;
+  std::vector<std::string> config_paths;
+  std::optional<std::string> observer;
+  std::string out_dir = "out/monitor";
+  bool force = false;
+  bool quiet = false;
+};
+
+void ReadLogSection(YamlMap& root, TelemetryColumnMap& map) {
+  if (!root.Has("log")) return;
+  YamlMap log = root.Child("log");
+  for (const char* section : {"columns", "units"}) {
+    if (!log.Has(section)) continue;
+    const YAML::Node node = log.Raw(section);
+    if (!node.IsMap()) log.Fail(section, "must be a mapping of schema column name to text");
+    auto& target = std::string(section) == "columns" ? map.columns : map.units;
+    for (const auto& kv : node) {
+      if (!kv.second.IsScalar()) log.Fail(section, "values must be text");
+      target[kv.first.as<std::string>()] = kv.second.as<std::string>();
+    }
+  }
+  log.Finish();
+  root.Accept("log");
+}
+
+plot::Series Line(const std::string& label, const std::vector<double>& x, std::vector<double> y,
+                  const std::string& color, bool dashed = false) {
+  plot::Series s;
+  s.label = label;
+  s.x = x;
+  s.y = std::move(y);
+  s.color = color;
+  s.dashed = dashed;
+  s.points = false;
+  return s;
+}
+
+void MarkOnsetAndFirstAlarm(const RunResult& r, const DetectionResult& d, plot::Panel& p) {
+  if (r.fault_onset_s) {
+    plot::Marker m;
+    m.x = *r.fault_onset_s;
+    m.label = "stated fault onset";
+    m.color = "#000000";
+    p.markers.push_back(m);
+  }
+  if (d.any_alarm) {
+    plot::Marker m;
+    m.x = d.first_alarm_s;
+    char b[64];
+    std::snprintf(b, sizeof b, "first adaptive alarm %.2f s", d.first_alarm_s);
+    m.label = b;
+    m.color = "#d62728";
+    m.dash_type = 3;
+    p.markers.push_back(m);
+  } else {
+    p.notes.push_back("no adaptive alarm");
+  }
+}
+
+// Heading and velocity residuals against their thresholds, the actuator residuals as
+// max |R|/ΔR_tol per family (an alarm where it exceeds 1), and the health H.
+void RenderMonitorFigure(const RunResult& r, const std::string& stem, const std::string& title) {
+  const TimeSeries& s = r.series;
+  const auto t = s.Column(Signal::kTime);
+  plot::Figure f;
+  f.title = title;
+  f.columns = 2;
+  f.panel_width_px = 720;
+  f.panel_height_px = 420;
+  const double deg = 180.0 / M_PI;
+  const struct {
+    Signal residual, threshold, fixed;
+    double scale;
+    const char* name;
+    const char* unit;
+    ResidualFamily family;
+  } paper[] = {{Signal::kHeadingResidual, Signal::kHeadingThreshold, Signal::kHeadingStaticThreshold, deg,
+                "heading", "deg", ResidualFamily::kHeading},
+               {Signal::kVelocityResidual, Signal::kVelocityThreshold, Signal::kVelocityStaticThreshold, 1.0,
+                "velocity", "m/s", ResidualFamily::kVelocity}};
+  for (const auto& q : paper) {
+    plot::Panel p;
+    p.title = std::string(q.name) + " residual";
+    p.x_label = "t [s]";
+    p.y_label = "|" + ColumnName(q.residual) + "| [" + q.unit + "]";
+    auto res = s.Column(q.residual), thr = s.Column(q.threshold), fix = s.Column(q.fixed);
+    for (auto* v : {&res, &thr, &fix})
+      for (double& x : *v) x = std::abs(x) * q.scale;
+    double level = 0.0, data_max = 0.0;
+    for (double v : fix) if (std::isfinite(v)) level = std::max(level, v);
+    for (double v : res) if (std::isfinite(v)) data_max = std::max(data_max, v);
+    p.series.push_back(Line("|R|", t, res, "#1f77b4"));
+    p.series.push_back(Line("adaptive threshold", t, thr, "#d62728"));
+    p.series.push_back(Line("static threshold", t, fix, "#7f7f7f", true));
+    p.y_min = 0.0;
+    if (level > 0 && data_max > 8 * level) {
+      p.y_max = 8 * level;
+      p.mark_clipped = true;
+    }
+    MarkOnsetAndFirstAlarm(r, r.detection.of(q.family).adaptive, p);
+    f.panels.push_back(p);
+  }
+  plot::Panel act;
+  act.title = "actuator residuals: max over channels of |R| / adaptive threshold";
+  act.x_label = "t [s]";
+  act.y_label = "|R| / threshold";
+  const char* colors[] = {"#1f77b4", "#2ca02c", "#9467bd"};
+  int ci = 0;
+  for (ResidualFamily fam : kResidualFamilies) {
+    if (!IsActuatorFamily(fam)) continue;
+    std::vector<double> ratio(t.size(), 0.0);
+    for (int i = 0; i < ChannelCount(fam); ++i) {
+      const ResidualSignals cols = ResidualSignalsOf(ChannelIndex(fam, i));
+      const auto res = cols.wheel < 0 ? s.Column(cols.residual) : s.Column(ColumnName(cols.residual, cols.wheel));
+      const auto thr = cols.wheel < 0 ? s.Column(cols.threshold) : s.Column(ColumnName(cols.threshold, cols.wheel));
+      for (size_t k = 0; k < t.size(); ++k)
+        if (thr[k] > 0) ratio[k] = std::max(ratio[k], std::abs(res[k]) / thr[k]);
+    }
+    act.series.push_back(Line(ToString(fam), t, ratio, colors[ci++ % 3]));
+  }
+  act.series.push_back(Line("alarm level", t, std::vector<double>(t.size(), 1.0), "#d62728", true));
+  act.y_min = 0.0;
+  act.y_max = 4.0;
+  act.mark_clipped = true;
+  MarkOnsetAndFirstAlarm(r, r.detection.any.adaptive, act);
+  f.panels.push_back(act);
+  plot::Panel h;
+  h.title = "health";
+  h.x_label = "t [s]";
+  h.y_label = "H";
+  h.series.push_back(Line("H (filtered)", t, s.Column(Signal::kHealth), "#1f77b4"));
+  h.series.push_back(Line("H_raw", t, s.Column(Signal::kHealthRaw), "#aec7e8", true));
+  h.y_min = 0.0;
+  h.y_max = 1.05;
+  MarkOnsetAndFirstAlarm(r, r.detection.any.adaptive, h);
+  f.panels.push_back(h);
+  const plot::RenderReport rr = plot::RenderFigure(f, stem);
+  if (!rr.ok) std::fprintf(stderr, "monitor: figure not rendered: %s\n", rr.message.c_str());
+}
+
+nlohmann::json LogJson(const TelemetryLog& log, const TelemetryRunResult& tr, const RunConfig& c) {
+  nlohmann::json j;
+  j["source"] = log.source;
+  j["rows"] = log.t_s.size();
+  j["t0_s"] = log.t0_s;
+  j["t_end_s"] = log.t_s.back();
+  j["period_s"] = log.period_s;
+  j["configured_period_s"] = c.sample_period_s;
+  j["dropped_samples"] = log.dropped_samples;
+  j["gaps"] = log.gaps;
+  j["longest_gap_s"] = log.longest_gap_s;
+  j["held_samples"] = tr.held_samples;
+  j["heading_command_logged"] = log.has_heading_command;
+  j["velocity_command_logged"] = log.has_velocity_command;
+  j["observer"] = ToString(c.observer);
+  j["warnings"] = log.warnings;
+  return j;
+}
+
+void Execute(const MonitorFlags& flags) {
+  TelemetryColumnMap map;
+  RunConfig config = ResolveMonitorConfig(flags.config_paths, map);
+  if (flags.observer) config.observer = ParseObserverMode(*flags.observer, "--observer");
+  if (config.observer == ObserverMode::kNone)
+    throw std::invalid_argument("--observer none: the monitor needs an observer (closed_loop|open_loop)");
+  const TelemetryLog log =
+      ReadTelemetryLog(TimeSeries::LoadCsv(flags.log_path), map, config.sample_period_s, flags.log_path);
+  for (const std::string& w : log.warnings) std::fprintf(stderr, "monitor: warning: %s\n", w.c_str());
+  DirectoryLock lock("--out", flags.out_dir);
+  RemoveStaleTemporaries(flags.out_dir);
+  PrepareOutputDirectory(flags.out_dir, flags.force);
+
+  const double span = log.t_s.back() - log.t0_s;
+  ProgressReporter progress("monitoring", span, "s of log", !flags.quiet);
+  RunOptions ro;
+  ro.progress = [&](double t, double) { progress.Update(t - log.t0_s); };
+  const TelemetryRunResult tr = MonitorTelemetry(config, log, ro);
+  progress.Finish();
+  const RunResult& r = tr.run;
+  config.sample_period_s = log.period_s;  // the period the monitor ran at, in summary.json
+
+  WriteFileAtomically(flags.out_dir + "/timeseries.csv", r.series.ToCsv());
+  nlohmann::json summary = SummaryJson(r, config);
+  summary["log"] = LogJson(log, tr, config);
+  WriteFileAtomically(flags.out_dir + "/summary.json", summary.dump(2) + "\n");
+  RenderMonitorFigure(r, flags.out_dir + "/monitor",
+                      "roverhm monitor " + flags.log_path + " (" + ToString(config.observer) + " observer)");
+
+  std::printf("log: %zu rows, %.3f s to %.3f s, period %.4f s; %ld dropped samples in %d gaps "
+              "(bridged by holding the last row)\n",
+              log.t_s.size(), log.t0_s, log.t_s.back(), log.period_s, log.dropped_samples, log.gaps);
+  std::printf("observer: %s; outcome: %s\n", ToString(config.observer), r.BriefReport().c_str());
+  std::vector<DetectionRow> rows;
+  for (ResidualFamily f : kResidualFamilies)
+    if (!IsActuatorFamily(f) || config.monitor.actuator_residuals) rows.push_back({ToString(f), r.detection.of(f)});
+  rows.push_back({"any", r.detection.any});
+  std::printf("%s", FormatDetectionTable(config.faults, r.fault_onset_s, config.monitor.detection.window_s, rows)
+                        .c_str());
+  std::printf("isolation: %s\n", IsolationText(r.isolation).c_str());
+  std::printf("health: min %.3f at t = %.2f s\n", r.health_min, r.health_min_time_s);
+  std::printf("wrote %s/timeseries.csv, %s/summary.json and %s/monitor.png\n", flags.out_dir.c_str(),
+              flags.out_dir.c_str(), flags.out_dir.c_str());
+  if (!r.ok())
+    throw WorkFailedError("monitor: the solver failed (" + r.BriefReport() + "); " + flags.out_dir +
+                          "/ holds the series up to the failure");
+}
+
+}  // namespace
+
+RunConfig ResolveMonitorConfig(const std::vector<std::string>& config_paths, TelemetryColumnMap& map) {
+  RunConfig c;
+  for (const std::string& path : config_paths) {
+    YamlMap root = YamlMap::LoadFile(path);
+    ReadLogSection(root, map);
+    ReadRunConfig(root, c, /*complete=*/false);
+  }
+  c.ValidateFields();
+  return c;
+}
+
+void AddMonitorCommand(CLI::App& app) {
+  auto flags = std::make_shared<MonitorFlags>();
+  CLI::App* cmd = app.add_subcommand(
+      "monitor", "The health monitor on recorded telemetry: LOG.csv [CONFIG...] (README \"Monitoring recorded telemetry\")");
+  cmd->add_option("log", flags->log_path, "Telemetry log (CSV; the timeseries.csv of `run` is one)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("config", flags->config_paths,
+                  "YAML run configurations (observer rover, mission, monitor) applied in order; a "
+                  "`log:` section maps column names and units")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--observer", flags->observer, "Observer mode: closed_loop|open_loop (default: the config's)")
+      ->check(CLI::IsMember({"closed_loop", "open_loop"}));
+  cmd->add_option("--out", flags->out_dir, "Output directory")->capture_default_str();
+  cmd->add_flag("--force", flags->force, "Overwrite a non-empty output directory");
+  cmd->add_flag("--quiet", flags->quiet, "No progress output");
+  cmd->callback([flags]() { Execute(*flags); });
+}
+
+}  // namespace roverhm

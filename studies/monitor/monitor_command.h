@@ -1,0 +1,30 @@
+// `roverhm monitor LOG.csv [CONFIG...]`: the health monitor on recorded telemetry.
+//
+// Question: given a log of a real rover (not a simulation), when does the monitor alarm, and
+// which fault does it isolate? Reads LOG.csv (the column contract of core/sim/telemetry_log.h;
+// the timeseries.csv of `run` is one valid log) and the run configuration layers (the
+// observer's rover, mission, terrain, monitor; an optional `log:` section maps the log's own
+// column names and units: log: {columns: {heading_meas: my_heading}, units: {heading_meas: deg}});
+// runs the observer (closed or open loop) and the monitor over the log with CVODE
+// (mission/telemetry_runner.h); writes DIR/timeseries.csv, DIR/summary.json (detection,
+// isolation, the log's statistics) and DIR/monitor.{png,svg} (residuals against thresholds,
+// health); prints the detection table and the isolation line. Exit codes: studies/io/exit_codes.h.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/sim/telemetry_log.h"
+#include "mission/run_config.h"
+
+namespace roverhm {
+
+void AddMonitorCommand(CLI::App& app);
+
+// Applies the config layers in order and collects their `log:` sections (columns, units).
+// Throws ConfigError / std::invalid_argument with file:line:col.
+RunConfig ResolveMonitorConfig(const std::vector<std::string>& config_paths, TelemetryColumnMap& map);
+
+}  // namespace roverhm

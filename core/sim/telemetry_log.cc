@@ -118,7 +118,10 @@ TelemetryLog ReadTelemetryLog(const TimeSeries& raw, const TelemetryColumnMap& m
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
   log.period_s = sorted[sorted.size() / 2];
   log.t0_s = value(0, t);
-  if (std::abs(log.period_s - nominal_period_s) > 1e-6 * nominal_period_s) {
+  // Within 1 ppm (rounding of the logged times) the configured period is the log's.
+  if (std::abs(log.period_s - nominal_period_s) <= 1e-6 * nominal_period_s) {
+    log.period_s = nominal_period_s;
+  } else {
     std::ostringstream os;
     os << source << ": the log's sample period (median interval) is " << log.period_s
        << " s, not the configured sample_period_s = " << nominal_period_s

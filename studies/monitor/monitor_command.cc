@@ -162,14 +162,15 @@ void RenderMonitorFigure(const RunResult& r, const std::string& stem, const std:
   if (!rr.ok) std::fprintf(stderr, "monitor: figure not rendered: %s\n", rr.message.c_str());
 }
 
-nlohmann::json LogJson(const TelemetryLog& log, const TelemetryRunResult& tr, const RunConfig& c) {
+nlohmann::json LogJson(const TelemetryLog& log, const TelemetryRunResult& tr, const RunConfig& c,
+                       double configured_period_s) {
   nlohmann::json j;
   j["source"] = log.source;
   j["rows"] = log.t_s.size();
   j["t0_s"] = log.t0_s;
   j["t_end_s"] = log.t_s.back();
   j["period_s"] = log.period_s;
-  j["configured_period_s"] = c.sample_period_s;
+  j["configured_period_s"] = configured_period_s;
   j["dropped_samples"] = log.dropped_samples;
   j["gaps"] = log.gaps;
   j["longest_gap_s"] = log.longest_gap_s;
@@ -201,11 +202,12 @@ void Execute(const MonitorFlags& flags) {
   const TelemetryRunResult tr = MonitorTelemetry(config, log, ro);
   progress.Finish();
   const RunResult& r = tr.run;
+  const double configured_period_s = config.sample_period_s;
   config.sample_period_s = log.period_s;  // the period the monitor ran at, in summary.json
 
   WriteFileAtomically(flags.out_dir + "/timeseries.csv", r.series.ToCsv());
   nlohmann::json summary = SummaryJson(r, config);
-  summary["log"] = LogJson(log, tr, config);
+  summary["log"] = LogJson(log, tr, config, configured_period_s);
   WriteFileAtomically(flags.out_dir + "/summary.json", summary.dump(2) + "\n");
   RenderMonitorFigure(r, flags.out_dir + "/monitor",
                       "roverhm monitor " + flags.log_path + " (" + ToString(config.observer) + " observer)");

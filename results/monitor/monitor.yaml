@@ -1,0 +1,21 @@
+# What the monitor knows when it reads example_log.csv: a Glasgow-motor rover model that is
+# not the logged rover's (its mass 5 % high: a model is never the true rover), the straight
+# mission, and the stated time the fault started (12 s; used only to score the detection
+# delay — the fault is not simulated).
+# Measured on this log: with the default rover model instead, every residual alarms from
+# t = 0 (the default and Glasgow motors differ far more than any threshold allows); with the
+# motor resistance 5 % high as well, the heading residual false-alarms at ~3 s (with the
+# logged rover's 0.5 deg heading bias) and isolation then names gyro-drift.
+rover:
+  preset: glasgow-motor
+observer:
+  mismatch:
+    mass_scale: 1.05
+mission:
+  kind: straight
+  duration_s: 30
+faults:
+  - type: motor-degradation
+    wheel: middle-left
+    magnitude: 0.6
+    onset_s: 12

@@ -1,0 +1,108 @@
+// The run → log → monitor round trip (issue 13): the timeseries.csv of a simulated mission,
+// read back as a telemetry log and monitored by MonitorTelemetry, gives the same first alarm
+// per residual family (within one sample: the observer is integrated without the real rover,
+// so CVODE takes other steps) and the same isolation as the run itself — for the closed-loop
+// and the open-loop observer, and with 2 % of the rows dropped.
+#include "mission/telemetry_runner.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace roverhm {
+namespace {
+
+constexpr double kOneSample = 0.02 + 1e-9;  // T_s, the agreement asked for
+
+std::shared_ptr<const Terrain> SharedTerrain() {
+  static std::shared_ptr<const Terrain> t = BuildTerrain(TerrainConfig{});
+  return t;
+}
+
+RunConfig FaultyStraight(ObserverMode observer) {
+  RunConfig c;
+  c.mission = MakeMission(MissionKind::kStraight);
+  c.mission.duration_s = 20;
+  c.observer = observer;
+  FaultSpec f;
+  f.type = FaultType::kMotorDegradation;
+  f.wheel = Wheel::kMiddleLeft;
+  f.magnitude = 0.5;
+  f.onset_s = 8;
+  c.faults.push_back(f);
+  return c;
+}
+
+TimeSeries DropRows(const TimeSeries& s, double fraction, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::bernoulli_distribution drop(fraction);
+  TimeSeries out;
+  for (int c = 0; c < s.ColumnCount(); ++c) out.AddColumn(s.names()[c], s.units()[c]);
+  for (long r = 0; r < s.RowCount(); ++r) {
+    if (r > 0 && r + 1 < s.RowCount() && drop(rng)) continue;
+    double* p = out.AppendRow();
+    for (int c = 0; c < s.ColumnCount(); ++c) p[c] = s.At(r, c);
+  }
+  return out;
+}
+
+void ExpectSameVerdict(const RunResult& run, const RunResult& mon, double tolerance_s) {
+  for (ResidualFamily f : kResidualFamilies) {
+    const DetectionResult& a = run.detection.of(f).adaptive;
+    const DetectionResult& b = mon.detection.of(f).adaptive;
+    EXPECT_EQ(a.any_alarm, b.any_alarm) << ToString(f);
+    if (a.any_alarm && b.any_alarm) {
+      EXPECT_NEAR(a.first_alarm_s, b.first_alarm_s, tolerance_s) << ToString(f);
+    }
+  }
+  EXPECT_EQ(run.isolation.fault, mon.isolation.fault);
+  EXPECT_EQ(run.isolation.wheel, mon.isolation.wheel);
+  EXPECT_EQ(run.isolation.side, mon.isolation.side);
+}
+
+class TelemetryRoundTrip : public ::testing::TestWithParam<ObserverMode> {};
+
+TEST_P(TelemetryRoundTrip, SameAlarmsAndIsolationAsTheRun) {
+  const RunConfig c = FaultyStraight(GetParam());
+  RunOptions o;
+  o.terrain = SharedTerrain();
+  const RunResult run = RunMission(c, o);
+  ASSERT_TRUE(run.ok()) << run.BriefReport();
+  ASSERT_TRUE(run.detection.any.adaptive.detected);  // the test compares a detected fault
+  ASSERT_EQ(run.isolation.fault, "motor-degradation");
+
+  const TimeSeries csv = TimeSeries::FromCsv(run.series.ToCsv(), "timeseries.csv");
+  const TelemetryLog log = ReadTelemetryLog(csv, {}, c.sample_period_s, "timeseries.csv");
+  const TelemetryRunResult mon = MonitorTelemetry(c, log, o);
+  ASSERT_TRUE(mon.run.ok()) << mon.run.BriefReport();
+  EXPECT_EQ(mon.run.series.RowCount(), run.series.RowCount());
+  EXPECT_EQ(mon.held_samples, 0);
+  ExpectSameVerdict(run, mon.run, kOneSample);
+}
+
+// 2 % dropped rows, bridged by holding: the fault is still detected within a few samples of
+// the run's alarm and isolated the same.
+TEST_P(TelemetryRoundTrip, DroppedRowsAreBridged) {
+  const RunConfig c = FaultyStraight(GetParam());
+  RunOptions o;
+  o.terrain = SharedTerrain();
+  const RunResult run = RunMission(c, o);
+  const TimeSeries csv = DropRows(TimeSeries::FromCsv(run.series.ToCsv(), "timeseries.csv"), 0.02, 7);
+  const TelemetryLog log = ReadTelemetryLog(csv, {}, c.sample_period_s, "timeseries.csv");
+  ASSERT_GT(log.dropped_samples, 0);
+  const TelemetryRunResult mon = MonitorTelemetry(c, log, o);
+  EXPECT_EQ(mon.held_samples, log.dropped_samples);
+  EXPECT_EQ(mon.run.series.RowCount(), run.series.RowCount());  // one row per grid instant
+  EXPECT_TRUE(mon.run.detection.any.adaptive.detected);
+  EXPECT_NEAR(mon.run.detection.any.adaptive.first_alarm_s, run.detection.any.adaptive.first_alarm_s, 0.1);
+  EXPECT_EQ(run.isolation.fault, mon.run.isolation.fault);
+  EXPECT_EQ(run.isolation.wheel, mon.run.isolation.wheel);
+}
+
+INSTANTIATE_TEST_SUITE_P(Observer, TelemetryRoundTrip,
+                         ::testing::Values(ObserverMode::kClosedLoop, ObserverMode::kOpenLoop),
+                         [](const auto& param_info) { return std::string(ToString(param_info.param)); });
+
+}  // namespace
+}  // namespace roverhm

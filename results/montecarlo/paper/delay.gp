@@ -7,11 +7,11 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [-0.374072497257:10]
+set yrange [-0.395523522282:10]
 set ytics 1
 set format y '%.0f'
-set xrange [-0.5:2.5]
-set xtics ('gyro-offset' 0, 'motor-degradation' 1, 'motor-failure' 2)
+set xrange [-0.5:4.5]
+set xtics ('friction' 0, 'gyro-drift' 1, 'gyro-offset' 2, 'motor-degradation' 3, 'motor-failure' 4)
 set title 'median (filled) and p90 (open) over the detected runs'
 set xlabel 'fault type'
 set ylabel 'detection delay [s]'
@@ -31,11 +31,11 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [-0.374072497257:10]
+set yrange [-0.395523522282:10]
 set ytics 1
 set format y '%.0f'
-set xrange [-0.5:2.5]
-set xtics ('gyro-offset' 0, 'motor-degradation' 1, 'motor-failure' 2)
+set xrange [-0.5:4.5]
+set xtics ('friction' 0, 'gyro-drift' 1, 'gyro-offset' 2, 'motor-degradation' 3, 'motor-failure' 4)
 set title 'median (filled) and p90 (open) over the detected runs'
 set xlabel 'fault type'
 set ylabel 'detection delay [s]'

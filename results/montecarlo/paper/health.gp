@@ -10,7 +10,7 @@ set yrange [*:*]
 set yrange [0:1]
 set ytics 0.1
 set format y '%.1f'
-set xrange [0.0155745348147:0.929533892605]
+set xrange [6.32031951514e-07:0.932850918878]
 set xtics 0.1
 set format x '%.1f'
 set title 'empirical CDF (after onset for faulty runs)'
@@ -19,10 +19,12 @@ set ylabel 'fraction of runs'
 set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/paper/health.dat' index 0 using 1:2 with steps linecolor rgb '#1f77b4' dashtype 1 title 'gyro-offset (500 runs)', \
-     'results/montecarlo/paper/health.dat' index 1 using 1:2 with steps linecolor rgb '#d62728' dashtype 1 title 'motor-degradation (500 runs)', \
-     'results/montecarlo/paper/health.dat' index 2 using 1:2 with steps linecolor rgb '#2ca02c' dashtype 1 title 'motor-failure (500 runs)', \
-     'results/montecarlo/paper/health.dat' index 3 using 1:2 with steps linecolor rgb '#9467bd' dashtype 1 title 'none (500 runs)'
+plot 'results/montecarlo/paper/health.dat' index 0 using 1:2 with steps linecolor rgb '#1f77b4' dashtype 1 title 'friction (250 runs)', \
+     'results/montecarlo/paper/health.dat' index 1 using 1:2 with steps linecolor rgb '#d62728' dashtype 1 title 'gyro-drift (250 runs)', \
+     'results/montecarlo/paper/health.dat' index 2 using 1:2 with steps linecolor rgb '#2ca02c' dashtype 1 title 'gyro-offset (250 runs)', \
+     'results/montecarlo/paper/health.dat' index 3 using 1:2 with steps linecolor rgb '#9467bd' dashtype 1 title 'motor-degradation (250 runs)', \
+     'results/montecarlo/paper/health.dat' index 4 using 1:2 with steps linecolor rgb '#ff7f0e' dashtype 1 title 'motor-failure (250 runs)', \
+     'results/montecarlo/paper/health.dat' index 5 using 1:2 with steps linecolor rgb '#8c564b' dashtype 1 title 'none (500 runs)'
 unset multiplot
 set terminal svg size 640,520 noenhanced dynamic font 'Sans,10'
 set output 'results/montecarlo/paper/health.svg'
@@ -35,7 +37,7 @@ set yrange [*:*]
 set yrange [0:1]
 set ytics 0.1
 set format y '%.1f'
-set xrange [0.0155745348147:0.929533892605]
+set xrange [6.32031951514e-07:0.932850918878]
 set xtics 0.1
 set format x '%.1f'
 set title 'empirical CDF (after onset for faulty runs)'
@@ -44,9 +46,11 @@ set ylabel 'fraction of runs'
 set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
-plot 'results/montecarlo/paper/health.dat' index 0 using 1:2 with steps linecolor rgb '#1f77b4' dashtype 1 title 'gyro-offset (500 runs)', \
-     'results/montecarlo/paper/health.dat' index 1 using 1:2 with steps linecolor rgb '#d62728' dashtype 1 title 'motor-degradation (500 runs)', \
-     'results/montecarlo/paper/health.dat' index 2 using 1:2 with steps linecolor rgb '#2ca02c' dashtype 1 title 'motor-failure (500 runs)', \
-     'results/montecarlo/paper/health.dat' index 3 using 1:2 with steps linecolor rgb '#9467bd' dashtype 1 title 'none (500 runs)'
+plot 'results/montecarlo/paper/health.dat' index 0 using 1:2 with steps linecolor rgb '#1f77b4' dashtype 1 title 'friction (250 runs)', \
+     'results/montecarlo/paper/health.dat' index 1 using 1:2 with steps linecolor rgb '#d62728' dashtype 1 title 'gyro-drift (250 runs)', \
+     'results/montecarlo/paper/health.dat' index 2 using 1:2 with steps linecolor rgb '#2ca02c' dashtype 1 title 'gyro-offset (250 runs)', \
+     'results/montecarlo/paper/health.dat' index 3 using 1:2 with steps linecolor rgb '#9467bd' dashtype 1 title 'motor-degradation (250 runs)', \
+     'results/montecarlo/paper/health.dat' index 4 using 1:2 with steps linecolor rgb '#ff7f0e' dashtype 1 title 'motor-failure (250 runs)', \
+     'results/montecarlo/paper/health.dat' index 5 using 1:2 with steps linecolor rgb '#8c564b' dashtype 1 title 'none (500 runs)'
 unset multiplot
 unset output

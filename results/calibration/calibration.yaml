@@ -1,24 +1,27 @@
-# roverhm calibrate studies/montecarlo/paper.yaml: 240 runs (60 fault-free, 180 faulty)
+# roverhm calibrate studies/montecarlo/paper.yaml: 120 runs (20 fault-free, 100 faulty)
 # Targets: 95% of nominal samples with each Gaussian vital <= 0.1; nominal |R| <= threshold / (1 + 0.1) on 100% of samples.
 # old = built-in defaults
-#   vitals.sigma_accel: 0.4 -> 0.0277 m/s^2  95% [0.02748, 0.02791] (bootstrap, 200 replicates)  written
-#   vitals.sigma_heading_rate: 0.4 -> 0.04234 rad/s  95% [0.03796, 0.04629] (bootstrap, 200 replicates)  written
-#   vitals.sigma_voltage_rate: 0.4 -> 0.4046 V/s  95% [0.4013, 0.4083] (bootstrap, 200 replicates)  written
-#   vitals.k_distance_rate: 20 -> 7.55 s/m  95% [7.307, 7.794] (covariance)  written
-#   vitals.x0_distance_rate_m_s: 0.1 -> -0.2253 m/s  95% [-0.2272, -0.2233] (covariance)  written
-#   heading_threshold.c: 0.03491 -> 0.2454 rad  95% [0.1024, 0.2454] (bootstrap, 200 replicates)  written
-#   velocity_threshold.c: 0.02 -> 0.02409 m/s  95% [0.02333, 0.02409] (bootstrap, 200 replicates)  written
+#   vitals.sigma_accel: 0.0721 -> 0.01612 m/s^2  95% [0.01594, 0.01628] (bootstrap, 200 replicates)  written
+#   vitals.sigma_heading_rate: 0.1955 -> 0.07064 rad/s  95% [0.07028, 0.07102] (bootstrap, 200 replicates)  written
+#   vitals.sigma_voltage_rate: 0.952 -> 0.04438 V/s  95% [0.04383, 0.04502] (bootstrap, 200 replicates)  written
+#   vitals.k_distance_rate: 77 -> 10.98 s/m  95% [10.34, 11.63] (covariance)  written
+#   vitals.x0_distance_rate_m_s: 0.06 -> -0.01129 m/s  95% [-0.01344, -0.009134] (covariance)  written
+#   heading_threshold.c: 0.01745 -> 0.01645 rad  95% [0.01567, 0.01645] (bootstrap, 200 replicates)  written
+#   velocity_threshold.c: 0.025 -> 0.02478 m/s  95% [0.02319, 0.02478] (bootstrap, 200 replicates)  written
 # Use: roverhm run FILE | roverhm reproduce FILE | roverhm montecarlo STUDY --config FILE
 monitor:
+  preset: default
+  actuator_residuals: true
   vitals:
-    sigma_accel: 0.027695738075260695
-    sigma_heading_rate: 0.042343513250524725
-    sigma_voltage_rate: 0.40455469630910645
-    k_distance_rate: 7.550486108565049
-    x0_distance_rate_m_s: -0.22527248565001556
+    reference: observer
+    sigma_accel: 0.016116452186402157
+    sigma_heading_rate: 0.07064005054381751
+    sigma_voltage_rate: 0.044380387409447906
+    k_distance_rate: 10.984540708641092
+    x0_distance_rate_m_s: -0.011288769708535379
     gaussian_form: normalised
     voltage_signal: common-mode
-    heading_rate_source: gyro
+    heading_rate_source: differenced-heading
     accel_smoothing_s: 0.2
     distance_rate_smoothing_s: 0.5
     heading_rate_smoothing_s: 0.2
@@ -29,9 +32,10 @@ monitor:
     filter_natural_frequency_hz: 0.5
     filter_damping: 1
   heading_threshold:
-    c: 0.24535347443227748
-    kappa: 1
-    input: residual
+    c: 0.01644797356946417
+    kappa: 0.3
+    demand_gain: 1
+    input: command
     unwrap_angle: true
     hpf:
       order: 1
@@ -42,9 +46,52 @@ monitor:
       cutoff_hz: 1
       damping: 0.7071067811865476
   velocity_threshold:
-    c: 0.02408941317511104
-    kappa: 1
-    input: residual
+    c: 0.024778058566835903
+    kappa: 0.3
+    demand_gain: 1
+    input: command
+    unwrap_angle: false
+    hpf:
+      order: 1
+      cutoff_hz: 0.5
+      damping: 0.7071067811865476
+    lpf:
+      order: 1
+      cutoff_hz: 1
+      damping: 0.7071067811865476
+  wheel_speed_threshold:
+    c: 0.3
+    kappa: 0.3
+    demand_gain: 1
+    input: command
+    unwrap_angle: false
+    hpf:
+      order: 1
+      cutoff_hz: 0.5
+      damping: 0.7071067811865476
+    lpf:
+      order: 1
+      cutoff_hz: 1
+      damping: 0.7071067811865476
+  motor_current_threshold:
+    c: 0.1
+    kappa: 0.3
+    demand_gain: 1
+    input: command
+    unwrap_angle: false
+    hpf:
+      order: 1
+      cutoff_hz: 0.5
+      damping: 0.7071067811865476
+    lpf:
+      order: 1
+      cutoff_hz: 1
+      damping: 0.7071067811865476
+  effort_threshold:
+    c: 0.4
+    kappa: 0.3
+    demand_gain: 1
+    input: command
     unwrap_angle: false
     hpf:
       order: 1
@@ -57,9 +104,16 @@ monitor:
   static_thresholds:
     heading_rad: 0.08726646259971647
     velocity_m_s: 0.05
+    wheel_speed_rad_s: 0.5
+    motor_current_A: 0.15
+    effort_V: 0.8
   initial_state: steady-state
   detection:
     window_s: 10
     recovery_epsilon: 0.05
     prefault_window_s: 2
     recovery_hold_s: 1
+  isolation:
+    window_s: 1
+    locked_fraction: 0.5
+    step_fraction: 0.5

@@ -10,8 +10,8 @@ set yrange [*:*]
 set yrange [3:10]
 set ytics 1
 set format y '%.0f'
-set xrange [0:0.286358996282]
-set xtics 0.02
+set xrange [0:0.129079396393]
+set xtics 0.01
 set format x '%.2f'
 set title 'Pareto front over alpha (detector adaptive)'
 set xlabel 'false-alarm rate'
@@ -36,8 +36,8 @@ set yrange [*:*]
 set yrange [3:10]
 set ytics 1
 set format y '%.0f'
-set xrange [0:0.286358996282]
-set xtics 0.02
+set xrange [0:0.129079396393]
+set xtics 0.01
 set format x '%.2f'
 set title 'Pareto front over alpha (detector adaptive)'
 set xlabel 'false-alarm rate'

@@ -1,13 +1,16 @@
 # roverhm tune studies/montecarlo/paper.yaml: CRS2, detector adaptive, alpha 0.05 (Wilson 95% upper bound of the false-alarm rate)
-# training: 240 runs, false-alarm rate 0.01667 (upper 0.04206), detection rate 0.3889, mean delay 6.383 s (a miss counts as the 10 s window; detected runs only: 0.6991 s)
+# training: 360 runs, false-alarm rate 0.01667 (upper 0.03588), detection rate 0.55, mean delay 5.862 s (a miss counts as the 10 s window; detected runs only: 2.476 s)
 # old = --config calibration.yaml
-#   heading_threshold.c: 0.2454 -> 0.02923 rad
-#   velocity_threshold.c: 0.02409 -> 0.09605 m/s
-#   hpf.cutoff_hz: 0.5 -> 3.14 Hz
-#   lpf.cutoff_hz: 1 -> 0.7508 Hz
-#   kappa: 1 -> 5 
+#   heading_threshold.c: 0.2454 -> 0.03039 rad
+#   velocity_threshold.c: 0.02409 -> 0.2 m/s
+#   hpf.cutoff_hz: 0.5 -> 0.2038 Hz
+#   lpf.cutoff_hz: 1 -> 0.6646 Hz
+#   kappa: 1 -> 0.4299 
 monitor:
+  preset: default
+  actuator_residuals: true
   vitals:
+    reference: observer
     sigma_accel: 0.027695738075260695
     sigma_heading_rate: 0.042343513250524725
     sigma_voltage_rate: 0.40455469630910645
@@ -26,37 +29,88 @@ monitor:
     filter_natural_frequency_hz: 0.5
     filter_damping: 1
   heading_threshold:
-    c: 0.029229535418269184
-    kappa: 5
+    c: 0.03039386164024005
+    kappa: 0.42989884181271587
+    demand_gain: 1
     input: residual
     unwrap_angle: true
     hpf:
       order: 1
-      cutoff_hz: 3.1397911434762573
+      cutoff_hz: 0.20378284825710416
       damping: 0.7071067811865476
     lpf:
       order: 1
-      cutoff_hz: 0.7508064115548287
+      cutoff_hz: 0.6645840214114684
       damping: 0.7071067811865476
   velocity_threshold:
-    c: 0.09604580780559319
-    kappa: 5
+    c: 0.2
+    kappa: 0.42989884181271587
+    demand_gain: 1
     input: residual
     unwrap_angle: false
     hpf:
       order: 1
-      cutoff_hz: 3.1397911434762573
+      cutoff_hz: 0.20378284825710416
       damping: 0.7071067811865476
     lpf:
       order: 1
-      cutoff_hz: 0.7508064115548287
+      cutoff_hz: 0.6645840214114684
+      damping: 0.7071067811865476
+  wheel_speed_threshold:
+    c: 0.3
+    kappa: 0.3
+    demand_gain: 1
+    input: command
+    unwrap_angle: false
+    hpf:
+      order: 1
+      cutoff_hz: 0.5
+      damping: 0.7071067811865476
+    lpf:
+      order: 1
+      cutoff_hz: 1
+      damping: 0.7071067811865476
+  motor_current_threshold:
+    c: 0.1
+    kappa: 0.3
+    demand_gain: 1
+    input: command
+    unwrap_angle: false
+    hpf:
+      order: 1
+      cutoff_hz: 0.5
+      damping: 0.7071067811865476
+    lpf:
+      order: 1
+      cutoff_hz: 1
+      damping: 0.7071067811865476
+  effort_threshold:
+    c: 0.4
+    kappa: 0.3
+    demand_gain: 1
+    input: command
+    unwrap_angle: false
+    hpf:
+      order: 1
+      cutoff_hz: 0.5
+      damping: 0.7071067811865476
+    lpf:
+      order: 1
+      cutoff_hz: 1
       damping: 0.7071067811865476
   static_thresholds:
     heading_rad: 0.08726646259971647
     velocity_m_s: 0.05
+    wheel_speed_rad_s: 0.5
+    motor_current_A: 0.15
+    effort_V: 0.8
   initial_state: steady-state
   detection:
     window_s: 10
     recovery_epsilon: 0.05
     prefault_window_s: 2
     recovery_hold_s: 1
+  isolation:
+    window_s: 1
+    locked_fraction: 0.5
+    step_fraction: 0.5

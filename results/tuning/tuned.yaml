@@ -1,24 +1,24 @@
 # roverhm tune studies/montecarlo/paper.yaml: CRS2, detector adaptive, alpha 0.05 (Wilson 95% upper bound of the false-alarm rate)
-# training: 360 runs, false-alarm rate 0.01667 (upper 0.03588), detection rate 0.55, mean delay 5.862 s (a miss counts as the 10 s window; detected runs only: 2.476 s)
+# training: 120 runs, false-alarm rate 0 (upper 0.03102), detection rate 0.8, mean delay 3.306 s (a miss counts as the 10 s window; detected runs only: 1.633 s)
 # old = --config calibration.yaml
-#   heading_threshold.c: 0.2454 -> 0.03039 rad
-#   velocity_threshold.c: 0.02409 -> 0.2 m/s
-#   hpf.cutoff_hz: 0.5 -> 0.2038 Hz
-#   lpf.cutoff_hz: 1 -> 0.6646 Hz
-#   kappa: 1 -> 0.4299 
+#   heading_threshold.c: 0.01645 -> 0.01645 rad
+#   velocity_threshold.c: 0.02478 -> 0.02478 m/s
+#   hpf.cutoff_hz: 0.5 -> 0.5 Hz
+#   lpf.cutoff_hz: 1 -> 1 Hz
+#   kappa: 0.3 -> 0.3 
 monitor:
   preset: default
   actuator_residuals: true
   vitals:
     reference: observer
-    sigma_accel: 0.027695738075260695
-    sigma_heading_rate: 0.042343513250524725
-    sigma_voltage_rate: 0.40455469630910645
-    k_distance_rate: 7.550486108565049
-    x0_distance_rate_m_s: -0.22527248565001556
+    sigma_accel: 0.016116452186402157
+    sigma_heading_rate: 0.07064005054381751
+    sigma_voltage_rate: 0.044380387409447906
+    k_distance_rate: 10.984540708641092
+    x0_distance_rate_m_s: -0.011288769708535379
     gaussian_form: normalised
     voltage_signal: common-mode
-    heading_rate_source: gyro
+    heading_rate_source: differenced-heading
     accel_smoothing_s: 0.2
     distance_rate_smoothing_s: 0.5
     heading_rate_smoothing_s: 0.2
@@ -29,32 +29,32 @@ monitor:
     filter_natural_frequency_hz: 0.5
     filter_damping: 1
   heading_threshold:
-    c: 0.03039386164024005
-    kappa: 0.42989884181271587
+    c: 0.01644797356946417
+    kappa: 0.3
     demand_gain: 1
-    input: residual
+    input: command
     unwrap_angle: true
     hpf:
       order: 1
-      cutoff_hz: 0.20378284825710416
+      cutoff_hz: 0.49999999999999994
       damping: 0.7071067811865476
     lpf:
       order: 1
-      cutoff_hz: 0.6645840214114684
+      cutoff_hz: 1.0000000000000002
       damping: 0.7071067811865476
   velocity_threshold:
-    c: 0.2
-    kappa: 0.42989884181271587
+    c: 0.024778058566835903
+    kappa: 0.3
     demand_gain: 1
-    input: residual
+    input: command
     unwrap_angle: false
     hpf:
       order: 1
-      cutoff_hz: 0.20378284825710416
+      cutoff_hz: 0.49999999999999994
       damping: 0.7071067811865476
     lpf:
       order: 1
-      cutoff_hz: 0.6645840214114684
+      cutoff_hz: 1.0000000000000002
       damping: 0.7071067811865476
   wheel_speed_threshold:
     c: 0.3

@@ -20,10 +20,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '> 20 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '> 20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '> 20 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '> 20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '1.45 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '2.11 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '1.45 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '2.11 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 0 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -44,9 +44,9 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '> 20 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '> 20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '> 20 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
+set label 1 '6.5 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '3.08 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
 set label 4 '> 20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 1 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
@@ -68,10 +68,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '> 20 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '> 20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '> 20 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '> 20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '0.688 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '0.688 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '0.688 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '0.688 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 2 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -92,10 +92,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '20 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '> 20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '> 20 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '> 20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '1.45 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '1.45 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '1.45 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '2.11 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 3 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -141,9 +141,9 @@ set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
 set label 1 '13.8 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
+set label 2 '13.8 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
 set label 3 '13.8 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 4 '13.8 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 5 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -191,7 +191,7 @@ set cbrange [-1.30102999566:1.30102999566]
 set label 1 '4.47 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
 set label 2 '6.5 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
 set label 3 '6.5 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '9.46 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 4 '6.5 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 7 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset multiplot
@@ -216,10 +216,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '> 20 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '> 20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '> 20 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '> 20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '1.45 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '2.11 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '1.45 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '2.11 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 0 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -240,9 +240,9 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '> 20 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '> 20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '> 20 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
+set label 1 '6.5 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '3.08 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
 set label 4 '> 20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 1 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
@@ -264,10 +264,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '> 20 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '> 20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '> 20 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '> 20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '0.688 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '0.688 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '0.688 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '0.688 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 2 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -288,10 +288,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '20 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '> 20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '> 20 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '> 20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '1.45 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '1.45 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '1.45 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '2.11 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 3 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -337,9 +337,9 @@ set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
 set label 1 '13.8 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
+set label 2 '13.8 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
 set label 3 '13.8 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 4 '13.8 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 5 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -387,7 +387,7 @@ set cbrange [-1.30102999566:1.30102999566]
 set label 1 '4.47 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
 set label 2 '6.5 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
 set label 3 '6.5 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '9.46 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 4 '6.5 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 7 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset multiplot

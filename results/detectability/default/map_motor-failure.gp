@@ -20,10 +20,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '5 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '5 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '5 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '5 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 0 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -44,10 +44,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '5 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '5 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '5 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '0 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 1 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -68,10 +68,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '5 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '5 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '5 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '5 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 2 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -92,10 +92,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '10 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '10 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '15 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '0 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 3 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -116,10 +116,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '0 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '0 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '0 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '0 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 4 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -140,10 +140,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '0 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '5 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '0 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '0 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 5 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -164,10 +164,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '0 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '0 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '0 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '0 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 6 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -188,10 +188,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '10 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '15 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '20 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '15 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 7 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset multiplot
@@ -216,10 +216,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '5 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '5 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '5 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '5 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 0 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -240,10 +240,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '5 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '5 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '5 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '0 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 1 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -264,10 +264,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '5 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '5 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '5 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '5 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 2 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -288,10 +288,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '10 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '10 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '15 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '0 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 3 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -312,10 +312,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '0 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '0 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '0 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '0 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 4 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -336,10 +336,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '0 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '5 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '0 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '0 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 5 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -360,10 +360,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '0 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '0 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '0 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '0 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 6 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -384,10 +384,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'detection probability'
 set cbrange [0:1]
-set label 1 '10 %' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '15 %' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '20 %' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '15 %' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '100 %' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '100 %' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '100 %' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '100 %' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_motor-failure.dat' index 7 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset multiplot

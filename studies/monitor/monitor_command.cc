@@ -216,13 +216,7 @@ void Execute(const MonitorFlags& flags) {
               "(bridged by holding the last row)\n",
               log.t_s.size(), log.t0_s, log.t_s.back(), log.period_s, log.dropped_samples, log.gaps);
   std::printf("observer: %s; outcome: %s\n", ToString(config.observer), r.BriefReport().c_str());
-  std::vector<DetectionRow> rows;
-  for (ResidualFamily f : kResidualFamilies)
-    if (!IsActuatorFamily(f) || config.monitor.actuator_residuals) rows.push_back({ToString(f), r.detection.of(f)});
-  rows.push_back({"any", r.detection.any});
-  std::printf("%s", FormatDetectionTable(config.faults, r.fault_onset_s, config.monitor.detection.window_s, rows)
-                        .c_str());
-  std::printf("isolation: %s\n", IsolationText(r.isolation).c_str());
+  std::printf("%s", FormatMonitorVerdict(r, config).c_str());
   std::printf("health: min %.3f at t = %.2f s\n", r.health_min, r.health_min_time_s);
   std::printf("wrote %s/timeseries.csv, %s/summary.json and %s/monitor.png\n", flags.out_dir.c_str(),
               flags.out_dir.c_str(), flags.out_dir.c_str());

@@ -86,13 +86,7 @@ void RenderPathPlot(const RunResult& r, const RunConfig& c, const Terrain& terra
 void Report(const RunResult& r, const RunConfig& config, const std::string& out) {
   std::printf("outcome: %s\n", DescribeRunEnd(r).Text().c_str());
   if (r.monitored) {
-    std::vector<DetectionRow> rows;
-    for (ResidualFamily f : kResidualFamilies)
-      if (!IsActuatorFamily(f) || config.monitor.actuator_residuals) rows.push_back({ToString(f), r.detection.of(f)});
-    rows.push_back({"any", r.detection.any});
-    std::printf("%s", FormatDetectionTable(config.faults, r.fault_onset_s, config.monitor.detection.window_s, rows)
-                          .c_str());
-    std::printf("isolation: %s\n", IsolationText(r.isolation).c_str());
+    std::printf("%s", FormatMonitorVerdict(r, config).c_str());
     std::printf("health: min %.3f at t = %.2f s", r.health_min, r.health_min_time_s);
     if (std::isfinite(r.health_min_after_onset))
       std::printf("; after the onset min %.3f at t = %.2f s", r.health_min_after_onset,

@@ -119,4 +119,13 @@ std::string IsolationText(const IsolationResult& iso) {
   return out + ", decided by the alarm at t = " + Seconds(iso.time_s);
 }
 
+std::string FormatMonitorVerdict(const RunResult& r, const RunConfig& config) {
+  std::vector<DetectionRow> rows;
+  for (ResidualFamily f : kResidualFamilies)
+    if (!IsActuatorFamily(f) || config.monitor.actuator_residuals) rows.push_back({ToString(f), r.detection.of(f)});
+  rows.push_back({"any", r.detection.any});
+  return FormatDetectionTable(config.faults, r.fault_onset_s, config.monitor.detection.window_s, rows) +
+         "isolation: " + IsolationText(r.isolation) + "\n";
+}
+
 }  // namespace roverhm

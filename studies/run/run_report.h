@@ -58,4 +58,8 @@ std::string FormatDetectionTable(const std::vector<FaultSpec>& faults,
 // "motor-failure, middle-left wheel, decided by the alarm at t = 12.00 s" or "none (no alarm)".
 std::string IsolationText(const IsolationResult& isolation);
 
+// What `run` and `monitor` print of a monitored run: the detection table with one row per
+// residual family the monitor ran and "any", then the "isolation: …" line.
+std::string FormatMonitorVerdict(const RunResult& result, const RunConfig& config);
+
 }  // namespace roverhm

@@ -18,7 +18,12 @@ namespace roverhm {
 IntegratorOptions RunConfig::DefaultMissionIntegratorOptions() {
   IntegratorOptions o;
   o.method = IntegrationMethod::kCvodeBdf;
-  o.rtol = 1e-4;
+  // Chosen by detection (`roverhm bench --tolerance`, results/bench/tolerance.csv): the loosest
+  // rtol whose first alarms match rtol 1e-8 in ≥ 99.5 % of an ensemble of every fault type on
+  // both missions, with an H error ≤ 1e-3. The differenced vital signals amplify a position
+  // error by 1/T_s, so H is the binding criterion; rtol 1e-6 costs ≈ 7 % more steps than 1e-4,
+  // because most steps are the restart after each sample.
+  o.rtol = 1e-6;
   // Chosen by `roverhm bench` (rover missions table): on the coupled 54-state system KLU with
   // the analytic (autodiff) Jacobian is the fastest configuration — the block-diagonal Newton
   // matrix factorises sparsely, where SUNDIALS' dense LU spends most of the step.
@@ -601,8 +606,8 @@ const std::vector<Field<RunConfig>>& RunConfigTable() {
                           {"closed_loop", "open_loop", "none"}, ParseObserverMode,
                           "observer driven by the measurements, by the commands only, or none (no monitor)"));
     t.push_back(Flag<C>("observer.follow_waypoints", [](auto& c) -> auto& { return c.observer_follows_waypoints; },
-                        "closed-loop observer switches to the next waypoint no later than the real rover does "
-                        "(false: only on its own position, the paper's independent observer)"));
+                        "closed-loop observer steers to the real rover's active waypoint and switches when it does "
+                        "(false: it collects waypoints on its own position, the paper's independent observer)"));
     t.push_back(Number<C>("observer.mismatch.mass_scale", [](auto& c) -> auto& { return c.mismatch.mass_scale; }, "",
                           Between(0, 100, true), "observer model mass / plant mass (1 = exact)"));
     t.push_back(Number<C>("observer.mismatch.motor_resistance_scale",

@@ -5,13 +5,13 @@
 # numbers. It needs the Release build (bash scripts/main.sh builds it). On the 2-core
 # development machine it takes about 45 minutes (plus 10-25 for bench --tolerance and ~10-20
 # for detectability); `--only NAME[,NAME...]` runs a subset: paper, accuracy, calibration,
-# tuning, identification, montecarlo, detectability, bench.
+# tuning, identification, monitor, montecarlo, detectability, bench.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 R=./build/roverhm
 [ -x "$R" ] || { echo "regenerate_results: $R not built (run bash scripts/main.sh first)" >&2; exit 1; }
 only="${2:-}"
-[ "${1:-}" = "--only" ] || only="paper,accuracy,calibration,tuning,identification,montecarlo,detectability,bench"
+[ "${1:-}" = "--only" ] || only="paper,accuracy,calibration,tuning,identification,monitor,montecarlo,detectability,bench"
 want() { [[ ",$only," == *",$1,"* ]]; }
 step() { echo "== $1 ($(date +%H:%M:%S))"; }
 
@@ -45,6 +45,12 @@ if want identification; then
   cp "$tmp/id-before/summary.md" results/identification/false_alarms_before.md
   cp "$tmp/id-after/summary.md" results/identification/false_alarms_after.md
   rm -rf "$tmp"
+fi
+if want monitor; then
+  step monitor
+  /usr/bin/env python3 scripts/make_monitor_example.py --roverhm "$R"
+  "$R" monitor results/monitor/example_log.csv results/monitor/monitor.yaml --out results/monitor/out --force --quiet
+  rm -f results/monitor/out/timeseries.csv
 fi
 if want montecarlo; then
   step montecarlo

@@ -35,10 +35,10 @@ LosGuidance::LosGuidance(const LosGuidanceParams& params, std::vector<Waypoint> 
       throw std::invalid_argument("guidance: waypoint coordinates must be finite");
 }
 
-GuidanceOutput LosGuidance::Update(double x_m, double y_m, int min_active) {
+GuidanceOutput LosGuidance::Update(double x_m, double y_m, int follow_active) {
   const int n = static_cast<int>(waypoints_.size());
-  active_ = std::max(active_, std::min(min_active, n));
-  while (active_ < n && std::hypot(waypoints_[active_].x_m - x_m,
+  if (follow_active >= 0) active_ = std::min(follow_active, n);
+  while (follow_active < 0 && active_ < n && std::hypot(waypoints_[active_].x_m - x_m,
                                    waypoints_[active_].y_m - y_m) < params_.acceptance_radius_m)
     ++active_;
   GuidanceOutput out;

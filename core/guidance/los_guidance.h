@@ -46,9 +46,10 @@ class LosGuidance {
   LosGuidance(const LosGuidanceParams& params, std::vector<Waypoint> waypoints, Waypoint start);
   // Updates the active waypoint from the (measured or true) position and returns the
   // references. Collecting several waypoints in one call is allowed.
-  // min_active: the active waypoint index is first raised to at least this (a follower that
-  // takes another vehicle's collections as its own; 0 = none).
-  GuidanceOutput Update(double x_m, double y_m, int min_active = 0);
+  // follow_active: ≥ 0 makes this guidance a follower: the active waypoint is set to that
+  // index (another vehicle's, clamped to the count) and this position collects nothing;
+  // < 0 (default) collects on this position.
+  GuidanceOutput Update(double x_m, double y_m, int follow_active = -1);
   const std::vector<Waypoint>& waypoints() const { return waypoints_; }
   int active_index() const { return active_; }
 

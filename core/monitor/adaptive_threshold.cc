@@ -69,7 +69,14 @@ ThresholdParams CommandInput(double c, double kappa, bool unwrap = false) {
 }
 }  // namespace
 
-ThresholdParams ThresholdParams::HeadingDefaults() { return CommandInput(DegToRad(1.0), 0.3, true); }
+// g = 0.25 for heading: with g = 1 the HPF of the commanded heading reaches ≈ 0.5 rad while the
+// command sweeps through a serpentine turn, which hides a 5–15° gyro offset starting there
+// (docs/model.md §7: 45/50 within 1 s at g = 1, 50/50 at 0.25, on the same seeds).
+ThresholdParams ThresholdParams::HeadingDefaults() {
+  ThresholdParams p = CommandInput(DegToRad(1.0), 0.3, true);
+  p.demand_gain = 0.25;
+  return p;
+}
 ThresholdParams ThresholdParams::VelocityDefaults() { return CommandInput(0.025, 0.3); }
 ThresholdParams ThresholdParams::WheelSpeedDefaults() { return CommandInput(0.3, 0.3); }
 ThresholdParams ThresholdParams::MotorCurrentDefaults() { return CommandInput(0.1, 0.3); }

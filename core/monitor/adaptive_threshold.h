@@ -68,7 +68,7 @@ struct ThresholdParams {
 
   // Defaults (docs/model.md §7): U = the command of the residual's quantity, with c and κ from
   // the project's calibrate/tune runs on the paper study (results/calibration, results/tuning).
-  // Heading: U = commanded heading, unwrap_angle on.
+  // Heading: U = commanded heading, unwrap_angle on, demand_gain 0.25 (docs/model.md §7.2).
   static ThresholdParams HeadingDefaults();
   // Velocity: U = the guidance speed reference.
   static ThresholdParams VelocityDefaults();

@@ -156,8 +156,8 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
   if (observer_) {
     const RoverInputs forced = real_.inputs();
     const bool open = options_.observer == ObserverMode::kOpenLoop;
-    const int min_target = options_.observer_follows_waypoints ? rs.guidance.target_index : 0;
-    observer_->OnSample(k, t, x, open ? &forced : nullptr, min_target);
+    const int follow = options_.observer_follows_waypoints ? rs.guidance.target_index : -1;
+    observer_->OnSample(k, t, x, open ? &forced : nullptr, follow);
   }
   if (monitor_) {
     const MonitorInputs in =

@@ -112,14 +112,14 @@ TrueSignals RoverAgent::CalcTruth(const Eigen::Ref<const Eigen::VectorXd>& x_ful
 
 const AgentSample& RoverAgent::OnSample(long k, double t,
                                         const Eigen::Ref<const Eigen::VectorXd>& x_full,
-                                        const RoverInputs* forced, int min_target_index) {
+                                        const RoverInputs* forced, int follow_target_index) {
   sample_.truth = CalcTruth(x_full, &outputs_);
   sample_.contacts_valid = outputs_.all_contacts_valid;
   sample_.measurement = sensors_.Sample(k, t, sample_.truth);
   ApplySensorFaults(config_.faults, t, sample_.measurement);
   const Measurement& m = sample_.measurement;
   sample_.navigation = navigation_.Update(m, config_.sample_period_s);
-  sample_.guidance = guidance_.Update(m.x_m, m.y_m, min_target_index);
+  sample_.guidance = guidance_.Update(m.x_m, m.y_m, follow_target_index);
   if (forced) {
     inputs_ = *forced;
     sample_.control = ControlOutput{};

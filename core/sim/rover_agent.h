@@ -76,9 +76,10 @@ class RoverAgent {
 
   // Sample k: sensors, guidance, control. With `forced` (open-loop observer), the held
   // voltages are copied from it instead of computed.
-  // min_target_index: the guidance's active waypoint is advanced to at least this index.
+  // follow_target_index ≥ 0: the guidance follows that active waypoint (another rover's)
+  // instead of collecting on its own position; < 0: it collects on its own.
   const AgentSample& OnSample(long k, double t, const Eigen::Ref<const Eigen::VectorXd>& x_full,
-                              const RoverInputs* forced = nullptr, int min_target_index = 0);
+                              const RoverInputs* forced = nullptr, int follow_target_index = -1);
 
   // Fault `index` of config().faults starts at t: update the plant fault state (wheel faults)
   // and apply the discrete onset (locked wheel stops).

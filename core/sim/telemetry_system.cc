@@ -97,8 +97,8 @@ DiscreteOutcome TelemetrySystem::OnSample(long k, double t, Eigen::Ref<Eigen::Ve
 
   const RoverInputs forced = RoverInputs::Sides(real.v_left_V, real.v_right_V);
   const bool open = options_.observer == ObserverMode::kOpenLoop;
-  const int min_target = options_.observer_follows_waypoints && !open ? real.target_index : 0;
-  const AgentSample& os = observer_.OnSample(k, t, x, open ? &forced : nullptr, min_target);
+  const int follow = options_.observer_follows_waypoints && !open ? real.target_index : -1;
+  const AgentSample& os = observer_.OnSample(k, t, x, open ? &forced : nullptr, follow);
   const MonitoredSignals obs = MonitoredSignalsOf(os, observer_.inputs());
   // Without logged commands the observer's stand in (open loop: its guidance's reference).
   if (!log_.has_heading_command)

@@ -39,6 +39,19 @@ TEST(LosGuidance, DirectModePointsAtTargetAndCollectsInsideRadius) {
   EXPECT_EQ(o.speed_ref_m_s, 0.0);
 }
 
+TEST(LosGuidance, FollowerTakesTheLeadersWaypointAndCollectsNothingOnItsOwn) {
+  LosGuidanceParams p;
+  p.acceptance_radius_m = 0.3;
+  LosGuidance g(p, {{10, 0}, {10, 10}}, {0, 0});
+  GuidanceOutput o = g.Update(9.9, 0.0, 0);  // inside the radius, but the leader has not collected
+  EXPECT_EQ(o.target_index, 0);
+  EXPECT_NEAR(o.heading_ref_rad, 0.0, 1e-12);
+  o = g.Update(9.0, 0.0, 1);  // the leader collected: so does the follower, wherever it is
+  EXPECT_EQ(o.target_index, 1);
+  o = g.Update(9.0, 0.0, 5);  // an index past the end completes the mission
+  EXPECT_TRUE(o.complete);
+}
+
 TEST(LosGuidance, LookaheadSteersBackToTheLeg) {
   LosGuidanceParams p;
   p.mode = LosMode::kLookahead;

@@ -21,8 +21,12 @@ constexpr double kNominalHealth = 0.8;  // fault-free: H ≥ this at every sampl
 constexpr double kStartUp_s = 5.0;
 constexpr double kClearDrop = 0.15;     // fault: drop within kWindow_s below the pre-onset mean
 constexpr double kWindow_s = 2.0;
-// timeseries.csv prints 9 significant digits; the reference values below are that text.
-constexpr double kCsvTol = 1e-8;
+// The reference values below are timeseries.csv text (9 significant digits). The monitor's
+// filter states share CVODE's error control with the plant, so a change of any threshold
+// parameter moves the step sequence and the plant's states with it: a heading demand_gain of
+// 0.25 instead of 1 moved these vitals by up to 3.4e-7. 1e-5 stays well above that and well
+// below what a change of a vital formula does (≥ 1e-3).
+constexpr double kCsvTol = 1e-5;
 
 std::shared_ptr<const Terrain> SharedTerrain() {
   static std::shared_ptr<const Terrain> t = BuildTerrain(TerrainConfig{});
@@ -89,6 +93,7 @@ TEST(VitalsHealthRuns, GyroOffsetDropsHealthWithinTwoSeconds) {
 TEST(VitalsHealthRuns, PaperPresetReproducesThePreviousVitals) {
   RunConfig c = Mission(MissionKind::kStraight, 3.0);
   c.monitor.vitals = VitalParams::Paper();
+  c.integrator.rtol = 1e-4;  // the tolerance the reference values were computed with
   const RunResult r = Simulate(c);
   ASSERT_TRUE(r.ok()) << r.BriefReport();
   // t, signal a, ḋ, ψ̇, V̇, vital a, ḋ, ψ̇, V̇, H — straight A of `roverhm reproduce` with

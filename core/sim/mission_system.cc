@@ -193,6 +193,8 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
 void MissionSystem::DeclareColumns() {
   columns_ = SignalColumns(observer_ != nullptr, monitor_ != nullptr);
   for (const SignalColumn& c : columns_) series_.AddColumn(c.name, c.unit);
+  // One row per sample of the whole mission: no reallocation (and copy) while it runs.
+  series_.ReserveRows(static_cast<long>(mission_.duration_s / real_.config().sample_period_s) + 2);
 }
 
 void MissionSystem::Record(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {

@@ -40,10 +40,10 @@ struct MissionSystemOptions {
   ObserverMode observer = ObserverMode::kClosedLoop;
   bool stop_when_complete = true;  // end the run when the real rover finishes its mission
   bool monitor = true;             // run the health monitor (requires an observer)
-  // Closed loop: the observer's active waypoint is at least the real rover's (it collects its
-  // own waypoints too). The real rover's noisy position enters the acceptance circle a few
-  // samples before the observer's ideal one; without this both turn at different times and
-  // every residual sees the mismatch at each waypoint switch (docs/model.md §7a).
+  // Closed loop: the observer's active waypoint is the real rover's (lockstep: it collects
+  // none on its own). The two rovers' positions enter an acceptance circle a few samples
+  // apart; without this both turn at different times and every residual sees the mismatch at
+  // each waypoint switch (docs/model.md §7.1).
   bool observer_follows_waypoints = true;
   HealthMonitorParams monitor_params;
 };

@@ -1,6 +1,7 @@
 #include "core/sim/time_series.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -44,12 +45,16 @@ std::string TimeSeries::ToCsv() const {
     if (!units_[i].empty()) s += " [" + units_[i] + "]";
   }
   s += "\n";
-  char buf[32];
+  // std::to_chars(general, 9) is printf's %.9g without the locale and format parsing (the
+  // text is identical, "nan" and "inf" included); it was 9 % of a `run` as snprintf.
+  s.reserve(s.size() + static_cast<size_t>(RowCount()) * cols() * 12);
+  char buf[40];
   for (long r = 0; r < RowCount(); ++r) {
     for (size_t c = 0; c < cols(); ++c) {
       if (c) s += ',';
-      std::snprintf(buf, sizeof buf, "%.9g", At(r, static_cast<int>(c)));
-      s += buf;
+      const auto res = std::to_chars(buf, buf + sizeof buf, At(r, static_cast<int>(c)),
+                                     std::chars_format::general, 9);
+      s.append(buf, res.ptr);
     }
     s += '\n';
   }

@@ -4,6 +4,7 @@
 // FromCsv may hold any subset of them (or other columns).
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@ class TimeSeries {
   long RowCount() const { return cols() ? static_cast<long>(data_.size() / cols()) : 0; }
   int Find(const std::string& name) const;  // -1 if absent
 
+  // Capacity for `rows` rows of the current columns (AppendRow then does not reallocate).
+  void ReserveRows(long rows) { data_.reserve(static_cast<size_t>(std::max(rows, 0L)) * cols()); }
   // Appends a row of NaNs and returns a pointer to fill (valid until the next AppendRow).
   double* AppendRow();
   double At(long row, int col) const { return data_[row * cols() + col]; }

@@ -64,6 +64,19 @@ Evaluation FromScore(const std::string& label, const CandidateScore& s) {
   return e;
 }
 
+// The earlier of two times (alarm times or delays); NaN only when both are (no such alarm).
+double EarlierTime(double a, double b) { return std::isnan(a) ? b : std::isnan(b) ? a : std::min(a, b); }
+
+// The record of an alarm on either of two residuals.
+DetectionRecord Either(const DetectionRecord& a, const DetectionRecord& b) {
+  DetectionRecord e;
+  e.first_alarm_s = EarlierTime(a.first_alarm_s, b.first_alarm_s);
+  e.delay_s = EarlierTime(a.delay_s, b.delay_s);
+  e.false_alarm = a.false_alarm || b.false_alarm;
+  e.detected = a.detected || b.detected;
+  return e;
+}
+
 // The same statistics from simulated run records (a miss counts as the window, as in scoring).
 Evaluation FromRecords(const std::string& label, const std::vector<RunRecord>& records,
                        DetectorKind detector, double window_s) {
@@ -73,8 +86,11 @@ Evaluation FromRecords(const std::string& label, const std::vector<RunRecord>& r
   double delay_sum = 0, detected_delay_sum = 0;
   for (const RunRecord& r : records) {
     if (!r.ok()) continue;
-    const DetectionRecord a = r.at(Residual::kAny, ThresholdKind::kAdaptive);
-    const DetectionRecord s = r.at(Residual::kAny, ThresholdKind::kStatic);
+    // The residuals the scorer replays (threshold_scoring.h): heading or velocity.
+    const DetectionRecord a = Either(r.at(Residual::kHeading, ThresholdKind::kAdaptive),
+                                     r.at(Residual::kVelocity, ThresholdKind::kAdaptive));
+    const DetectionRecord s = Either(r.at(Residual::kHeading, ThresholdKind::kStatic),
+                                     r.at(Residual::kVelocity, ThresholdKind::kStatic));
     bool fa = a.false_alarm, det = a.detected;
     double delay = a.delay_s;
     if (detector == DetectorKind::kStatic) {
@@ -84,7 +100,7 @@ Evaluation FromRecords(const std::string& label, const std::vector<RunRecord>& r
     } else if (detector == DetectorKind::kAdaptiveOrStatic) {
       fa = a.false_alarm || s.false_alarm;
       det = a.detected || s.detected;
-      delay = std::isnan(a.delay_s) ? s.delay_s : std::isnan(s.delay_s) ? a.delay_s : std::min(a.delay_s, s.delay_s);
+      delay = EarlierTime(a.delay_s, s.delay_s);
     }
     ++e.runs;
     e.false_alarms += fa;
@@ -287,8 +303,10 @@ void Tune(TuneOptions o) {
   }
   md << "\nbuilt-in defaults: the toolkit's HealthMonitorParams (the paper's values) with the study's detection "
         "window; start: the parameters the tuning started from (" << old_source << ").\n"
-        "Replay and simulation of the tuned point differ only where CVODE's integration of the threshold "
-        "filters (rtol) and the exact ZOH replay put a sample on different sides of a threshold.\n";
+        "Both scorings count alarms on the tuned residuals only (heading or velocity; the actuator residuals "
+        "are not tuned). Replay and simulation of the tuned point then differ only where CVODE's integration "
+        "of the threshold filters (rtol) and the exact ZOH replay put a sample on different sides of a "
+        "threshold.\n";
   WriteFileAtomically(o.report_dir + "/summary.md", md.str());
   WriteFileAtomically(o.report_dir + "/summary.json", js.dump(2) + "\n");
 

@@ -222,6 +222,15 @@ StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vecto
   return rep;
 }
 
+RocPoint BestWithinBudget(const RocCurve& c, double false_alarm_budget) {
+  RocPoint best;
+  for (size_t j = 0; j < c.scale.size(); ++j)
+    if (c.false_alarm_rate[j] <= false_alarm_budget &&
+        (best.scale == 0 || c.detection_rate[j] > best.detection_rate))
+      best = RocPoint{c.scale[j], c.false_alarm_rate[j], c.detection_rate[j]};
+  return best;
+}
+
 nlohmann::json StudyReport::ToJson() const {
   nlohmann::json j;
   nlohmann::json by_status = nlohmann::json::object();
@@ -309,6 +318,27 @@ std::string StudyReport::ToMarkdown() const {
     os << "| " << confusion.injected[i] << " |";
     for (long n : confusion.counts[i]) os << " " << n << " |";
     os << "\n";
+  }
+  if (!roc.empty()) {
+    // The ROC read at a false-alarm budget: the best detection rate over the swept scales whose
+    // false-alarm rate is within it (the scale that gives it in brackets).
+    os << "\nROC at a false-alarm budget (best detection rate over the swept threshold scales with a "
+          "false-alarm rate within the budget; the scale in brackets):\n\n"
+       << "| fault | adaptive, FA ≤ 1 % | static, FA ≤ 1 % | adaptive, FA ≤ 5 % | static, FA ≤ 5 % |\n"
+       << "|---|---|---|---|---|\n";
+    std::map<std::string, std::map<std::string, const RocCurve*>> by_fault;
+    for (const RocCurve& c : roc) by_fault[c.fault_type][c.kind] = &c;
+    for (const auto& [fault, kinds] : by_fault) {
+      os << "| " << fault << " |";
+      for (double budget : {0.01, 0.05})
+        for (const char* kind : {"adaptive", "static"}) {
+          const auto it = kinds.find(kind);
+          const RocPoint p = it == kinds.end() ? RocPoint{} : BestWithinBudget(*it->second, budget);
+          os << " " << (p.scale > 0 ? FormatNumber(p.detection_rate, "%.3f") + " (" + FormatNumber(p.scale, "%.3g") + ")" : "–")
+             << " |";
+        }
+      os << "\n";
+    }
   }
   os << "\nMinimum health per run (after onset for faulty runs):\n\n"
      << "| fault | runs | min | p10 | median |\n|---|---|---|---|---|\n";

@@ -75,6 +75,14 @@ struct RocCurve {
   std::vector<double> scale, false_alarm_rate, detection_rate;
 };
 
+// One point of a ROC curve; scale 0 = none.
+struct RocPoint {
+  double scale = 0.0, false_alarm_rate = 0.0, detection_rate = 0.0;
+};
+// The point with the highest detection rate among those with a false-alarm rate ≤ the budget
+// (the first such scale on ties; scale 0 if none is within the budget).
+RocPoint BestWithinBudget(const RocCurve& c, double false_alarm_budget);
+
 struct StudyReport {
   long total_runs = 0, ok_runs = 0;
   std::map<RunStatus, long> runs_by_status;

@@ -442,7 +442,10 @@ StudySpec ParseStudySpec(const std::string& yaml_text, const std::string& source
       if (!(s > 0) || !std::isfinite(s)) root.Fail("roc_scales", "scale factors must be finite and > 0");
     std::sort(spec.roc_scales.begin(), spec.roc_scales.end());
   } else {
-    for (int i = 0; i <= 16; ++i) spec.roc_scales.push_back(std::pow(2.0, -2.0 + i * 0.25));
+    // 0.25 … 4 in steps of 2^(1/16) ≈ 1.044: on the paper study the adaptive thresholds'
+    // false-alarm rate falls from 17 % to 0.4 % between the scales 0.84 and 1 (one step of a
+    // 2^(1/4) grid), so a coarser grid cannot compare the curves at false-alarm rates of 1–5 %.
+    for (int i = 0; i <= 64; ++i) spec.roc_scales.push_back(std::pow(2.0, -2.0 + i / 16.0));
   }
   const std::map<std::string, Distribution>& top_vary = layers.vary;
   if (!root.Has("groups")) root.Fail("groups", "a study needs a list of groups");

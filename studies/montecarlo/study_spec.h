@@ -9,7 +9,7 @@
 //   config: {...}          # inline RunConfig overrides on top of `base` (RunConfig YAML layout,
 //                          # mission/run_config.h)
 //   quick_runs: 3          # runs per group with --quick (CI size)
-//   roc_scales: [0.5, 1, 2]  # threshold scale factors for the ROC curves (default 0.25…4, 17 log-spaced)
+//   roc_scales: [0.5, 1, 2]  # threshold scale factors for the ROC curves (default 0.25…4, 65 log-spaced)
 //   vary: {KEY: DIST, ...} # distributions applied to every group
 //   groups:                # ≥ 1; runs of group g have indices g·1e6 + j, j = 0 … runs−1
 //     - name: nominal      # unique, [A-Za-z0-9_.-]

@@ -76,6 +76,23 @@ TEST(StudyReportPlots, RocMarksScaleOneAndDelayNamesTheFaultTypes) {
   fs::remove_all(dir);
 }
 
+TEST(StudyReportRoc, BestWithinBudgetTakesTheHighestDetectionAtOrBelowTheBudget) {
+  RocCurve c;
+  c.scale = {0.5, 0.8, 1.0, 2.0};
+  c.false_alarm_rate = {0.5, 0.05, 0.01, NAN};  // NaN: no reference runs at that scale
+  c.detection_rate = {1.0, 0.9, 0.6, 0.2};
+  const RocPoint at5 = BestWithinBudget(c, 0.05);  // the budget itself is within it
+  EXPECT_EQ(at5.scale, 0.8);
+  EXPECT_EQ(at5.detection_rate, 0.9);
+  EXPECT_EQ(BestWithinBudget(c, 0.02).scale, 1.0);
+  EXPECT_EQ(BestWithinBudget(c, 0.001).scale, 0.0);  // none within the budget
+  // The report prints the table: detection (scale) per kind and budget.
+  const std::string md = Report(0.4).ToMarkdown();
+  EXPECT_NE(md.find("ROC at a false-alarm budget"), std::string::npos) << md;
+  // Report()'s curves: only scale 2 (FA 0, detection 0.25) is within either budget.
+  EXPECT_NE(md.find("| gyro-offset | 0.250 (2) | 0.250 (2) | 0.250 (2) | 0.250 (2) |"), std::string::npos) << md;
+}
+
 TEST(StudyReportPlots, DelayWithoutDetectionsSaysWhyInItsTitle) {
   const fs::path dir = TempDir("nodetect");
   WriteStudyReport(Report(NAN), dir.string(), "t");

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace roverhm {
@@ -33,6 +34,23 @@ TEST(TimeSeriesCsv, RoundTripsNamesUnitsAndNonFiniteValues) {
   EXPECT_EQ(back.At(0, 0), 0.02);
   EXPECT_TRUE(std::isnan(back.At(0, 1)));
   EXPECT_EQ(s.ToCsv(), "t [s],flag\n0.02,nan\n");
+}
+
+TEST(TimeSeriesCsv, WritesEachValueAsPrintfPercentNineG) {
+  // The committed timeseries.csv files and the tests' reference values are %.9g text.
+  const double values[] = {0.0, -0.0, 1e-5, -2.5e-300, 5e-324, 123456789.0, 1234567890.0,
+                           0.1, 1.0 / 3.0, -7.25e12, INFINITY, -INFINITY, NAN};
+  TimeSeries s;
+  s.AddColumn("v", "");
+  s.ReserveRows(3);  // fewer than appended: reserving is only a capacity hint
+  std::string expected = "v\n";
+  for (double v : values) {
+    s.AppendRow()[0] = v;
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    expected += std::string(buf) + "\n";
+  }
+  EXPECT_EQ(s.ToCsv(), expected);
 }
 
 TEST(TimeSeriesCsv, ReadsSchemaSignalsByIdAndToleratesSpaces) {

@@ -1,13 +1,13 @@
-# roverhm identify /tmp/tmp.kXXIQXIPAD/log/timeseries.csv studies/calibrate/mismatched_observer.yaml
-#   mass_scale x 1.242  95% [1.205, 1.281]
-#   motor_resistance_scale x 0.8035  95% [0.7797, 0.828]
-#   motor_torque_scale x 0.9986  95% [0.9917, 1.006]
-#   friction_scale x 1.008  95% [0.9299, 1.092]
-# ceres CONVERGENCE in 5 iterations, cost 1277.29 -> 994.951
+# roverhm identify /tmp/tmp.1vVvz4GVh8/log/timeseries.csv studies/calibrate/mismatched_observer.yaml
+#   mass_scale x 1.243  95% [1.205, 1.283]
+#   motor_resistance_scale x 0.8052  95% [0.781, 0.8301]
+#   motor_torque_scale x 1.001  95% [0.9944, 1.007]
+#   friction_scale x 0.9856  95% [0.9179, 1.058]
+# ceres CONVERGENCE in 3 iterations, cost 1281.16 -> 994.423
 # identified
 observer:
   mismatch:
-    mass_scale: 0.99398313814985451
-    motor_resistance_scale: 1.0043381412141934
-    motor_torque_scale: 0.99859481588313848
-    friction_scale: 1.0077622142616947
+    mass_scale: 0.99456545148765607
+    motor_resistance_scale: 1.0064565879944105
+    motor_torque_scale: 1.0005116136319969
+    friction_scale: 0.98560807856250177

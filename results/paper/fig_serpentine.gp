@@ -28,7 +28,7 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:40]
+set yrange [0:35]
 set ytics 5
 set format y '%.0f'
 set xrange [0:112.04]
@@ -43,11 +43,9 @@ set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
 set arrow 2 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 set arrow 3 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 4 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 100)', \
-     'results/paper/fig_serpentine.dat' index 5 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 6 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 7 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
-     'results/paper/fig_serpentine.dat' index 8 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+plot 'results/paper/fig_serpentine.dat' index 4 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
+     'results/paper/fig_serpentine.dat' index 5 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 6 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
      keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.00 s', \
      keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 5.00 s'
@@ -56,8 +54,8 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.275]
-set ytics 0.025
+set yrange [0:0.05]
+set ytics 0.005
 set format y '%.3f'
 set xrange [0:112.04]
 set xtics 10
@@ -69,14 +67,13 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 14.92, graph 0 to 14.92, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 65.82, graph 0 to 65.82, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 9 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
-     'results/paper/fig_serpentine.dat' index 10 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
-     'results/paper/fig_serpentine.dat' index 11 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+set arrow 2 from 40.74, graph 0 to 40.74, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+plot 'results/paper/fig_serpentine.dat' index 7 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
+     'results/paper/fig_serpentine.dat' index 8 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 9 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 14.92 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 65.82 s'
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 40.74 s', \
+     keyentry with lines linecolor bgnd title 'no static alarm'
 unset logscale
 unset label
 unset arrow
@@ -95,9 +92,9 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 12 using 1:2 with lines linecolor rgb '#2ca02c' dashtype 1 title 'A: no fault', \
-     'results/paper/fig_serpentine.dat' index 13 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title 'B: gyro offset 10 deg at 5 s', \
-     'results/paper/fig_serpentine.dat' index 14 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'C: front-left motor failure at 5 s', \
+plot 'results/paper/fig_serpentine.dat' index 10 using 1:2 with lines linecolor rgb '#2ca02c' dashtype 1 title 'A: no fault', \
+     'results/paper/fig_serpentine.dat' index 11 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title 'B: gyro offset 10 deg at 5 s', \
+     'results/paper/fig_serpentine.dat' index 12 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'C: front-left motor failure at 5 s', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset (B, C) 5.00 s'
 unset logscale
 unset label
@@ -117,24 +114,24 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 5.64, graph 0 to 5.64, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 14.88, graph 0 to 14.88, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 15 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 180)', \
-     'results/paper/fig_serpentine.dat' index 16 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 17 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 18 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
-     'results/paper/fig_serpentine.dat' index 19 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+set arrow 2 from 5.56, graph 0 to 5.56, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 3 from 15, graph 0 to 15, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+plot 'results/paper/fig_serpentine.dat' index 13 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 180)', \
+     'results/paper/fig_serpentine.dat' index 14 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
+     'results/paper/fig_serpentine.dat' index 15 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
+     'results/paper/fig_serpentine.dat' index 16 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 17 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.64 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 14.88 s'
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.56 s', \
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 15.00 s'
 unset logscale
 unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.35]
-set ytics 0.05
-set format y '%.2f'
+set yrange [0:0.275]
+set ytics 0.025
+set format y '%.3f'
 set xrange [0:130]
 set xtics 10
 set format x '%.0f'
@@ -147,9 +144,9 @@ set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
 set arrow 2 from 5.28, graph 0 to 5.28, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 set arrow 3 from 40.38, graph 0 to 40.38, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 20 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
-     'results/paper/fig_serpentine.dat' index 21 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
-     'results/paper/fig_serpentine.dat' index 22 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+plot 'results/paper/fig_serpentine.dat' index 18 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
+     'results/paper/fig_serpentine.dat' index 19 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 20 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
      keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.28 s', \
      keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 40.38 s'
@@ -183,7 +180,7 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:40]
+set yrange [0:35]
 set ytics 5
 set format y '%.0f'
 set xrange [0:112.04]
@@ -198,11 +195,9 @@ set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
 set arrow 2 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 set arrow 3 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 4 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 100)', \
-     'results/paper/fig_serpentine.dat' index 5 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 6 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 7 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
-     'results/paper/fig_serpentine.dat' index 8 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+plot 'results/paper/fig_serpentine.dat' index 4 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
+     'results/paper/fig_serpentine.dat' index 5 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 6 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
      keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.00 s', \
      keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 5.00 s'
@@ -211,8 +206,8 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.275]
-set ytics 0.025
+set yrange [0:0.05]
+set ytics 0.005
 set format y '%.3f'
 set xrange [0:112.04]
 set xtics 10
@@ -224,14 +219,13 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 14.92, graph 0 to 14.92, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 65.82, graph 0 to 65.82, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 9 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
-     'results/paper/fig_serpentine.dat' index 10 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
-     'results/paper/fig_serpentine.dat' index 11 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+set arrow 2 from 40.74, graph 0 to 40.74, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+plot 'results/paper/fig_serpentine.dat' index 7 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
+     'results/paper/fig_serpentine.dat' index 8 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 9 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 14.92 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 65.82 s'
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 40.74 s', \
+     keyentry with lines linecolor bgnd title 'no static alarm'
 unset logscale
 unset label
 unset arrow
@@ -250,9 +244,9 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 12 using 1:2 with lines linecolor rgb '#2ca02c' dashtype 1 title 'A: no fault', \
-     'results/paper/fig_serpentine.dat' index 13 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title 'B: gyro offset 10 deg at 5 s', \
-     'results/paper/fig_serpentine.dat' index 14 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'C: front-left motor failure at 5 s', \
+plot 'results/paper/fig_serpentine.dat' index 10 using 1:2 with lines linecolor rgb '#2ca02c' dashtype 1 title 'A: no fault', \
+     'results/paper/fig_serpentine.dat' index 11 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title 'B: gyro offset 10 deg at 5 s', \
+     'results/paper/fig_serpentine.dat' index 12 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'C: front-left motor failure at 5 s', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset (B, C) 5.00 s'
 unset logscale
 unset label
@@ -272,24 +266,24 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 5.64, graph 0 to 5.64, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 14.88, graph 0 to 14.88, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 15 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 180)', \
-     'results/paper/fig_serpentine.dat' index 16 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 17 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
-     'results/paper/fig_serpentine.dat' index 18 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
-     'results/paper/fig_serpentine.dat' index 19 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+set arrow 2 from 5.56, graph 0 to 5.56, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 3 from 15, graph 0 to 15, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+plot 'results/paper/fig_serpentine.dat' index 13 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 180)', \
+     'results/paper/fig_serpentine.dat' index 14 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
+     'results/paper/fig_serpentine.dat' index 15 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
+     'results/paper/fig_serpentine.dat' index 16 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 17 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.64 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 14.88 s'
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.56 s', \
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 15.00 s'
 unset logscale
 unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.35]
-set ytics 0.05
-set format y '%.2f'
+set yrange [0:0.275]
+set ytics 0.025
+set format y '%.3f'
 set xrange [0:130]
 set xtics 10
 set format x '%.0f'
@@ -302,9 +296,9 @@ set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
 set arrow 2 from 5.28, graph 0 to 5.28, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 set arrow 3 from 40.38, graph 0 to 40.38, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
-plot 'results/paper/fig_serpentine.dat' index 20 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
-     'results/paper/fig_serpentine.dat' index 21 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
-     'results/paper/fig_serpentine.dat' index 22 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
+plot 'results/paper/fig_serpentine.dat' index 18 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
+     'results/paper/fig_serpentine.dat' index 19 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
+     'results/paper/fig_serpentine.dat' index 20 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
      keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.28 s', \
      keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 40.38 s'

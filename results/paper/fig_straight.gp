@@ -54,8 +54,8 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.275]
-set ytics 0.025
+set yrange [0:0.05]
+set ytics 0.005
 set format y '%.3f'
 set xrange [0:50.06]
 set xtics 5
@@ -100,9 +100,9 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:9]
-set ytics 1
-set format y '%.0f'
+set yrange [0:5]
+set ytics 0.5
+set format y '%.1f'
 set xrange [0:49.24]
 set xtics 5
 set format x '%.0f'
@@ -125,9 +125,9 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.11]
-set ytics 0.01
-set format y '%.2f'
+set yrange [0:0.05]
+set ytics 0.005
+set format y '%.3f'
 set xrange [0:49.24]
 set xtics 5
 set format x '%.0f'
@@ -201,8 +201,8 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.275]
-set ytics 0.025
+set yrange [0:0.05]
+set ytics 0.005
 set format y '%.3f'
 set xrange [0:50.06]
 set xtics 5
@@ -247,9 +247,9 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:9]
-set ytics 1
-set format y '%.0f'
+set yrange [0:5]
+set ytics 0.5
+set format y '%.1f'
 set xrange [0:49.24]
 set xtics 5
 set format x '%.0f'
@@ -272,9 +272,9 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.11]
-set ytics 0.01
-set format y '%.2f'
+set yrange [0:0.05]
+set ytics 0.005
+set format y '%.3f'
 set xrange [0:49.24]
 set xtics 5
 set format x '%.0f'

@@ -7,10 +7,10 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [2.25:4.75]
-set ytics 0.25
-set format y '%.2f'
-set xrange [0:0.136409176658]
+set yrange [2.2:4.6]
+set ytics 0.2
+set format y '%.1f'
+set xrange [0:0.119635260191]
 set xtics 0.01
 set format x '%.2f'
 set title 'Pareto front over alpha (detector adaptive)'
@@ -33,10 +33,10 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [2.25:4.75]
-set ytics 0.25
-set format y '%.2f'
-set xrange [0:0.136409176658]
+set yrange [2.2:4.6]
+set ytics 0.2
+set format y '%.1f'
+set xrange [0:0.119635260191]
 set xtics 0.01
 set format x '%.2f'
 set title 'Pareto front over alpha (detector adaptive)'

@@ -1,21 +1,21 @@
 # roverhm tune studies/montecarlo/paper.yaml: CRS2, detector adaptive, alpha 0.05 (Wilson 95% upper bound of the false-alarm rate)
-# training: 120 runs, false-alarm rate 0 (upper 0.03102), detection rate 0.8, mean delay 3.306 s (a miss counts as the 10 s window; detected runs only: 1.633 s)
+# training: 360 runs, false-alarm rate 0 (upper 0.01056), detection rate 0.8367, mean delay 3.047 s (a miss counts as the 10 s window; detected runs only: 1.69 s)
 # old = --config calibration.yaml
-#   heading_threshold.c: 0.01645 -> 0.01645 rad
-#   velocity_threshold.c: 0.02478 -> 0.02478 m/s
-#   hpf.cutoff_hz: 0.5 -> 0.5 Hz
-#   lpf.cutoff_hz: 1 -> 1 Hz
-#   kappa: 0.3 -> 0.3 
+#   heading_threshold.c: 0.02043 -> 0.01657 rad
+#   velocity_threshold.c: 0.02761 -> 0.2 m/s
+#   hpf.cutoff_hz: 0.5 -> 0.5339 Hz
+#   lpf.cutoff_hz: 1 -> 0.139 Hz
+#   kappa: 0.3 -> 0 
 monitor:
   preset: default
   actuator_residuals: true
   vitals:
     reference: observer
-    sigma_accel: 0.016116452186402157
-    sigma_heading_rate: 0.07064005054381751
-    sigma_voltage_rate: 0.044380387409447906
-    k_distance_rate: 10.984540708641092
-    x0_distance_rate_m_s: -0.011288769708535379
+    sigma_accel: 0.016041019718679498
+    sigma_heading_rate: 0.07008104095103442
+    sigma_voltage_rate: 0.044558639320359174
+    k_distance_rate: 6.427095845698621
+    x0_distance_rate_m_s: -0.03536729576705701
     gaussian_form: normalised
     voltage_signal: common-mode
     heading_rate_source: differenced-heading
@@ -29,32 +29,32 @@ monitor:
     filter_natural_frequency_hz: 0.5
     filter_damping: 1
   heading_threshold:
-    c: 0.01644797356946417
-    kappa: 0.3
-    demand_gain: 1
+    c: 0.01656706163530741
+    kappa: 0
+    demand_gain: 0.25
     input: command
     unwrap_angle: true
     hpf:
       order: 1
-      cutoff_hz: 0.49999999999999994
+      cutoff_hz: 0.5338636536844473
       damping: 0.7071067811865476
     lpf:
       order: 1
-      cutoff_hz: 1.0000000000000002
+      cutoff_hz: 0.13897640256633928
       damping: 0.7071067811865476
   velocity_threshold:
-    c: 0.024778058566835903
-    kappa: 0.3
+    c: 0.2
+    kappa: 0
     demand_gain: 1
     input: command
     unwrap_angle: false
     hpf:
       order: 1
-      cutoff_hz: 0.49999999999999994
+      cutoff_hz: 0.5338636536844473
       damping: 0.7071067811865476
     lpf:
       order: 1
-      cutoff_hz: 1.0000000000000002
+      cutoff_hz: 0.13897640256633928
       damping: 0.7071067811865476
   wheel_speed_threshold:
     c: 0.3

@@ -184,8 +184,10 @@ void RunBench(const BenchOptions& bo_in) {
   std::printf("\nwrote %s/bench_integrators.csv\n", bo.out_dir.c_str());
 
   // 4. The rover missions: plant alone and the coupled monitor system.
-  std::printf("\nRover missions (straight, %.0f s limit, default tolerances rtol 1e-4, atol scale 1e-5; "
-              "pos err = max distance to an rtol 1e-8 reference run):\n", bo.duration_s);
+  const RunConfig run_defaults;
+  std::printf("\nRover missions (straight, %.0f s limit, default tolerances rtol %.0e, atol scale %.0e; "
+              "pos err = max distance to an rtol 1e-8 reference run):\n",
+              bo.duration_s, run_defaults.integrator.rtol, run_defaults.atol_scale);
   const auto mission_rows = RunMissionBench(bo.duration_s, bo.repeat);
   std::printf("%s", MissionBenchTable(mission_rows).c_str());
   const RunConfig defaults;

@@ -50,7 +50,7 @@ struct Variant {
   double rtol = 0, atol_scale = 0;  // 0: the RunConfig defaults
   bool ideal_sensors = false;
   bool reuse_jacobian = false;       // IntegratorOptions::reuse_jacobian_across_resets
-  bool filtered_navigation = false;  // navigation.mode: filtered
+  bool raw_navigation = false;  // navigation.mode: raw (the controllers read the noisy samples)
 };
 
 double MaxAbsDifference(const TimeSeries& a, const TimeSeries& b, Signal column) {
@@ -82,7 +82,7 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
       {"block-dense, analytic J", LinearSolverKind::kBlockDense, JacobianKind::kAnalytic},
       {"klu, J reused across restarts", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 0, 0,
        false, true},
-      {"klu, navigation filter", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 0, 0, false,
+      {"klu, raw navigation", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 0, 0, false,
        false, true},
   };
   std::vector<MissionBenchRow> rows;
@@ -91,14 +91,14 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
     sys_cfg.observer = std::string(system) == "plant" ? ObserverMode::kNone : ObserverMode::kClosedLoop;
     const int rovers = sys_cfg.observer == ObserverMode::kNone ? 1 : 2;
     // Tight references for the accuracy columns, one per sensor and navigation setting (the
-    // navigation filter changes the closed loop itself).
+    // navigation mode changes the closed loop itself).
     std::optional<RunResult> reference[4];
     for (const Variant& v : variants) {
       RunConfig c = sys_cfg;
       if (v.ideal_sensors) c.sensors = SensorParams::Ideal();
-      if (v.filtered_navigation) c.navigation.mode = NavigationMode::kFiltered;
+      if (v.raw_navigation) c.navigation.mode = NavigationMode::kRaw;
       std::optional<RunResult>& ref =
-          reference[(v.ideal_sensors ? 1 : 0) + (v.filtered_navigation ? 2 : 0)];
+          reference[(v.ideal_sensors ? 1 : 0) + (v.raw_navigation ? 2 : 0)];
       if (!ref) {
         RunConfig ref_cfg = c;
         ref_cfg.integrator.rtol = 1e-8;

@@ -95,7 +95,7 @@ std::string FormatDetectionTable(const std::vector<FaultSpec>& faults, std::opti
   } else {
     out += "detection window: none (fault-free run: any alarm is a false alarm)\n";
   }
-  const size_t w_res = 15, w_kind = 10, w_verdict = 22, w_first = 16;
+  const size_t w_res = 15, w_kind = 10, w_verdict = 24, w_first = 16;  // "false alarm + detected" + 2
   out += "  " + Pad("residual", w_res) + Pad("threshold", w_kind) + Pad("verdict", w_verdict) +
          Pad("first alarm", w_first) + "delay\n";
   for (const auto& [name, rd] : rows) {

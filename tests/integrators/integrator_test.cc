@@ -158,9 +158,47 @@ INSTANTIATE_TEST_SUITE_P(
         Config{"cvode_band_dq", IntegrationMethod::kCvodeBdf, LinearSolverKind::kBand, JacobianKind::kDifferenceQuotient},
         Config{"cvode_klu_analytic", IntegrationMethod::kCvodeBdf, LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic},
         Config{"cvode_klu_dq", IntegrationMethod::kCvodeBdf, LinearSolverKind::kSparseKlu, JacobianKind::kDifferenceQuotient},
+        Config{"cvode_block_dense_analytic", IntegrationMethod::kCvodeBdf, LinearSolverKind::kBlockDense, JacobianKind::kAnalytic},
         Config{"dormand_prince", IntegrationMethod::kDormandPrince, LinearSolverKind::kDense, JacobianKind::kAuto},
         Config{"rk4", IntegrationMethod::kRk4, LinearSolverKind::kDense, JacobianKind::kAuto}),
     [](const ::testing::TestParamInfo<Config>& tpi) { return std::string(tpi.param.name); });
+
+TEST(CvodeIntegrator, JacobianReusedAcrossResetsKeepsTheSolutionAndIsCounted) {
+  // Sampled-data use: stop and re-initialise every 0.02 s, as the mission driver does. With
+  // reuse_jacobian_across_resets the first Jacobian request after each reset is answered with
+  // the previous one; the solution must still meet the tolerance.
+  struct NoRoots : DampedRotation {
+    int RootCount() const override { return 0; }
+  } sys;
+  auto run = [&](bool reuse, IntegratorStats* total) {
+    IntegratorOptions o;
+    o.linear_solver = LinearSolverKind::kSparseKlu;
+    o.jacobian = JacobianKind::kAnalytic;
+    o.rtol = 1e-8;
+    o.atol = 1e-12;
+    o.reuse_jacobian_across_resets = reuse;
+    auto integ = MakeIntegrator(sys, o);
+    Eigen::VectorXd x = DampedRotation::Exact(0.0);
+    for (int k = 0; k < 50; ++k) {
+      integ->Reset(0.02 * k, x);
+      const AdvanceResult a = integ->AdvanceTo(0.02 * (k + 1));
+      EXPECT_EQ(a.status, AdvanceStatus::kReachedStop);
+      x = integ->state();
+    }
+    *total = integ->cumulative_stats();
+    return x;
+  };
+  IntegratorStats fresh, reused;
+  const Eigen::VectorXd a = run(false, &fresh), b = run(true, &reused);
+  const Eigen::Vector2d exact = DampedRotation::Exact(1.0);
+  // 100·rtol, the bound of the accuracy suite's restart-vs-once check (50 restarts accumulate
+  // the local errors; measured 2.7e-7). The Jacobian is constant here, so reuse changes nothing.
+  EXPECT_LT((a - exact).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((b - exact).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(fresh.jacobians_reused, 0);
+  EXPECT_GE(reused.jacobians_reused, 40);  // one per reset after the first (a failure may ask again)
+}
 
 // A system whose RHS misbehaves after a given time.
 class Misbehaving : public OdeSystem {

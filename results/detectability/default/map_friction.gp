@@ -94,7 +94,7 @@ set cblabel 'log10 magnitude'
 set cbrange [-1:1.30102999566]
 set label 1 '5.32' at 0,0 center front textcolor rgb '#000000' boxed
 set label 2 '5.32' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '7.41' at 0,1 center front textcolor rgb '#000000' boxed
+set label 3 '5.32' at 0,1 center front textcolor rgb '#000000' boxed
 set label 4 '5.32' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_friction.dat' index 3 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
@@ -290,7 +290,7 @@ set cblabel 'log10 magnitude'
 set cbrange [-1:1.30102999566]
 set label 1 '5.32' at 0,0 center front textcolor rgb '#000000' boxed
 set label 2 '5.32' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '7.41' at 0,1 center front textcolor rgb '#000000' boxed
+set label 3 '5.32' at 0,1 center front textcolor rgb '#000000' boxed
 set label 4 '5.32' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_friction.dat' index 3 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle

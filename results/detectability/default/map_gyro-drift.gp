@@ -44,10 +44,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '6.5 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '3.08 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '> 20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '3.08 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '13.8 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '2.11 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 1 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -68,7 +68,7 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '0.688 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 1 '0.473 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
 set label 2 '0.688 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
 set label 3 '0.688 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
 set label 4 '0.688 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
@@ -92,10 +92,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '1.45 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 1 '1 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
 set label 2 '1.45 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
 set label 3 '1.45 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '2.11 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 4 '1.45 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 3 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -143,7 +143,7 @@ set cbrange [-1.30102999566:1.30102999566]
 set label 1 '13.8 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
 set label 2 '13.8 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
 set label 3 '13.8 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '13.8 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 4 '20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 5 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -240,10 +240,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '6.5 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '20 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '3.08 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '> 20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '3.08 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '13.8 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '2.11 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 1 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -264,7 +264,7 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '0.688 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 1 '0.473 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
 set label 2 '0.688 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
 set label 3 '0.688 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
 set label 4 '0.688 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
@@ -288,10 +288,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg/s]'
 set cbrange [-1.30102999566:1.30102999566]
-set label 1 '1.45 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
+set label 1 '1 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
 set label 2 '1.45 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
 set label 3 '1.45 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '2.11 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 4 '1.45 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 3 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -339,7 +339,7 @@ set cbrange [-1.30102999566:1.30102999566]
 set label 1 '13.8 deg/s' at 0,0 center front textcolor rgb '#000000' boxed
 set label 2 '13.8 deg/s' at 1,0 center front textcolor rgb '#000000' boxed
 set label 3 '13.8 deg/s' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '13.8 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
+set label 4 '20 deg/s' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-drift.dat' index 5 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale

@@ -44,10 +44,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg]'
 set cbrange [-0.698970004336:1.30102999566]
-set label 1 '4.74 deg' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '8.43 deg' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '2.67 deg' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '> 20 deg' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '2 deg' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '3.56 deg' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '2 deg' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '8.43 deg' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-offset.dat' index 1 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -92,10 +92,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg]'
 set cbrange [-0.698970004336:1.30102999566]
-set label 1 '2.67 deg' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '8.43 deg' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '2.67 deg' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '11.2 deg' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '2 deg' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '3.56 deg' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '2 deg' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '8.43 deg' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-offset.dat' index 3 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -240,10 +240,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg]'
 set cbrange [-0.698970004336:1.30102999566]
-set label 1 '4.74 deg' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '8.43 deg' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '2.67 deg' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '> 20 deg' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '2 deg' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '3.56 deg' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '2 deg' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '8.43 deg' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-offset.dat' index 1 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale
@@ -288,10 +288,10 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'log10 magnitude [deg]'
 set cbrange [-0.698970004336:1.30102999566]
-set label 1 '2.67 deg' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '8.43 deg' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '2.67 deg' at 0,1 center front textcolor rgb '#000000' boxed
-set label 4 '11.2 deg' at 1,1 center front textcolor rgb '#000000' boxed
+set label 1 '2 deg' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '3.56 deg' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '2 deg' at 0,1 center front textcolor rgb '#000000' boxed
+set label 4 '8.43 deg' at 1,1 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/detectability/default/map_gyro-offset.dat' index 3 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset logscale

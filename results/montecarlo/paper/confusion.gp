@@ -20,23 +20,23 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'share of runs'
 set cbrange [0:1]
-set label 1 '6' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '63' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '29' at 2,0 center front textcolor rgb '#000000' boxed
+set label 1 '2' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '76' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '43' at 2,0 center front textcolor rgb '#000000' boxed
 set label 4 '0' at 3,0 center front textcolor rgb '#000000' boxed
 set label 5 '0' at 4,0 center front textcolor rgb '#000000' boxed
-set label 6 '141' at 5,0 center front textcolor rgb '#000000' boxed
-set label 7 '11' at 6,0 center front textcolor rgb '#000000' boxed
+set label 6 '128' at 5,0 center front textcolor rgb '#000000' boxed
+set label 7 '1' at 6,0 center front textcolor rgb '#000000' boxed
 set label 8 '0' at 0,1 center front textcolor rgb '#000000' boxed
-set label 9 '223' at 1,1 center front textcolor rgb '#000000' boxed
-set label 10 '27' at 2,1 center front textcolor rgb '#000000' boxed
+set label 9 '213' at 1,1 center front textcolor rgb '#000000' boxed
+set label 10 '37' at 2,1 center front textcolor rgb '#000000' boxed
 set label 11 '0' at 3,1 center front textcolor rgb '#000000' boxed
 set label 12 '0' at 4,1 center front textcolor rgb '#000000' boxed
 set label 13 '0' at 5,1 center front textcolor rgb '#000000' boxed
 set label 14 '0' at 6,1 center front textcolor rgb '#000000' boxed
 set label 15 '0' at 0,2 center front textcolor rgb '#000000' boxed
-set label 16 '10' at 1,2 center front textcolor rgb '#000000' boxed
-set label 17 '240' at 2,2 center front textcolor rgb '#000000' boxed
+set label 16 '1' at 1,2 center front textcolor rgb '#000000' boxed
+set label 17 '249' at 2,2 center front textcolor rgb '#000000' boxed
 set label 18 '0' at 3,2 center front textcolor rgb '#000000' boxed
 set label 19 '0' at 4,2 center front textcolor rgb '#000000' boxed
 set label 20 '0' at 5,2 center front textcolor rgb '#000000' boxed
@@ -44,10 +44,10 @@ set label 21 '0' at 6,2 center front textcolor rgb '#000000' boxed
 set label 22 '1' at 0,3 center front textcolor rgb '#000000' boxed
 set label 23 '0' at 1,3 center front textcolor rgb '#000000' boxed
 set label 24 '0' at 2,3 center front textcolor rgb '#000000' boxed
-set label 25 '246' at 3,3 center front textcolor rgb '#000000' boxed
+set label 25 '248' at 3,3 center front textcolor rgb '#000000' boxed
 set label 26 '1' at 4,3 center front textcolor rgb '#000000' boxed
 set label 27 '0' at 5,3 center front textcolor rgb '#000000' boxed
-set label 28 '2' at 6,3 center front textcolor rgb '#000000' boxed
+set label 28 '0' at 6,3 center front textcolor rgb '#000000' boxed
 set label 29 '0' at 0,4 center front textcolor rgb '#000000' boxed
 set label 30 '0' at 1,4 center front textcolor rgb '#000000' boxed
 set label 31 '0' at 2,4 center front textcolor rgb '#000000' boxed
@@ -57,11 +57,11 @@ set label 34 '0' at 5,4 center front textcolor rgb '#000000' boxed
 set label 35 '1' at 6,4 center front textcolor rgb '#000000' boxed
 set label 36 '0' at 0,5 center front textcolor rgb '#000000' boxed
 set label 37 '0' at 1,5 center front textcolor rgb '#000000' boxed
-set label 38 '0' at 2,5 center front textcolor rgb '#000000' boxed
+set label 38 '1' at 2,5 center front textcolor rgb '#000000' boxed
 set label 39 '0' at 3,5 center front textcolor rgb '#000000' boxed
 set label 40 '0' at 4,5 center front textcolor rgb '#000000' boxed
-set label 41 '479' at 5,5 center front textcolor rgb '#000000' boxed
-set label 42 '21' at 6,5 center front textcolor rgb '#000000' boxed
+set label 41 '498' at 5,5 center front textcolor rgb '#000000' boxed
+set label 42 '1' at 6,5 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/montecarlo/paper/confusion.dat' index 0 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset multiplot
@@ -86,23 +86,23 @@ set size noratio
 set palette defined (0 '#30123b', 0.35 '#2f6fb0', 0.65 '#3fb68a', 1 '#f9e721')
 set cblabel 'share of runs'
 set cbrange [0:1]
-set label 1 '6' at 0,0 center front textcolor rgb '#000000' boxed
-set label 2 '63' at 1,0 center front textcolor rgb '#000000' boxed
-set label 3 '29' at 2,0 center front textcolor rgb '#000000' boxed
+set label 1 '2' at 0,0 center front textcolor rgb '#000000' boxed
+set label 2 '76' at 1,0 center front textcolor rgb '#000000' boxed
+set label 3 '43' at 2,0 center front textcolor rgb '#000000' boxed
 set label 4 '0' at 3,0 center front textcolor rgb '#000000' boxed
 set label 5 '0' at 4,0 center front textcolor rgb '#000000' boxed
-set label 6 '141' at 5,0 center front textcolor rgb '#000000' boxed
-set label 7 '11' at 6,0 center front textcolor rgb '#000000' boxed
+set label 6 '128' at 5,0 center front textcolor rgb '#000000' boxed
+set label 7 '1' at 6,0 center front textcolor rgb '#000000' boxed
 set label 8 '0' at 0,1 center front textcolor rgb '#000000' boxed
-set label 9 '223' at 1,1 center front textcolor rgb '#000000' boxed
-set label 10 '27' at 2,1 center front textcolor rgb '#000000' boxed
+set label 9 '213' at 1,1 center front textcolor rgb '#000000' boxed
+set label 10 '37' at 2,1 center front textcolor rgb '#000000' boxed
 set label 11 '0' at 3,1 center front textcolor rgb '#000000' boxed
 set label 12 '0' at 4,1 center front textcolor rgb '#000000' boxed
 set label 13 '0' at 5,1 center front textcolor rgb '#000000' boxed
 set label 14 '0' at 6,1 center front textcolor rgb '#000000' boxed
 set label 15 '0' at 0,2 center front textcolor rgb '#000000' boxed
-set label 16 '10' at 1,2 center front textcolor rgb '#000000' boxed
-set label 17 '240' at 2,2 center front textcolor rgb '#000000' boxed
+set label 16 '1' at 1,2 center front textcolor rgb '#000000' boxed
+set label 17 '249' at 2,2 center front textcolor rgb '#000000' boxed
 set label 18 '0' at 3,2 center front textcolor rgb '#000000' boxed
 set label 19 '0' at 4,2 center front textcolor rgb '#000000' boxed
 set label 20 '0' at 5,2 center front textcolor rgb '#000000' boxed
@@ -110,10 +110,10 @@ set label 21 '0' at 6,2 center front textcolor rgb '#000000' boxed
 set label 22 '1' at 0,3 center front textcolor rgb '#000000' boxed
 set label 23 '0' at 1,3 center front textcolor rgb '#000000' boxed
 set label 24 '0' at 2,3 center front textcolor rgb '#000000' boxed
-set label 25 '246' at 3,3 center front textcolor rgb '#000000' boxed
+set label 25 '248' at 3,3 center front textcolor rgb '#000000' boxed
 set label 26 '1' at 4,3 center front textcolor rgb '#000000' boxed
 set label 27 '0' at 5,3 center front textcolor rgb '#000000' boxed
-set label 28 '2' at 6,3 center front textcolor rgb '#000000' boxed
+set label 28 '0' at 6,3 center front textcolor rgb '#000000' boxed
 set label 29 '0' at 0,4 center front textcolor rgb '#000000' boxed
 set label 30 '0' at 1,4 center front textcolor rgb '#000000' boxed
 set label 31 '0' at 2,4 center front textcolor rgb '#000000' boxed
@@ -123,11 +123,11 @@ set label 34 '0' at 5,4 center front textcolor rgb '#000000' boxed
 set label 35 '1' at 6,4 center front textcolor rgb '#000000' boxed
 set label 36 '0' at 0,5 center front textcolor rgb '#000000' boxed
 set label 37 '0' at 1,5 center front textcolor rgb '#000000' boxed
-set label 38 '0' at 2,5 center front textcolor rgb '#000000' boxed
+set label 38 '1' at 2,5 center front textcolor rgb '#000000' boxed
 set label 39 '0' at 3,5 center front textcolor rgb '#000000' boxed
 set label 40 '0' at 4,5 center front textcolor rgb '#000000' boxed
-set label 41 '479' at 5,5 center front textcolor rgb '#000000' boxed
-set label 42 '21' at 6,5 center front textcolor rgb '#000000' boxed
+set label 41 '498' at 5,5 center front textcolor rgb '#000000' boxed
+set label 42 '1' at 6,5 center front textcolor rgb '#000000' boxed
 set style textbox opaque fillcolor rgb '#ffffff' noborder
 plot 'results/montecarlo/paper/confusion.dat' index 0 using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette fillstyle solid 1.0 noborder notitle
 unset multiplot

@@ -10,7 +10,7 @@ set yrange [*:*]
 set yrange [0:1]
 set ytics 0.1
 set format y '%.1f'
-set xrange [6.32031951514e-07:0.932850918878]
+set xrange [7.04969291894e-05:0.932836374731]
 set xtics 0.1
 set format x '%.1f'
 set title 'empirical CDF (after onset for faulty runs)'
@@ -37,7 +37,7 @@ set yrange [*:*]
 set yrange [0:1]
 set ytics 0.1
 set format y '%.1f'
-set xrange [6.32031951514e-07:0.932850918878]
+set xrange [7.04969291894e-05:0.932836374731]
 set xtics 0.1
 set format x '%.1f'
 set title 'empirical CDF (after onset for faulty runs)'

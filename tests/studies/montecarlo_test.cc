@@ -87,7 +87,7 @@ TEST(StudySpec, ParsesGroupsVaryAndIndices) {
   EXPECT_EQ(s.groups[1].vary.size(), 3u);  // two inherited + the group's own
   const std::vector<uint64_t> idx = s.RunIndices();
   EXPECT_EQ(idx[3], kRunsPerGroupStride);  // group 1 starts at 1e6 whatever group 0's size
-  EXPECT_EQ(s.roc_scales.size(), 17u);
+  EXPECT_EQ(s.roc_scales.size(), 65u);  // 0.25 … 4 in steps of 2^(1/16)
   EXPECT_DOUBLE_EQ(s.roc_scales.front(), 0.25);
   EXPECT_DOUBLE_EQ(s.roc_scales.back(), 4.0);
 }

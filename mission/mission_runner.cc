@@ -137,6 +137,36 @@ void ScoreMonitoredRun(const RunConfig& config, RunResult& result) {
   }
 }
 
+RoverAgentConfig RealAgentConfig(const RunConfig& config) {
+  RoverAgentConfig real;
+  real.sample_period_s = config.sample_period_s;
+  real.sensors = config.sensors;
+  real.navigation = config.navigation;  // the observer runs the same estimator on ideal samples
+  real.guidance = config.guidance;
+  real.control = config.control;
+  real.faults = config.faults;
+  real.seed = config.seed;
+  real.run_index = config.run_index;
+  return real;
+}
+
+RoverAgentConfig ObserverAgentConfig(const RunConfig& config) {
+  RoverAgentConfig obs = RealAgentConfig(config);
+  obs.sensors = SensorParams::Ideal();
+  obs.faults.clear();
+  return obs;
+}
+
+HybridReport IntegrateRun(HybridSystem& system, const RunConfig& config, std::vector<double> atol,
+                          Eigen::VectorXd x0, HybridDriverOptions driver, const RunOptions& options) {
+  IntegratorOptions io = config.integrator;
+  io.atol_vector = std::move(atol);
+  auto integrator = MakeIntegrator(system, io);
+  if (options.progress)
+    driver.on_sample = [&](long, double t, const Eigen::VectorXd&) { options.progress(t, driver.t_final_s); };
+  return RunHybrid(system, *integrator, x0, driver);
+}
+
 RunResult RunMission(const RunConfig& config, const RunOptions& options) {
   config.Validate();
   RunResult result;
@@ -148,36 +178,18 @@ RunResult RunMission(const RunConfig& config, const RunOptions& options) {
                             ? real_model
                             : std::make_shared<RoverModel>(ObserverParameters(config), terrain);
 
-  RoverAgentConfig real;
-  real.sample_period_s = config.sample_period_s;
-  real.sensors = config.sensors;
-  real.navigation = config.navigation;  // the observer runs the same estimator on ideal samples
-  real.guidance = config.guidance;
-  real.control = config.control;
-  real.faults = config.faults;
-  real.seed = config.seed;
-  real.run_index = config.run_index;
-  RoverAgentConfig obs = real;
-  obs.sensors = SensorParams::Ideal();
-  obs.faults.clear();
-
   MissionSystemOptions mo;
   mo.observer = config.observer;
   mo.stop_when_complete = config.stop_when_complete;
   mo.observer_follows_waypoints = config.observer_follows_waypoints;
   mo.monitor = config.observer != ObserverMode::kNone;
   mo.monitor_params = config.monitor;
-  MissionSystem system(real_model, observer_model, config.mission, real, obs, mo);
-
-  IntegratorOptions io = config.integrator;
-  io.atol_vector = system.AbsoluteTolerances(config.atol_scale);
-  auto integrator = MakeIntegrator(system, io);
-  Eigen::VectorXd x = system.InitialState();
+  MissionSystem system(real_model, observer_model, config.mission, RealAgentConfig(config),
+                       ObserverAgentConfig(config), mo);
   HybridDriverOptions ho;
   ho.t_final_s = config.mission.duration_s;
-  if (options.progress)
-    ho.on_sample = [&](long, double t, const Eigen::VectorXd&) { options.progress(t, ho.t_final_s); };
-  result.report = RunHybrid(system, *integrator, x, ho);
+  result.report = IntegrateRun(system, config, system.AbsoluteTolerances(config.atol_scale),
+                               system.InitialState(), ho, options);
   result.outcome = system.outcome();
   result.status = RunStatusOf(result.report, result.outcome);
   result.series = system.series();

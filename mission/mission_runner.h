@@ -80,6 +80,17 @@ struct RunOptions {
 
 RunResult RunMission(const RunConfig& config, const RunOptions& options = {});
 
+// The rover agents of a run: the real rover's (the config's sensors and faults) and the
+// observer's (the same navigation, guidance and control on ideal sensors, without faults).
+RoverAgentConfig RealAgentConfig(const RunConfig& config);
+RoverAgentConfig ObserverAgentConfig(const RunConfig& config);
+
+// The integration RunMission and MonitorTelemetry share: `system` from x0 with
+// config.integrator and the per-component absolute tolerances `atol`, driven by `driver`
+// (options.progress reports each sample against driver.t_final_s).
+HybridReport IntegrateRun(HybridSystem& system, const RunConfig& config, std::vector<double> atol,
+                          Eigen::VectorXd x0, HybridDriverOptions driver, const RunOptions& options);
+
 // Fills result.fault_onset_s (config's first fault), and for a monitored series
 // (result.monitored) the detection, isolation and health statistics: the scoring RunMission
 // and MonitorTelemetry share.

@@ -193,6 +193,15 @@ MonitorSample HealthMonitor::OnSample(long k, double t, const Eigen::Ref<const E
   return s;
 }
 
+MonitorSample HealthMonitor::Step(long k, double t, Eigen::Ref<Eigen::VectorXd> x,
+                                  const MonitorInputs& in) {
+  if (k == 0) {
+    Reset();
+    CalcInitialState(in, x);
+  }
+  return OnSample(k, t, x, in);
+}
+
 void HealthMonitor::CalcDerivatives(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x,
                                     Eigen::Ref<Eigen::VectorXd> xdot) const {
   const MonitorStateLayout& L = layout_;

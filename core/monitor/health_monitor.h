@@ -183,6 +183,9 @@ class HealthMonitor {
   // Discrete update at sample k, time t (strictly increasing). x: (dim StateSize()) at t.
   MonitorSample OnSample(long k, double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                          const MonitorInputs& in);
+  // OnSample for a driver that owns the state: at k == 0 it first starts a run (Reset, and x
+  // set to CalcInitialState of these inputs). The lead systems and the replay use it.
+  MonitorSample Step(long k, double t, Eigen::Ref<Eigen::VectorXd> x, const MonitorInputs& in);
 
   // ẋ = f(x; held inputs).  x, xdot: (dim StateSize()).  t is unused (time-invariant).
   void CalcDerivatives(double t, const Eigen::Ref<const Eigen::VectorXd>& x,

@@ -48,10 +48,7 @@ MonitorReplay::MonitorReplay(const HealthMonitorParams& params) : monitor_(param
 void MonitorReplay::Reset() { k_ = 0; }
 
 MonitorSample MonitorReplay::Step(double t_s, const MonitorInputs& in) {
-  if (k_ == 0) {
-    monitor_.Reset();
-    monitor_.CalcInitialState(in, x_);
-  } else {
+  if (k_ > 0) {
     const double T = t_s - t_prev_s_;
     if (!std::isfinite(T) || !(T > 0)) {
       std::ostringstream os;
@@ -68,7 +65,7 @@ MonitorSample MonitorReplay::Step(double t_s, const MonitorInputs& in) {
     x_next_.noalias() += zoh_.Gamma * b_;
     x_.swap(x_next_);
   }
-  const MonitorSample s = monitor_.OnSample(k_, t_s, x_, in);
+  const MonitorSample s = monitor_.Step(k_, t_s, x_, in);  // k_ == 0 starts the run
   ++k_;
   t_prev_s_ = t_s;
   return s;

@@ -163,13 +163,7 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
     const MonitorInputs in =
         MakeMonitorInputs(MonitoredSignalsOf(rs, real_.inputs()),
                           MonitoredSignalsOf(observer_->last_sample(), observer_->inputs()));
-    const int m = monitor_->StateSize();
-    auto xm = x.segment(monitor_offset_, m);
-    if (k == 0) {
-      monitor_->Reset();
-      monitor_->CalcInitialState(in, xm);
-    }
-    monitor_sample_ = monitor_->OnSample(k, t, xm, in);
+    monitor_sample_ = monitor_->Step(k, t, x.segment(monitor_offset_, monitor_->StateSize()), in);
     monitor_inputs_ = in;
   }
   Record(t, x);

@@ -33,6 +33,7 @@ TelemetrySystem::TelemetrySystem(std::shared_ptr<const RoverModel> observer_mode
   monitor_.CalcJacobian(monitor_jacobian_);
   columns_ = SignalColumns(true, true);
   for (const SignalColumn& c : columns_) series_.AddColumn(c.name, c.unit);
+  series_.ReserveRows(log_.LastSample() + 1);  // one row per sample instant of the log
 }
 
 Eigen::VectorXd TelemetrySystem::InitialState() const {
@@ -106,13 +107,7 @@ DiscreteOutcome TelemetrySystem::OnSample(long k, double t, Eigen::Ref<Eigen::Ve
   if (!log_.has_velocity_command) real.velocity_command_m_s = obs.velocity_command_m_s;
 
   const MonitorInputs in = MakeMonitorInputs(real, obs);
-  const int m = monitor_.StateSize();
-  auto xm = x.segment(monitor_offset_, m);
-  if (k == 0) {
-    monitor_.Reset();
-    monitor_.CalcInitialState(in, xm);
-  }
-  monitor_sample_ = monitor_.OnSample(k, t, xm, in);
+  monitor_sample_ = monitor_.Step(k, t, x.segment(monitor_offset_, monitor_.StateSize()), in);
   monitor_inputs_ = in;
   Record(t, real, row_);
   if (real.complete && !outcome_.completed) {

@@ -71,7 +71,7 @@ ThresholdParams CommandInput(double c, double kappa, bool unwrap = false) {
 
 // g = 0.25 for heading: with g = 1 the HPF of the commanded heading reaches ≈ 0.5 rad while the
 // command sweeps through a serpentine turn, which hides a 5–15° gyro offset starting there
-// (docs/model.md §7: 45/50 within 1 s at g = 1, 50/50 at 0.25, on the same seeds).
+// (docs/model.md §7.2: 45/50 within 1 s at g = 1, 50/50 at 0.25, on the same seeds).
 ThresholdParams ThresholdParams::HeadingDefaults() {
   ThresholdParams p = CommandInput(DegToRad(1.0), 0.3, true);
   p.demand_gain = 0.25;

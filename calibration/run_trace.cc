@@ -113,7 +113,7 @@ std::vector<std::vector<double>> CollectSignal(const std::vector<RunTrace>& runs
     for (long k = 0; k < r.size(); ++k) {
       const bool take = selection == SampleSelection::kNominal
                             ? r.Nominal(k)
-                            : r.active[k] != 0 && !r.fault_free() && r.t_s[k] >= r.onset_s;
+                            : r.active[k] != 0 && !IsBeforeOnset(r.t_s[k], r.onset_s);
       if (take) out[i].push_back(x[k]);
     }
   }

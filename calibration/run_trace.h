@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "core/monitor/detection_metrics.h"
 #include "core/monitor/health_monitor.h"
 #include "core/monitor/vitals.h"
 #include "core/sim/time_series.h"
@@ -47,7 +48,7 @@ struct RunTrace {
 
   long size() const { return static_cast<long>(t_s.size()); }
   bool fault_free() const { return std::isnan(onset_s); }
-  bool Nominal(long k) const { return active[k] != 0 && (fault_free() || t_s[k] < onset_s); }
+  bool Nominal(long k) const { return active[k] != 0 && IsBeforeOnset(t_s[k], onset_s); }
   VitalInputs SignalsAt(long k) const {
     return {accel[k], distance_rate[k], heading_rate[k], voltage_rate[k]};
   }

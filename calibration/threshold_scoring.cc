@@ -119,12 +119,17 @@ CandidateScore TraceScorer::Score(const HealthMonitorParams& candidate, Detector
       o.Fold(run, run.velocity_residual, ws.velocity_level);
     }
     ws.critical_scale[i] = o.s_star;
-    score.false_alarm_runs += o.s_star > 1.0;
+    // The run's alarm facts, scored by the rule (core/monitor/detection_metrics.h).
+    AlarmOutcome alarms;
+    alarms.fault_present = !run.fault_free();
+    alarms.alarm_before_onset = o.s_star > 1.0;
+    alarms.delay_s = o.first_after - run.onset_s;  // NaN when no alarm after onset
+    score.false_alarm_runs += IsFalseAlarm(alarms);
     ws.delay_s[i] = ws.interpolated_delay_s[i] = kNaN;
     if (run.fault_free()) continue;
     ++score.faulty_runs;
-    const double delay = o.first_after - run.onset_s;  // NaN when no alarm after onset
-    const bool detected = delay <= window;
+    const bool detected = DetectedWithin(alarms, window);
+    const double delay = alarms.delay_s;
     ws.delay_s[i] = detected ? delay : window;
     ws.interpolated_delay_s[i] =
         detected ? std::min(o.first_after_interpolated - run.onset_s, window) : window;

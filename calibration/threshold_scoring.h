@@ -8,20 +8,22 @@
 //   kAdaptive          |R_k| > ΔR_tol,k   (ThresholdReplay of the candidate's threshold params)
 //   kStatic            |R_k| > level      (candidate's heading_static / velocity_static)
 //   kAdaptiveOrStatic  either,
-// counted at active samples only. Per run, with onset t_f (fault-free: no onset):
+// counted at active samples only. Per run, with onset t_f (fault-free: no onset), the alarm
+// facts go to the toolkit's one scoring rule (core/monitor/detection_metrics.h ScoreRun):
 //   false alarm   an alarm at some t_k < t_f (any alarm in a fault-free run)
-//   delay         δ = t_a − t_f, t_a the first alarm at t_k ≥ t_f; detected iff δ ≤ window
-//                 (the scorer's DetectionParams::window_s, the run configuration's
-//                 scoring.detection.window_s); a missed detection counts as δ = window
+//   delay         δ = t_a − t_f, t_a the first alarm at t_k ≥ t_f; detected iff no false alarm
+//                 and δ ≤ window (the scorer's DetectionParams::window_s, the run configuration's
+//                 scoring.detection.window_s); a run that is not detected — missed, or a faulty
+//                 run that false-alarmed before its onset — counts as δ = window
 //   s*            the critical scale: the largest, over the detector's thresholds, of
 //                 CalcCriticalScale — the run false-alarms iff s* > 1, and would with every
 //                 threshold scaled by s iff s* > s (a continuous measure of how far a run is from
 //                 or into a false alarm, used by the tuning constraint)
-// (as core/monitor/detection_metrics.h EvaluateDetection, which scores the run series alike).
+// (EvaluateDetection of the replayed alarm series gives the same verdict, run by run).
 // Over N runs, F of them faulty:
 //   false_alarm_rate   = #false alarms / N,  with its Wilson 95 % interval
 //   detection_rate     = #detected / F
-//   mean_delay_s       = (1/F) Σ_faulty min(δ, window)   (missed = window)
+//   mean_delay_s       = (1/F) Σ_faulty (δ if detected, else window)
 //   mean_detected_delay_s over the detected runs only
 //   mean_interpolated_delay_s  as mean_delay_s with δ̃ = t̃ − t_f, t̃ the first alarm's crossing
 //                      time interpolated within its sample interval (FindFirstAlarms): within one

@@ -1,7 +1,9 @@
 // Threshold tuning with NLopt: the threshold parameters that detect faults soonest on a set of
 // stored runs while keeping false alarms rare.
 //
-//   minimise    D(θ) = mean detection delay over the faulty runs (a miss counts as the window)
+//   minimise    D(θ) = mean detection delay over the faulty runs (a run not detected — missed,
+//               or false-alarmed before its onset, core/monitor/detection_metrics.h — counts as
+//               the window)
 //   subject to  W⁺(FA(θ), N) ≤ α,   θ within bounds,
 // FA(θ) the number of runs with a false alarm, N the number of runs, W⁺ the upper end of the
 // Wilson 95 % score interval (core/monitor/detection_metrics.h). Candidates are scored by
@@ -22,7 +24,9 @@
 // stand-ins with the same optimum:
 //   objective   D̃(θ) = mean_interpolated_delay_s (threshold_scoring.h): the delays with the
 //               first alarm's crossing interpolated within its sample, continuous where the
-//               sampled D is a staircase, and within one sample period of it;
+//               sampled D is a staircase, and within one sample period of it (it still jumps to
+//               the window where a faulty run starts to false-alarm before its onset, s*_i
+//               crossing 1; the constraint keeps such runs few);
 //   constraint  with k_max = max{k : W⁺(k, N) ≤ α} (MaxFalseAlarmRuns; none exists when
 //               W⁺(0, N) > α, which is rejected) and s*_i the critical scale of run i
 //               (threshold_scoring.h: run i false-alarms iff s*_i > 1),

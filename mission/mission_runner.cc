@@ -48,11 +48,11 @@ std::vector<double> ColumnOf(const TimeSeries& s, Signal signal, int wheel) {
   return wheel < 0 ? s.Column(signal) : s.Column(ColumnName(signal, wheel));
 }
 ResidualDetection Evaluate(const std::vector<double>& t, const std::vector<uint8_t>& adaptive,
-                           const std::vector<uint8_t>& fixed, std::optional<double> onset,
-                           const DetectionParams& p) {
+                           const std::vector<uint8_t>& fixed, const std::vector<bool>& active,
+                           std::optional<double> onset, const DetectionParams& p) {
   ResidualDetection d;
-  d.adaptive = EvaluateDetection(t, std::vector<bool>(adaptive.begin(), adaptive.end()), onset, p);
-  d.fixed = EvaluateDetection(t, std::vector<bool>(fixed.begin(), fixed.end()), onset, p);
+  d.adaptive = EvaluateDetection(t, std::vector<bool>(adaptive.begin(), adaptive.end()), active, onset, p);
+  d.fixed = EvaluateDetection(t, std::vector<bool>(fixed.begin(), fixed.end()), active, onset, p);
   return d;
 }
 }  // namespace
@@ -61,6 +61,8 @@ RunDetection ScoreDetection(const TimeSeries& s, std::optional<double> onset, co
   const std::vector<double> t = s.Column(Signal::kTime);
   const std::vector<double> active = s.Column(Signal::kMonitorActive);
   const size_t n = t.size();
+  std::vector<bool> is_active(n);
+  for (size_t k = 0; k < n; ++k) is_active[k] = active[k] > 0.5;
   RunDetection d;
   std::vector<uint8_t> any_a(n, 0), any_s(n, 0);
   for (ResidualFamily f : kResidualFamilies) {
@@ -70,19 +72,19 @@ RunDetection ScoreDetection(const TimeSeries& s, std::optional<double> onset, co
       const ResidualSignals cols = ResidualSignalsOf(c);
       const auto a = ActiveAlarms(ColumnOf(s, cols.alarm, cols.wheel), active);
       const auto st = ActiveAlarms(ColumnOf(s, cols.static_alarm, cols.wheel), active);
-      d.channel[c] = Evaluate(t, a, st, onset, p);
+      d.channel[c] = Evaluate(t, a, st, is_active, onset, p);
       for (size_t k = 0; k < n; ++k) {
         fam_a[k] |= a[k];
         fam_s[k] |= st[k];
       }
     }
-    d.family[static_cast<int>(f)] = Evaluate(t, fam_a, fam_s, onset, p);
+    d.family[static_cast<int>(f)] = Evaluate(t, fam_a, fam_s, is_active, onset, p);
     for (size_t k = 0; k < n; ++k) {
       any_a[k] |= fam_a[k];
       any_s[k] |= fam_s[k];
     }
   }
-  d.any = Evaluate(t, any_a, any_s, onset, p);
+  d.any = Evaluate(t, any_a, any_s, is_active, onset, p);
   return d;
 }
 

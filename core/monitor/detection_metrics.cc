@@ -47,7 +47,7 @@ const FieldTable<DetectionParams>& DetectionFields() {
     using D = DetectionParams;
     FieldTable<D> t;
     t.push_back(Number<D>("window_s", [](auto& d) -> auto& { return d.window_s; }, "s", kWindow,
-                          "missed-detection window: detected = first alarm in [onset, onset + window]"));
+                          "window of the run's verdict: detected = no alarm before the onset and the first alarm in [onset, onset + window]"));
     t.push_back(Number<D>("recovery_epsilon", [](auto& d) -> auto& { return d.recovery_epsilon; }, "1",
                           Between(0, 1), "health band of recovery: |H - L| <= epsilon (H and L in [0, 1])"));
     t.push_back(Number<D>("prefault_window_s", [](auto& d) -> auto& { return d.prefault_window_s; }, "s", kWindow,
@@ -64,17 +64,49 @@ bool DetectionParams::operator==(const DetectionParams& o) const {
          prefault_window_s == o.prefault_window_s && recovery_hold_s == o.recovery_hold_s;
 }
 
+AlarmOutcome EitherAlarm(const AlarmOutcome& a, const AlarmOutcome& b) {
+  AlarmOutcome e;
+  e.fault_present = a.fault_present || b.fault_present;
+  e.alarm_before_onset = a.alarm_before_onset || b.alarm_before_onset;
+  e.delay_s = std::isnan(a.delay_s) ? b.delay_s : std::isnan(b.delay_s) ? a.delay_s : std::min(a.delay_s, b.delay_s);
+  return e;
+}
+
+const char* ToString(RunVerdict v) {
+  switch (v) {
+    case RunVerdict::kNoAlarm: return "no alarm";
+    case RunVerdict::kFalseAlarm: return "false alarm";
+    case RunVerdict::kDetected: return "detected";
+    case RunVerdict::kMissed: return "missed";
+  }
+  return "?";
+}
+
+RunVerdict ScoreRun(const AlarmOutcome& a, double window_s) {
+  if (a.alarm_before_onset) return RunVerdict::kFalseAlarm;
+  if (!a.fault_present) return RunVerdict::kNoAlarm;
+  return a.delay_s <= window_s + kWindowTolerance_s ? RunVerdict::kDetected : RunVerdict::kMissed;
+}
+
+double DetectionDelay(const AlarmOutcome& a) {
+  return a.fault_present && !a.alarm_before_onset ? a.delay_s : kNaN;
+}
+
 DetectionResult EvaluateDetection(const std::vector<double>& t, const std::vector<bool>& alarm,
-                                  std::optional<double> onset, const DetectionParams& p) {
+                                  const std::vector<bool>& active, std::optional<double> onset,
+                                  const DetectionParams& p) {
   CheckSeries(t, alarm.size(), "EvaluateDetection");
+  CheckSeries(t, active.size(), "EvaluateDetection (monitor_active)");
   DetectionResult r;
+  const double t_f = onset ? *onset : kNaN;
   r.fault_present = onset.has_value();
-  r.onset_s = onset ? *onset : kNaN;
+  r.onset_s = t_f;
+  r.alarms.fault_present = r.fault_present;
   r.first_alarm_s = kNaN;
-  r.detection_delay_s = kNaN;
+  double first_false_alarm = kNaN;
   bool prev = false;
   for (size_t i = 0; i < t.size(); ++i) {
-    if (!alarm[i]) {
+    if (!(alarm[i] && active[i])) {
       prev = false;
       continue;
     }
@@ -84,17 +116,86 @@ DetectionResult EvaluateDetection(const std::vector<double>& t, const std::vecto
     r.any_alarm = true;
     const double hold = HoldOf(t, i);
     r.time_under_alarm_s += hold;
-    const bool before = !onset || t[i] < *onset;
-    if (before) {
-      r.false_alarm = true;
+    if (IsBeforeOnset(t[i], t_f)) {
+      if (!r.alarms.alarm_before_onset) first_false_alarm = t[i];
+      r.alarms.alarm_before_onset = true;
       r.time_under_alarm_before_onset_s += hold;
     } else {
       r.time_under_alarm_after_onset_s += hold;
-      if (std::isnan(r.detection_delay_s)) r.detection_delay_s = t[i] - *onset;
+      if (std::isnan(r.alarms.delay_s)) r.alarms.delay_s = t[i] - t_f;
     }
   }
-  r.detected = r.fault_present && !std::isnan(r.detection_delay_s) && r.detection_delay_s <= p.window_s;
-  r.missed_detection = r.fault_present && !r.detected;
+  // Time at risk: monitored intervals [t_i, t_{i+1}) before min(t_f, first false alarm).
+  double end = r.fault_present ? t_f : INFINITY;
+  if (r.alarms.alarm_before_onset) end = std::min(end, first_false_alarm);
+  for (size_t i = 0; i + 1 < t.size() && t[i] < end; ++i)
+    if (active[i]) r.at_risk_s += std::min(t[i + 1], end) - t[i];
+  r.verdict = ScoreRun(r.alarms, p.window_s);
+  r.detection_delay_s = DetectionDelay(r.alarms);
+  r.false_alarm = r.verdict == RunVerdict::kFalseAlarm;
+  r.detected = r.verdict == RunVerdict::kDetected;
+  r.missed_detection = r.verdict == RunVerdict::kMissed;
+  return r;
+}
+
+namespace {
+
+// P(X ≤ k | μ), X ~ Poisson(μ), summed in log space around the largest term (k ≥ 0, μ > 0).
+double PoissonCdf(long k, double mu) {
+  const double log_mu = std::log(mu);
+  auto log_term = [&](long i) { return -mu + static_cast<double>(i) * log_mu - std::lgamma(static_cast<double>(i) + 1.0); };
+  const long peak = std::min<long>(k, static_cast<long>(std::floor(mu)));
+  const double log_max = log_term(peak);
+  double sum = 0.0;
+  for (long i = 0; i <= k; ++i) sum += std::exp(log_term(i) - log_max);
+  return std::min(1.0, std::exp(log_max + std::log(sum)));
+}
+
+// The μ where the decreasing function cdf(μ) = P(X ≤ k | μ) equals `target`, by bisection.
+double SolvePoissonCdf(long k, double target) {
+  double lo = 0.0, hi = static_cast<double>(k) + 1.0;
+  while (PoissonCdf(k, hi) > target) hi *= 2.0;
+  for (int it = 0; it < 200 && hi - lo > 1e-13 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (mid > 0.0 && PoissonCdf(k, mid) > target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+CountInterval GarwoodInterval(long k, double confidence) {
+  if (k < 0 || !(confidence > 0.0) || !(confidence < 1.0)) {
+    std::ostringstream os;
+    os << "GarwoodInterval: need events >= 0 and confidence in (0, 1), got " << k << " and " << confidence;
+    throw std::invalid_argument(os.str());
+  }
+  const double tail = 0.5 * (1.0 - confidence);
+  CountInterval c;
+  c.upper = SolvePoissonCdf(k, tail);                       // P(X ≤ k | μ_U) = tail
+  c.lower = k == 0 ? 0.0 : SolvePoissonCdf(k - 1, 1.0 - tail);  // P(X ≥ k | μ_L) = tail
+  return c;
+}
+
+PoissonRate FalseAlarmsPerHour(long events, double at_risk_s) {
+  if (events < 0 || !(at_risk_s >= 0.0) || !std::isfinite(at_risk_s)) {
+    std::ostringstream os;
+    os << "FalseAlarmsPerHour: need events >= 0 and a finite time at risk >= 0, got " << events << " and "
+       << at_risk_s << " s";
+    throw std::invalid_argument(os.str());
+  }
+  PoissonRate r;
+  r.events = events;
+  r.exposure_h = at_risk_s / 3600.0;
+  if (r.exposure_h == 0.0) {
+    r.per_hour = events > 0 ? INFINITY : kNaN;
+    r.lower = events > 0 ? INFINITY : 0.0;
+    return r;
+  }
+  const CountInterval c = GarwoodInterval(events);
+  r.per_hour = static_cast<double>(events) / r.exposure_h;
+  r.lower = c.lower / r.exposure_h;
+  r.upper = c.upper / r.exposure_h;
   return r;
 }
 

@@ -153,8 +153,10 @@ IsolationResult IsolateFault(const IsolationTraces& tr, const IsolationParams& p
   return Located("motor-degradation|friction", -1, -1, v.first_alarm_s);
 }
 
-IsolationScore ScoreIsolation(const IsolationResult& isolated, const std::string& fault_type, int wheel) {
+IsolationScore ScoreIsolation(const IsolationResult& isolated, const std::string& fault_type, int wheel,
+                              const AlarmOutcome& alarms) {
   IsolationScore score;
+  if (IsFalseAlarm(alarms)) return score;
   if (fault_type == "none") {
     score.fault = score.wheel = score.side = isolated.fault == "none";
     return score;

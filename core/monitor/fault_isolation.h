@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "core/config/field_table.h"
+#include "core/monitor/detection_metrics.h"
 #include "core/monitor/residuals.h"
 
 namespace roverhm {
@@ -77,12 +78,17 @@ struct IsolationResult {
 IsolationResult IsolateFault(const IsolationTraces& traces, const IsolationParams& p);
 
 // How an isolation answer compares with the injected fault (fault_type a --fault name, wheel its
-// wheel index or −1 for sensor faults and fault-free runs).
+// wheel index or −1 for sensor faults and fault-free runs). `alarms`: the run's adaptive alarms
+// of any channel — the alarms IsolateFault reads — under the scoring rule
+// (detection_metrics.h): a run that false-alarmed (an alarm before the onset; a fault-free run:
+// any alarm) has its answer decided by that false alarm and is scored wrong on every count,
+// whatever the answer says.
 struct IsolationScore {
   bool fault = false;  // same class (an ambiguity group matches each of its members)
   bool wheel = false;  // and the same wheel (wheel faults; true for the others when fault is)
   bool side = false;   // and the same side: the wheel's, or a side-level answer's
 };
-IsolationScore ScoreIsolation(const IsolationResult& isolated, const std::string& fault_type, int wheel);
+IsolationScore ScoreIsolation(const IsolationResult& isolated, const std::string& fault_type, int wheel,
+                              const AlarmOutcome& alarms);
 
 }  // namespace roverhm

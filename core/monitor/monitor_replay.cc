@@ -8,6 +8,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/config/validation.h"
+#include "core/monitor/detection_metrics.h"
 
 namespace roverhm {
 
@@ -31,8 +32,6 @@ void CheckScaledInputs(const char* what, const std::vector<double>& t_s,
 bool IsActive(const std::vector<std::uint8_t>& active, size_t k) {
   return active.empty() || active[k] != 0;
 }
-
-bool BeforeOnset(double t, double onset_s) { return std::isnan(onset_s) || t < onset_s; }
 
 }  // namespace
 
@@ -178,7 +177,7 @@ FirstAlarms FindFirstAlarms(const std::vector<double>& t_s, const std::vector<do
   FirstAlarms out;
   for (size_t k = 0; k < t_s.size(); ++k) {
     if (!IsActive(active, k) || !ThresholdBlock::Alarm(residual[k], scale * tolerance[k])) continue;
-    if (BeforeOnset(t_s[k], onset_s)) {
+    if (IsBeforeOnset(t_s[k], onset_s)) {
       if (std::isnan(out.before_onset_s)) out.before_onset_s = t_s[k];
     } else {
       out.after_onset_s = out.after_onset_interpolated_s = t_s[k];
@@ -199,7 +198,7 @@ double CalcCriticalScale(const std::vector<double>& t_s, const std::vector<doubl
                          const std::vector<std::uint8_t>& active, double onset_s) {
   CheckScaledInputs("CalcCriticalScale", t_s, residual, tolerance, active);
   double s_max = 0.0;
-  for (size_t k = 0; k < t_s.size() && BeforeOnset(t_s[k], onset_s); ++k) {
+  for (size_t k = 0; k < t_s.size() && IsBeforeOnset(t_s[k], onset_s); ++k) {
     if (!IsActive(active, k)) continue;
     // |R| > s·tol holds for s < |R|/tol when tol > 0, and for every s when tol < 0 or when
     // tol = 0 < |R| (an LPF of order 2 may undershoot below 0).

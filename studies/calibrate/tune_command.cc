@@ -43,7 +43,7 @@ struct Evaluation {
   std::string label, how;  // "replay" | "simulation"
   long runs = 0, faulty = 0, false_alarms = 0, detected = 0;
   double false_alarm_rate = NAN, false_alarm_upper = NAN, detection_rate = NAN;
-  double mean_delay_s = NAN;           // a miss counts as the window
+  double mean_delay_s = NAN;           // a run not detected counts as the window
   double mean_detected_delay_s = NAN;  // over the detected runs only
 };
 
@@ -63,20 +63,10 @@ Evaluation FromScore(const std::string& label, const CandidateScore& s) {
   return e;
 }
 
-// The earlier of two times (alarm times or delays); NaN only when both are (no such alarm).
-double EarlierTime(double a, double b) { return std::isnan(a) ? b : std::isnan(b) ? a : std::min(a, b); }
-
-// The record of an alarm on either of two residuals.
-DetectionRecord Either(const DetectionRecord& a, const DetectionRecord& b) {
-  DetectionRecord e;
-  e.first_alarm_s = EarlierTime(a.first_alarm_s, b.first_alarm_s);
-  e.delay_s = EarlierTime(a.delay_s, b.delay_s);
-  e.false_alarm = a.false_alarm || b.false_alarm;
-  e.detected = a.detected || b.detected;
-  return e;
-}
-
-// The same statistics from simulated run records (a miss counts as the window, as in scoring).
+// The same statistics from simulated run records: the alarm facts of the residuals the scorer
+// replays (threshold_scoring.h: heading or velocity) for the detector's threshold kinds, scored
+// by the rule (core/monitor/detection_metrics.h) with the scorer's window (a run not detected
+// counts as the window).
 Evaluation FromRecords(const std::string& label, const std::vector<RunRecord>& records,
                        DetectorKind detector, double window_s) {
   Evaluation e;
@@ -85,29 +75,21 @@ Evaluation FromRecords(const std::string& label, const std::vector<RunRecord>& r
   double delay_sum = 0, detected_delay_sum = 0;
   for (const RunRecord& r : records) {
     if (!r.ok()) continue;
-    // The residuals the scorer replays (threshold_scoring.h): heading or velocity.
-    const DetectionRecord a = Either(r.at(Residual::kHeading, ThresholdKind::kAdaptive),
-                                     r.at(Residual::kVelocity, ThresholdKind::kAdaptive));
-    const DetectionRecord s = Either(r.at(Residual::kHeading, ThresholdKind::kStatic),
-                                     r.at(Residual::kVelocity, ThresholdKind::kStatic));
-    bool fa = a.false_alarm, det = a.detected;
-    double delay = a.delay_s;
-    if (detector == DetectorKind::kStatic) {
-      fa = s.false_alarm;
-      det = s.detected;
-      delay = s.delay_s;
-    } else if (detector == DetectorKind::kAdaptiveOrStatic) {
-      fa = a.false_alarm || s.false_alarm;
-      det = a.detected || s.detected;
-      delay = EarlierTime(a.delay_s, s.delay_s);
-    }
+    auto pair = [&](ThresholdKind k) {
+      return EitherAlarm(r.at(Residual::kHeading, k).alarms, r.at(Residual::kVelocity, k).alarms);
+    };
+    const AlarmOutcome a = pair(ThresholdKind::kAdaptive), s = pair(ThresholdKind::kStatic);
+    const AlarmOutcome alarms = detector == DetectorKind::kAdaptive ? a
+                                : detector == DetectorKind::kStatic ? s
+                                                                    : EitherAlarm(a, s);
     ++e.runs;
-    e.false_alarms += fa;
+    e.false_alarms += IsFalseAlarm(alarms);
     if (r.fault_type != "none") {
       ++e.faulty;
+      const bool det = DetectedWithin(alarms, window_s);
       e.detected += det;
-      delay_sum += det ? std::min(delay, window_s) : window_s;
-      if (det) detected_delay_sum += std::min(delay, window_s);
+      delay_sum += det ? alarms.delay_s : window_s;
+      if (det) detected_delay_sum += alarms.delay_s;
     }
   }
   e.false_alarm_rate = e.runs ? double(e.false_alarms) / e.runs : NAN;
@@ -243,7 +225,7 @@ void Tune(TuneOptions o) {
     << ", detector " << o.detector << ", alpha " << o.alpha << " (Wilson 95% upper bound of the false-alarm rate)\n"
     << "# training: " << train.traces.size() << " runs, false-alarm rate " << FormatNumber(chosen->false_alarm_rate)
     << " (upper " << FormatNumber(chosen->false_alarm_upper) << "), detection rate " << FormatNumber(chosen->detection_rate)
-    << ", mean delay " << FormatNumber(chosen->mean_delay_s) << " s (a miss counts as the "
+    << ", mean delay " << FormatNumber(chosen->mean_delay_s) << " s (a run not detected counts as the "
     << FormatNumber(detection.window_s) << " s window; detected runs only: "
     << FormatNumber(chosen->mean_detected_delay_s) << " s)" << (chosen->feasible ? "" : "  ** NOT FEASIBLE **") << "\n"
     << "# old = " << old_source << "\n";
@@ -259,11 +241,13 @@ void Tune(TuneOptions o) {
      << "Algorithm " << o.algorithm << ", detector " << o.detector << ", training runs " << train.traces.size()
      << " (seed " << spec.seed << "), held-out runs " << hold.traces.size() << " (seed " << held.seed << ").\n"
      << "Start (old values): " << old_source << ".\n"
-     << "Objective: mean detection delay, a miss counting as the " << FormatNumber(detection.window_s)
+     << "Objective: mean detection delay, a run not detected counting as the " << FormatNumber(detection.window_s)
      << " s window (so read it with the detection rate beside it); constraint: Wilson 95% upper bound of the "
-        "false-alarm rate <= alpha.\n\n"
+        "false-alarm rate <= alpha. Scoring (core/monitor/detection_metrics.h): a run with an alarm before the "
+        "onset is a false alarm, never a detection; detected = no such alarm and the first alarm within the "
+        "window after the onset.\n\n"
      << "## Pareto front (training)\n\n| alpha | feasible | false-alarm rate | Wilson upper | detection rate | "
-        "mean delay [s] (miss = window) | mean delay of detected [s] | parameters | NLopt |\n"
+        "mean delay [s] (not detected = window) | mean delay of detected [s] | parameters | NLopt |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::json js;
   js["study"] = study_path;
@@ -285,7 +269,7 @@ void Tune(TuneOptions o) {
   }
   md << "\n## Held-out comparison (alpha = " << FormatNumber(o.alpha) << ")\n\n"
      << "| parameters | scored by | runs | false alarms | false-alarm rate [Wilson upper] | faulty | detection rate | "
-        "mean delay [s] (miss = window) | mean delay of detected [s] |\n"
+        "mean delay [s] (not detected = window) | mean delay of detected [s] |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   for (const Evaluation& e : evals) {
     md << "| " << e.label << " | " << e.how << " | " << e.runs << " | " << e.false_alarms << " | "
@@ -312,7 +296,7 @@ void Tune(TuneOptions o) {
   plot::Panel p;
   p.title = "Pareto front over alpha (detector " + o.detector + ")";
   p.x_label = "false-alarm rate";
-  p.y_label = "mean detection delay [s] (a miss counts as the " + FormatNumber(detection.window_s) + " s window)";
+  p.y_label = "mean detection delay [s] (not detected = the " + FormatNumber(detection.window_s) + " s window)";
   plot::Series s;
   s.label = "tuned, training";
   s.color = "#d62728";

@@ -14,8 +14,10 @@
 //      point are compared.
 // An --alpha the planned run count cannot meet (W⁺(0, n) > α: fewer than
 // MinRunsForFalseAlarmBound(α) runs) is refused before anything is simulated; such --pareto
-// values are left out. Mean delays count a miss as the detection window and are reported beside
-// the detection rate and the mean delay of the detected runs.
+// values are left out. Runs are scored by the one rule of core/monitor/detection_metrics.h (a
+// run with an alarm before its onset is a false alarm, never a detection); mean delays count a
+// run not detected as the detection window and are reported beside the detection rate and the
+// mean delay of the detected runs.
 // Report (results/tuning/ by default): summary.md, summary.json, pareto.{png,svg}; tuned.yaml's
 // header and the screen list old → new for every tuned parameter.
 #pragma once

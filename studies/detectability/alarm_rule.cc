@@ -42,14 +42,12 @@ std::vector<bool> AnyAlarm(const TimeSeries& series, AlarmFamily family) {
   return alarm;
 }
 
-RuleDetection EvaluateRule(const TimeSeries& series, AlarmFamily family, double onset_s) {
-  DetectionParams p;  // only the window matters for `detected`, which is not used here
-  const DetectionResult d =
-      EvaluateDetection(series.Column(Signal::kTime), AnyAlarm(series, family), onset_s, p);
-  RuleDetection r;
-  r.false_alarm = d.false_alarm;
-  r.delay_s = d.detection_delay_s;
-  return r;
+AlarmOutcome EvaluateRule(const TimeSeries& series, AlarmFamily family, double onset_s) {
+  const std::vector<double> active_column = series.Column(Signal::kMonitorActive);
+  std::vector<bool> active(active_column.size());
+  for (size_t i = 0; i < active.size(); ++i) active[i] = active_column[i] > 0.5;
+  DetectionParams p;  // the window is the caller's (DetectedWithin), not the run's verdict
+  return EvaluateDetection(series.Column(Signal::kTime), AnyAlarm(series, family), active, onset_s, p).alarms;
 }
 
 }  // namespace roverhm

@@ -8,11 +8,9 @@
 //                                                      per-wheel rows in all six columns)
 //                  static family    "static_alarm_"   (static_alarm_psi, static_alarm_V, …)
 // A new residual with its alarm columns enters the rule by being added to the schema: nothing
-// here names a residual. Scored like every detection metric of the toolkit
-// (core/monitor/detection_metrics.h): a sample ≥ 0.5 is an alarm.
+// here names a residual. A sample > 0.5 is an alarm (of an alarm column and of monitor_active).
 #pragma once
 
-#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,17 +32,10 @@ std::vector<std::string> AlarmColumnNames(AlarmFamily family);
 // the series has no monitor block (no monitor_active column, or none of the family's columns).
 std::vector<bool> AnyAlarm(const TimeSeries& series, AlarmFamily family);
 
-// Detection of one run under the rule, with the toolkit's scoring (EvaluateDetection): false
-// alarm = an alarm before `onset_s`; delay = first alarm at or after the onset − onset (NaN if
-// none). A fault-free run is scored at the onset its faulty counterparts have.
-struct RuleDetection {
-  bool false_alarm = false;
-  double delay_s = NAN;
-  // First alarm at or after the onset within `window_s`, and no false alarm.
-  bool DetectedWithin(double window_s) const {
-    return !false_alarm && std::isfinite(delay_s) && delay_s <= window_s + 1e-9;
-  }
-};
-RuleDetection EvaluateRule(const TimeSeries& series, AlarmFamily family, double onset_s);
+// The alarm facts of one run under the alarm rule, for the toolkit's scoring rule
+// (core/monitor/detection_metrics.h: ScoreRun, DetectedWithin — a run with an alarm before
+// `onset_s` is a false alarm, never a detection). A fault-free run is scored at the onset its
+// faulty counterparts have (fault_present is then true: its "detection" is a chance detection).
+AlarmOutcome EvaluateRule(const TimeSeries& series, AlarmFamily family, double onset_s);
 
 }  // namespace roverhm

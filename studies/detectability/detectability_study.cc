@@ -28,12 +28,14 @@ std::string OutcomeKey(AlarmFamily f, const char* field) {
   return std::string("detectability.") + ToString(f) + "." + field;
 }
 
-// The outcome of a stored run under the alarm rule (false when the record lacks it).
-bool ReadOutcome(const RunRecord& r, AlarmFamily f, RuleDetection& out) {
+// The alarm facts of a stored run under the alarm rule (false when the record lacks them). Every
+// detectability run, fault-free ones included, is scored at its setting's onset.
+bool ReadOutcome(const RunRecord& r, AlarmFamily f, AlarmOutcome& out) {
   const auto fa = r.sampled.find(OutcomeKey(f, "false_alarm"));
   const auto d = r.sampled.find(OutcomeKey(f, "delay_s"));
   if (fa == r.sampled.end() || d == r.sampled.end()) return false;
-  out.false_alarm = fa->second == "1";
+  out.fault_present = true;
+  out.alarm_before_onset = fa->second == "1";
   out.delay_s = d->second == "nan" ? NAN : std::stod(d->second);
   return true;
 }
@@ -57,10 +59,10 @@ class Records {
     Count c;
     for (long j = 0; j < runs; ++j) {
       auto it = records_.find(DetectabilityRunIndex(q.setting, q.slot, q.node, j));
-      RuleDetection d;
+      AlarmOutcome d;
       if (it == records_.end() || !it->second.ok() || !ReadOutcome(it->second, f, d)) continue;
       ++c.n;
-      c.k += d.DetectedWithin(window);
+      c.k += DetectedWithin(d, window);
     }
     return c;
   }
@@ -72,16 +74,16 @@ class Records {
       auto it = records_.find(DetectabilityRunIndex(setting, 0, 0, j));
       if (it == records_.end()) continue;
       ++level.runs;
-      RuleDetection d;
+      AlarmOutcome d;
       if (!it->second.ok() || !ReadOutcome(it->second, f, d)) {
         ++level.failed;
         continue;
       }
       ++level.false_alarm.n;
-      level.false_alarm.k += d.false_alarm;
+      level.false_alarm.k += IsFalseAlarm(d);
       for (size_t w = 0; w < windows.size(); ++w) {
         ++level.chance_detection[w].n;
-        level.chance_detection[w].k += d.DetectedWithin(windows[w]);
+        level.chance_detection[w].k += DetectedWithin(d, windows[w]);
       }
     }
     return level;
@@ -112,7 +114,7 @@ RunRecord ExecuteRequestRun(const DetectabilitySpec& spec, const Request& q, lon
     study.groups[static_cast<size_t>(q.setting)].config.faults = {f.MakeFault(m, s.onset_s)};
     label = f.Name() + (f.has_magnitude ? "@" + RoundTripText(m) : std::string());
   }
-  RuleDetection outcome[2];
+  AlarmOutcome outcome[2];
   const RunResultSink sink = [&](const StudyRun&, const RunResult& result) {
     if (!result.monitored) throw std::runtime_error("the run has no monitor block");
     for (AlarmFamily fam : kAlarmFamilies)
@@ -125,7 +127,7 @@ RunRecord ExecuteRequestRun(const DetectabilitySpec& spec, const Request& q, lon
   rec.group = study.groups[static_cast<size_t>(q.setting)].name + "/" + label;
   if (rec.ok())
     for (AlarmFamily fam : kAlarmFamilies) {
-      rec.sampled[OutcomeKey(fam, "false_alarm")] = outcome[int(fam)].false_alarm ? "1" : "0";
+      rec.sampled[OutcomeKey(fam, "false_alarm")] = outcome[int(fam)].alarm_before_onset ? "1" : "0";
       rec.sampled[OutcomeKey(fam, "delay_s")] =
           std::isfinite(outcome[int(fam)].delay_s) ? RoundTripText(outcome[int(fam)].delay_s) : "nan";
     }

@@ -6,6 +6,8 @@
 // adaptive "alarm_*" or static "static_alarm_*" columns) and a window w:
 //   P_f,w(m) = #{ok runs j: no alarm before the onset, first alarm at or after it within w}
 //              / #{ok runs j}
+// — the toolkit's one scoring rule (core/monitor/detection_metrics.h DetectedWithin) on each
+// run's alarm facts (alarm_rule.h EvaluateRule)
 // over the study's `runs` runs at magnitude m (only runs that ran to their end count, as in a
 // Monte Carlo report). The detector is used as configured — its false-alarm rate is the
 // study's fault-free level, measured per setting on fault-free runs with the same nuisance

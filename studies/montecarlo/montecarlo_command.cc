@@ -60,7 +60,7 @@ void WriteReport(const ResultStore& store, const StudySpec& spec, const std::str
                  bool quiet) {
   const std::vector<RunRecord> runs = store.LoadAll();
   store.ExportCsv(dir + "/runs.csv");
-  const StudyReport report = MakeStudyReport(runs, spec.roc_scales);
+  const StudyReport report = MakeStudyReport(runs, spec.roc_scales, spec.targets);
   WriteStudyReport(report, dir, "roverhm montecarlo " + fs::path(spec.source).filename().string());
   if (!quiet) std::cout << report.ToMarkdown();
   std::cout << "montecarlo: report in " << dir << "/ (summary.md, summary.csv, summary.json, runs.csv, "

@@ -15,7 +15,8 @@ namespace roverhm {
 
 namespace {
 
-constexpr const char* kSchemaVersion = "3";  // 2: status column holds RunStatus text; 3: residual families, isolation
+constexpr const char* kSchemaVersion = "4";  // 2: status column holds RunStatus text; 3: residual families, isolation;
+                                             // 4: one scoring rule (detected excludes false alarms), at_risk_s
 
 enum class ColType { kInt, kReal, kText };
 struct Column {
@@ -45,6 +46,7 @@ const std::vector<Column>& RunColumns() {
         c.push_back({p + "first_alarm_s", ColType::kReal});
         c.push_back({p + "delay_s", ColType::kReal});
         c.push_back({p + "false_alarm", ColType::kInt});
+        c.push_back({p + "at_risk_s", ColType::kReal});
         c.push_back({p + "detected", ColType::kInt});
       }
     c.push_back({"isolated_fault", ColType::kText});
@@ -120,8 +122,9 @@ std::vector<Value> ToValues(const RunRecord& r) {
     for (int k = 0; k < 2; ++k) {
       const DetectionRecord& d = r.detection[a][k];
       D(d.first_alarm_s);
-      D(d.delay_s);
-      I(d.false_alarm);
+      D(d.alarms.delay_s);
+      I(d.alarms.alarm_before_onset);
+      D(d.at_risk_s);
       I(d.detected);
     }
   S(r.isolated_fault);
@@ -171,8 +174,10 @@ RunRecord FromStatement(sqlite3_stmt* st) {
     for (int k = 0; k < 2; ++k) {
       DetectionRecord& d = r.detection[a][k];
       d.first_alarm_s = D();
-      d.delay_s = D();
-      d.false_alarm = I() != 0;
+      d.alarms.fault_present = r.fault_type != "none";
+      d.alarms.delay_s = D();
+      d.alarms.alarm_before_onset = I() != 0;
+      d.at_risk_s = D();
       d.detected = I() != 0;
     }
   r.isolated_fault = S();

@@ -19,8 +19,10 @@ namespace {
 bool SameNumber(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
 
 bool SameDetection(const DetectionRecord& a, const DetectionRecord& b) {
-  return SameNumber(a.first_alarm_s, b.first_alarm_s) && SameNumber(a.delay_s, b.delay_s) &&
-         a.false_alarm == b.false_alarm && a.detected == b.detected;
+  return SameNumber(a.first_alarm_s, b.first_alarm_s) && SameNumber(a.alarms.delay_s, b.alarms.delay_s) &&
+         a.alarms.fault_present == b.alarms.fault_present &&
+         a.alarms.alarm_before_onset == b.alarms.alarm_before_onset &&
+         SameNumber(a.at_risk_s, b.at_risk_s) && a.detected == b.detected;
 }
 
 bool SameRoc(const RocRecord& a, const RocRecord& b) {
@@ -33,8 +35,8 @@ bool SameRoc(const RocRecord& a, const RocRecord& b) {
 DetectionRecord FromResult(const DetectionResult& d) {
   DetectionRecord r;
   r.first_alarm_s = d.any_alarm ? d.first_alarm_s : NAN;
-  r.delay_s = d.detection_delay_s;
-  r.false_alarm = d.false_alarm;
+  r.alarms = d.alarms;
+  r.at_risk_s = d.at_risk_s;
   r.detected = d.detected;
   return r;
 }
@@ -67,7 +69,9 @@ GroupTraces TracesOf(const TimeSeries& s, Residual group, const HealthMonitorPar
 RocRecord Roc(const TimeSeries& s, const GroupTraces& g, ThresholdKind kind,
               std::optional<double> onset, const DetectionParams& p,
               const std::vector<double>& scales) {
-  const std::vector<double> t = s.Column(Signal::kTime), active = s.Column(Signal::kMonitorActive);
+  const std::vector<double> t = s.Column(Signal::kTime), active_column = s.Column(Signal::kMonitorActive);
+  std::vector<bool> active(t.size());
+  for (size_t i = 0; i < t.size(); ++i) active[i] = active_column[i] > 0.5;
   RocRecord roc;
   std::vector<bool> alarm(t.size());
   for (double k : scales) {
@@ -77,9 +81,9 @@ RocRecord Roc(const TimeSeries& s, const GroupTraces& g, ThresholdKind kind,
         const double tol = kind == ThresholdKind::kAdaptive ? g.adaptive_tol[c][i] : g.static_level[c];
         a = std::abs(g.residual[c][i]) > k * tol;
       }
-      alarm[i] = active[i] > 0.5 && a;
+      alarm[i] = a;
     }
-    const DetectionResult d = EvaluateDetection(t, alarm, onset, p);
+    const DetectionResult d = EvaluateDetection(t, alarm, active, onset, p);
     roc.false_alarm.push_back(d.false_alarm ? 1 : 0);
     roc.delay_s.push_back(d.detected ? d.detection_delay_s : NAN);
   }
@@ -104,6 +108,8 @@ RunRecord BaseRecord(const StudyRun& run) {
     rec.fault_onset_s = f->onset_s;
     rec.fault_magnitude = f->magnitude;
     if (IsWheelFault(f->type)) rec.fault_wheel = WheelName(static_cast<Wheel>(f->wheel));
+    for (auto& per_kind : rec.detection)
+      for (DetectionRecord& d : per_kind) d.alarms.fault_present = true;
   }
   for (const auto& [k, v] : run.sampled) rec.sampled[k] = v.ToString();
   rec.config_yaml = WriteRunConfig(run.config);

@@ -12,7 +12,8 @@
 // (static). Thresholds do not feed back into the plant before an alarm, so for each scale of
 // the study's grid the run's alarm series is re-evaluated from its own residual and threshold
 // columns (core/monitor/detection_metrics.h, over the samples where the monitor is active):
-// roc[residual][kind].false_alarm[j] and .delay_s[j] (NaN when not detected) per scale s_j.
+// roc[residual][kind].false_alarm[j] and .delay_s[j] (NaN when not detected within the run's
+// window under the scoring rule: a false-alarm run is never detected) per scale s_j.
 #pragma once
 
 #include <cstdint>
@@ -40,11 +41,14 @@ constexpr ThresholdKind kThresholdKinds[] = {ThresholdKind::kAdaptive, Threshold
 const char* ToString(Residual r);
 const char* ToString(ThresholdKind k);  // "adaptive" | "static"
 
+// The stored alarm facts of one residual group and threshold kind, scored by the rule of
+// core/monitor/detection_metrics.h (ScoreRun) wherever they are read.
 struct DetectionRecord {
   double first_alarm_s = NAN;  // NaN: no alarm
-  double delay_s = NAN;        // NaN: no alarm at/after onset, or fault-free
-  bool false_alarm = false;
-  bool detected = false;       // delay ≤ missed-detection window
+  AlarmOutcome alarms;         // false alarm (alarm before the onset) and δ of the first alarm at/after it
+  double at_risk_s = 0.0;      // monitored time before the onset and the first false alarm
+  bool detected = false;       // ScoreRun(alarms, the run's scoring.detection.window_s) == detected
+  bool false_alarm() const { return IsFalseAlarm(alarms); }
 };
 
 struct RocRecord {

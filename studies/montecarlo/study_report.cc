@@ -52,6 +52,56 @@ IsolationResult IsolationOf(const RunRecord& r) {
   return iso;
 }
 
+// The alarms fault isolation reads: adaptive, any channel.
+const AlarmOutcome& IsolationAlarms(const RunRecord& r) {
+  return r.at(Residual::kAny, ThresholdKind::kAdaptive).alarms;
+}
+
+Residual ResidualNamed(const std::string& name) {
+  for (Residual r : kResidualOrder)
+    if (name == ToString(r)) return r;
+  throw std::invalid_argument("study report: unknown residual '" + name + "'");
+}
+ThresholdKind KindNamed(const std::string& name) {
+  return name == "static" ? ThresholdKind::kStatic : ThresholdKind::kAdaptive;
+}
+
+// What every table and target counts of a selection of runs, for one residual and threshold
+// kind: each run scored by the rule (core/monitor/detection_metrics.h) once, here.
+struct Tally {
+  long runs = 0, faulty = 0, false_alarms = 0, detected = 0, within_1s = 0, within_5s = 0;
+  long class_right = 0, wheel_right = 0, side_right = 0;
+  double at_risk_s = 0.0;
+  std::vector<double> delays;  // detected runs
+  void Add(const RunRecord& r, Residual residual, ThresholdKind kind) {
+    const DetectionRecord& d = r.at(residual, kind);
+    ++runs;
+    false_alarms += d.false_alarm();
+    at_risk_s += d.at_risk_s;
+    if (IsFaulty(r)) {
+      ++faulty;
+      if (d.detected) {
+        ++detected;
+        delays.push_back(DetectionDelay(d.alarms));
+      }
+      within_1s += DetectedWithin(d.alarms, 1.0);
+      within_5s += DetectedWithin(d.alarms, 5.0);
+    }
+    const IsolationScore score =
+        ScoreIsolation(IsolationOf(r), r.fault_type, WheelIndexOf(r.fault_wheel), IsolationAlarms(r));
+    class_right += score.fault;
+    wheel_right += score.wheel;
+    side_right += score.side;
+  }
+};
+
+template <class Select>
+Tally TallyOf(const std::vector<const RunRecord*>& ok, Residual residual, ThresholdKind kind, Select select) {
+  Tally t;
+  for (const RunRecord* r : ok)
+    if (select(*r)) t.Add(*r, residual, kind);
+  return t;
+}
 
 std::string RateText(const RateEstimate& e) {
   if (e.trials == 0) return "–";
@@ -61,10 +111,22 @@ std::string RateText(const RateEstimate& e) {
   return buf;
 }
 
+// "0.41 [0.05, 1.5] (2 in 4.9 h)"
+std::string PerHourText(const PoissonRate& r) {
+  if (r.exposure_h == 0.0 && r.events == 0) return "–";
+  return FormatNumber(r.per_hour, "%.3g") + " [" + FormatNumber(r.lower, "%.3g") + ", " +
+         FormatNumber(r.upper, "%.3g") + "] (" + std::to_string(r.events) + " in " +
+         FormatNumber(r.exposure_h, "%.3g") + " h)";
+}
 
 nlohmann::json RateJson(const RateEstimate& e) {
   return {{"successes", e.successes}, {"trials", e.trials}, {"rate", JsonNumber(e.rate)},
           {"wilson95", {e.ci.lower, e.ci.upper}}};
+}
+
+nlohmann::json PerHourJson(const PoissonRate& r) {
+  return {{"false_alarm_runs", r.events}, {"at_risk_h", r.exposure_h}, {"per_hour", JsonNumber(r.per_hour)},
+          {"garwood95", {JsonNumber(r.lower), JsonNumber(r.upper)}}};
 }
 
 }  // namespace
@@ -78,7 +140,51 @@ RateEstimate EstimateRate(long successes, long trials) {
   return e;
 }
 
-StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vector<double>& roc_scales) {
+namespace {
+
+TargetRow JudgeTarget(const StudyTarget& t, const std::vector<const RunRecord*>& ok) {
+  TargetRow row;
+  row.target = t;
+  const bool isolation = IsIsolationMetric(t.metric);
+  const Residual residual = isolation ? Residual::kAny : ResidualNamed(t.residual);
+  const ThresholdKind kind = isolation ? ThresholdKind::kAdaptive : KindNamed(t.threshold);
+  const bool magnitude_range = std::isfinite(t.magnitude_min) || std::isfinite(t.magnitude_max);
+  const Tally tally = TallyOf(ok, residual, kind, [&](const RunRecord& r) {
+    if (t.fault ? r.fault_type != *t.fault : IsDetectionMetric(t.metric) && !IsFaulty(r)) return false;
+    if (t.mission && r.mission_kind != *t.mission) return false;
+    return !magnitude_range || (r.fault_magnitude >= t.magnitude_min && r.fault_magnitude <= t.magnitude_max);
+  });
+  row.runs = tally.runs;
+  long k = 0;
+  switch (t.metric) {
+    case TargetMetric::kFalseAlarm: k = tally.false_alarms; break;
+    case TargetMetric::kFalseAlarmsPerHour: k = tally.false_alarms; break;
+    case TargetMetric::kDetected: k = tally.detected; break;
+    case TargetMetric::kWithin1s: k = tally.within_1s; break;
+    case TargetMetric::kWithin5s: k = tally.within_5s; break;
+    case TargetMetric::kClassIsolated: k = tally.class_right; break;
+    case TargetMetric::kWheelIsolated: k = tally.wheel_right; break;
+    case TargetMetric::kSideIsolated: k = tally.side_right; break;
+  }
+  if (t.metric == TargetMetric::kFalseAlarmsPerHour) {
+    row.per_hour = FalseAlarmsPerHour(k, tally.at_risk_s);
+    row.measured = row.per_hour.per_hour;
+    row.judged = row.per_hour.upper;
+    row.judged_on = "Garwood upper";
+  } else {
+    row.rate = EstimateRate(k, tally.runs);
+    row.measured = row.rate.rate;
+    row.judged = IsAtMostMetric(t.metric) ? row.rate.ci.upper : row.rate.ci.lower;
+    row.judged_on = IsAtMostMetric(t.metric) ? "Wilson upper" : "Wilson lower";
+  }
+  row.met = row.runs > 0 && (IsAtMostMetric(t.metric) ? row.judged <= t.bound : row.judged >= t.bound);
+  return row;
+}
+
+}  // namespace
+
+StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vector<double>& roc_scales,
+                            const std::vector<StudyTarget>& targets) {
   StudyReport rep;
   std::vector<const RunRecord*> ok;
   std::set<std::string> faults, missions;
@@ -95,44 +201,50 @@ StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vecto
   rep.ok_runs = static_cast<long>(ok.size());
   std::vector<std::string> mission_keys = {"all"};
   if (missions.size() > 1) mission_keys.insert(mission_keys.end(), missions.begin(), missions.end());
+  auto in = [](const std::string& fault, const std::string& mission) {
+    return [fault, mission](const RunRecord& r) {
+      return r.fault_type == fault && (mission == "all" || r.mission_kind == mission);
+    };
+  };
 
   for (const std::string& fault : faults)
     for (const std::string& mission : mission_keys)
       for (Residual residual : kResidualOrder)
         for (ThresholdKind kind : kThresholdKinds) {
+          Tally t = TallyOf(ok, residual, kind, in(fault, mission));
+          if (t.runs == 0) continue;
           ReportRow row;
           row.fault_type = fault;
           row.mission = mission;
           row.residual = ToString(residual);
           row.kind = ToString(kind);
-          long fa = 0, det = 0, det1 = 0, det5 = 0;
-          std::vector<double> delays;
-          for (const RunRecord* r : ok) {
-            if (r->fault_type != fault || (mission != "all" && r->mission_kind != mission)) continue;
-            ++row.runs;
-            const DetectionRecord& d = r->at(residual, kind);
-            fa += d.false_alarm;
-            if (d.detected) {
-              ++det;
-              delays.push_back(d.delay_s);
-              det1 += d.delay_s <= 1.0;
-              det5 += d.delay_s <= 5.0;
-            }
-          }
-          if (row.runs == 0) continue;
-          row.false_alarm = EstimateRate(fa, row.runs);
+          row.runs = t.runs;
+          row.false_alarm = EstimateRate(t.false_alarms, t.runs);
+          row.false_alarms_per_hour = FalseAlarmsPerHour(t.false_alarms, t.at_risk_s);
           if (fault != "none") {
-            row.detection = EstimateRate(det, row.runs);
-            row.within_1s = EstimateRate(det1, row.runs);
-            row.within_5s = EstimateRate(det5, row.runs);
-            row.missed = row.runs - det;
-            std::sort(delays.begin(), delays.end());
-            row.delay_median_s = NearestRank(delays, 0.5);
-            row.delay_p90_s = NearestRank(delays, 0.9);
-            row.delay_max_s = delays.empty() ? NAN : delays.back();
+            row.detection = EstimateRate(t.detected, t.runs);
+            row.within_1s = EstimateRate(t.within_1s, t.runs);
+            row.within_5s = EstimateRate(t.within_5s, t.runs);
+            row.missed = t.runs - t.false_alarms - t.detected;
+            std::sort(t.delays.begin(), t.delays.end());
+            row.delay_median_s = NearestRank(t.delays, 0.5);
+            row.delay_p90_s = NearestRank(t.delays, 0.9);
+            row.delay_max_s = t.delays.empty() ? NAN : t.delays.back();
           }
           rep.rows.push_back(row);
         }
+  for (Residual residual : kResidualOrder)
+    for (ThresholdKind kind : kThresholdKinds) {
+      const Tally t = TallyOf(ok, residual, kind, [](const RunRecord&) { return true; });
+      if (t.runs == 0) continue;
+      PooledFalseAlarmRow row;
+      row.residual = ToString(residual);
+      row.kind = ToString(kind);
+      row.runs = t.runs;
+      row.false_alarm = EstimateRate(t.false_alarms, t.runs);
+      row.false_alarms_per_hour = FalseAlarmsPerHour(t.false_alarms, t.at_risk_s);
+      rep.pooled_false_alarms.push_back(row);
+    }
 
   for (const std::string& fault : faults) {
     HealthRow h;
@@ -155,37 +267,35 @@ StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vecto
   // Isolation accuracy and the confusion matrix.
   for (const std::string& fault : faults)
     for (const std::string& mission : mission_keys) {
+      const Tally t = TallyOf(ok, Residual::kAny, ThresholdKind::kAdaptive, in(fault, mission));
+      if (t.runs == 0) continue;
       IsolationRow row;
       row.fault_type = fault;
       row.mission = mission;
-      long f = 0, w = 0, s = 0;
-      for (const RunRecord* r : ok) {
-        if (r->fault_type != fault || (mission != "all" && r->mission_kind != mission)) continue;
-        ++row.runs;
-        const IsolationScore score = ScoreIsolation(IsolationOf(*r), fault, WheelIndexOf(r->fault_wheel));
-        f += score.fault;
-        w += score.wheel;
-        s += score.side;
-      }
-      if (row.runs == 0) continue;
-      row.fault = EstimateRate(f, row.runs);
-      row.wheel = EstimateRate(w, row.runs);
-      row.side = EstimateRate(s, row.runs);
+      row.runs = t.runs;
+      row.fault = EstimateRate(t.class_right, t.runs);
+      row.wheel = EstimateRate(t.wheel_right, t.runs);
+      row.side = EstimateRate(t.side_right, t.runs);
       rep.isolation.push_back(row);
     }
   {
+    // Columns: every injected class in the same order, then any other answer (ambiguity groups)
+    // of a run without a false alarm, then "false alarm" when a run false-alarmed.
+    auto column = [](const RunRecord& r) {
+      return IsFalseAlarm(IsolationAlarms(r)) ? std::string(kFalseAlarmColumn) : r.isolated_fault;
+    };
     std::set<std::string> answers;
-    for (const RunRecord* r : ok) answers.insert(r->isolated_fault);
+    for (const RunRecord* r : ok) answers.insert(column(*r));
     ConfusionMatrix& m = rep.confusion;
     m.injected.assign(faults.begin(), faults.end());
-    // Columns: every injected class in the same order, then any other answer (ambiguity groups).
     m.isolated = m.injected;
     for (const std::string& a : answers)
-      if (!faults.count(a)) m.isolated.push_back(a);
+      if (!faults.count(a) && a != kFalseAlarmColumn) m.isolated.push_back(a);
+    if (answers.count(kFalseAlarmColumn)) m.isolated.push_back(kFalseAlarmColumn);
     m.counts.assign(m.injected.size(), std::vector<long>(m.isolated.size(), 0));
     for (const RunRecord* r : ok) {
       const size_t i = static_cast<size_t>(std::find(m.injected.begin(), m.injected.end(), r->fault_type) - m.injected.begin());
-      const size_t j = static_cast<size_t>(std::find(m.isolated.begin(), m.isolated.end(), r->isolated_fault) - m.isolated.begin());
+      const size_t j = static_cast<size_t>(std::find(m.isolated.begin(), m.isolated.end(), column(*r)) - m.isolated.begin());
       ++m.counts[i][j];
     }
   }
@@ -210,7 +320,7 @@ StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vecto
           }
           if (r->fault_type == fault) {
             ++det_n;
-            det += d;  // an alarm within the window after onset, as in the detection table
+            det += d;  // detected within the run's window, as in the detection table
           }
         }
         c.scale.push_back(roc_scales[j]);
@@ -219,6 +329,7 @@ StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vecto
       }
       rep.roc.push_back(c);
     }
+  for (const StudyTarget& t : targets) rep.targets.push_back(JudgeTarget(t, ok));
   return rep;
 }
 
@@ -244,6 +355,7 @@ nlohmann::json StudyReport::ToJson() const {
                               {"threshold", r.kind},
                               {"runs", r.runs},
                               {"false_alarm", RateJson(r.false_alarm)},
+                              {"false_alarms_per_hour", PerHourJson(r.false_alarms_per_hour)},
                               {"detection", RateJson(r.detection)},
                               {"missed", r.missed},
                               {"within_1s", RateJson(r.within_1s)},
@@ -251,12 +363,39 @@ nlohmann::json StudyReport::ToJson() const {
                               {"delay_s", {{"median", JsonNumber(r.delay_median_s)},
                                            {"p90", JsonNumber(r.delay_p90_s)},
                                            {"max", JsonNumber(r.delay_max_s)}}}});
+  for (const PooledFalseAlarmRow& r : pooled_false_alarms)
+    j["false_alarms_all_runs"].push_back({{"residual", r.residual}, {"threshold", r.kind}, {"runs", r.runs},
+                                          {"false_alarm", RateJson(r.false_alarm)},
+                                          {"false_alarms_per_hour", PerHourJson(r.false_alarms_per_hour)}});
   for (const IsolationRow& i : isolation)
     j["isolation"].push_back({{"fault_type", i.fault_type}, {"mission", i.mission}, {"runs", i.runs},
                               {"fault", RateJson(i.fault)}, {"wheel", RateJson(i.wheel)},
                               {"side", RateJson(i.side)}});
   j["confusion"] = {{"injected", confusion.injected}, {"isolated", confusion.isolated},
                     {"counts", confusion.counts}};
+  j["targets"] = nlohmann::json::array();
+  for (const TargetRow& t : targets) {
+    const bool per_hour = t.target.metric == TargetMetric::kFalseAlarmsPerHour;
+    nlohmann::json e = {{"target", t.target.description},
+                        {"metric", ToString(t.target.metric)},
+                        {"fault", t.target.fault ? nlohmann::json(*t.target.fault) : nlohmann::json()},
+                        {"mission", t.target.mission ? nlohmann::json(*t.target.mission) : nlohmann::json()},
+                        {IsAtMostMetric(t.target.metric) ? "at_most" : "at_least", t.target.bound},
+                        {"runs", t.runs},
+                        {"measured", JsonNumber(t.measured)},
+                        {"judged_on", t.judged_on},
+                        {"judged", JsonNumber(t.judged)},
+                        {"met", t.met}};
+    if (!IsIsolationMetric(t.target.metric)) {
+      e["residual"] = t.target.residual;
+      e["threshold"] = t.target.threshold;
+    }
+    if (std::isfinite(t.target.magnitude_min)) e["magnitude_at_least"] = t.target.magnitude_min;
+    if (std::isfinite(t.target.magnitude_max)) e["magnitude_at_most"] = t.target.magnitude_max;
+    if (per_hour) e["false_alarms_per_hour"] = PerHourJson(t.per_hour);
+    else e["rate"] = RateJson(t.rate);
+    j["targets"].push_back(e);
+  }
   for (const HealthRow& h : health)
     j["health_min"].push_back({{"fault_type", h.fault_type}, {"runs", h.runs}, {"min", JsonNumber(h.min)},
                                {"p10", JsonNumber(h.p10)}, {"median", JsonNumber(h.median)}});
@@ -273,8 +412,9 @@ nlohmann::json StudyReport::ToJson() const {
 std::string StudyReport::ToMarkdown() const {
   std::ostringstream os;
   // Headline: one row per fault type, both missions, the monitor as a whole (adaptive).
-  os << "| fault | runs | false alarms | detected within 1 s | detected within 5 s | "
-        "isolated (class) | isolated (wheel) | isolated (side) |\n|---|---|---|---|---|---|---|---|\n";
+  os << "| fault | runs | false alarm (alarm before the onset) per run | false alarms per hour of "
+        "pre-onset driving | detected within 1 s | detected within 5 s | isolated (class) | "
+        "isolated (wheel) | isolated (side) |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const ReportRow& r : rows) {
     if (r.mission != "all" || r.residual != "any" || r.kind != "adaptive") continue;
     const IsolationRow* iso = nullptr;
@@ -282,12 +422,43 @@ std::string StudyReport::ToMarkdown() const {
       if (i.fault_type == r.fault_type && i.mission == "all") iso = &i;
     const bool faulty = r.fault_type != "none";
     os << "| " << r.fault_type << " | " << r.runs << " | " << RateText(r.false_alarm) << " | "
+       << PerHourText(r.false_alarms_per_hour) << " | "
        << (faulty ? RateText(r.within_1s) : "–") << " | " << (faulty ? RateText(r.within_5s) : "–") << " | "
        << (iso ? RateText(iso->fault) : "–") << " | " << (iso && faulty ? RateText(iso->wheel) : "–")
        << " | " << (iso && faulty ? RateText(iso->side) : "–") << " |\n";
   }
-  os << "\nRates with Wilson 95 % intervals (successes/trials). Wheel and side columns: for sensor "
-        "faults, the class is the whole answer; a side-level answer counts for the side only.\n\n";
+  for (const PooledFalseAlarmRow& p : pooled_false_alarms)
+    if (p.residual == "any" && p.kind == "adaptive")
+      os << "| all runs | " << p.runs << " | " << RateText(p.false_alarm) << " | "
+         << PerHourText(p.false_alarms_per_hour) << " | – | – | – | – | – |\n";
+  os << "\nScoring (core/monitor/detection_metrics.h, one rule everywhere): a run with an alarm before "
+        "the onset (a fault-free run: any alarm) is a false alarm; it is not a detection and its "
+        "isolation counts as wrong. Detected within W = no alarm before the onset and the first alarm "
+        "in [onset, onset + W]. False alarms per hour = runs with a false alarm / their monitored time "
+        "at risk (active driving before the onset, up to the run's first false alarm), with Garwood's "
+        "exact 95 % Poisson interval; \"all runs\" pools the fault-free runs and the pre-onset parts of "
+        "the faulty runs. Rates with Wilson 95 % intervals [lower, upper] (successes/trials). Wheel and "
+        "side columns: for sensor faults, the class is the whole answer; a side-level answer counts for "
+        "the side only.\n\n";
+  if (!targets.empty()) {
+    long met = 0;
+    for (const TargetRow& t : targets) met += t.met;
+    os << "## Targets\n\n" << met << " of " << targets.size()
+       << " met. A \"≥ p\" target is met when the lower end of the rate's 95 % interval is ≥ p, a "
+          "\"≤ p\" target when the upper end is ≤ p (Wilson for rates, Garwood for false alarms per "
+          "hour); a target without runs is missed.\n\n"
+       << "| target | runs | measured [95 % interval] | judged on | bound | verdict |\n"
+       << "|---|---|---|---|---|---|\n";
+    for (const TargetRow& t : targets) {
+      const bool per_hour = t.target.metric == TargetMetric::kFalseAlarmsPerHour;
+      os << "| " << t.target.description << " | " << t.runs << " | "
+         << (per_hour ? PerHourText(t.per_hour) : RateText(t.rate)) << " | " << t.judged_on << " "
+         << FormatNumber(t.judged, "%.4g") << " | " << (IsAtMostMetric(t.target.metric) ? "≤ " : "≥ ")
+         << FormatNumber(t.target.bound, "%.4g") << " | "
+         << (t.met ? "met" : t.runs == 0 ? "**missed** (no runs)" : "**missed**") << " |\n";
+    }
+    os << "\n";
+  }
   os << "Runs: " << total_runs << " (";
   const char* sep = "";
   for (const auto& [s, n] : runs_by_status) {
@@ -295,21 +466,32 @@ std::string StudyReport::ToMarkdown() const {
     sep = ", ";
   }
   os << "); " << ok_runs << " ran to their end and enter the statistics below.\n\n";
-  os << "| fault | mission | residual | threshold | runs | detection rate [Wilson 95%] | "
-        "within 1 s | within 5 s | false-alarm rate [Wilson 95%] | missed | delay median / p90 / max [s] |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  os << "Per row, a faulty run is exactly one of: false alarm, detected (within its scoring window, "
+        "scoring.detection.window_s), missed.\n\n"
+     << "| fault | mission | residual | threshold | runs | false alarm (before the onset) [Wilson 95%] | "
+        "false alarms per hour [Garwood 95%] | detected within the window [Wilson 95%] | missed | "
+        "within 1 s | within 5 s | delay median / p90 / max [s] (detected runs) |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ReportRow& r : rows)
     os << "| " << r.fault_type << " | " << r.mission << " | " << r.residual << " | " << r.kind
-       << " | " << r.runs << " | " << RateText(r.detection) << " | " << RateText(r.within_1s) << " | "
-       << RateText(r.within_5s) << " | " << RateText(r.false_alarm)
-       << " | " << (r.fault_type == "none" ? "–" : std::to_string(r.missed)) << " | "
+       << " | " << r.runs << " | " << RateText(r.false_alarm) << " | " << PerHourText(r.false_alarms_per_hour)
+       << " | " << RateText(r.detection) << " | " << (r.fault_type == "none" ? "–" : std::to_string(r.missed))
+       << " | " << RateText(r.within_1s) << " | " << RateText(r.within_5s) << " | "
        << FormatNumber(r.delay_median_s, "%.3g") << " / " << FormatNumber(r.delay_p90_s, "%.3g") << " / " << FormatNumber(r.delay_max_s, "%.3g") << " |\n";
-  os << "\nFault isolation (signature table, core/monitor/fault_isolation.h):\n\n"
+  os << "\nFalse alarms over all runs (fault-free runs and the pre-onset parts of faulty runs):\n\n"
+     << "| residual | threshold | runs | false alarm per run [Wilson 95%] | false alarms per hour [Garwood 95%] |\n"
+     << "|---|---|---|---|---|\n";
+  for (const PooledFalseAlarmRow& p : pooled_false_alarms)
+    os << "| " << p.residual << " | " << p.kind << " | " << p.runs << " | " << RateText(p.false_alarm) << " | "
+       << PerHourText(p.false_alarms_per_hour) << " |\n";
+  os << "\nFault isolation (signature table, core/monitor/fault_isolation.h; a run that false-alarmed "
+        "counts as wrong):\n\n"
      << "| fault | mission | runs | class right | wheel right | side right |\n|---|---|---|---|---|---|\n";
   for (const IsolationRow& i : isolation)
     os << "| " << i.fault_type << " | " << i.mission << " | " << i.runs << " | " << RateText(i.fault)
        << " | " << RateText(i.wheel) << " | " << RateText(i.side) << " |\n";
-  os << "\nConfusion matrix (rows: injected fault; columns: isolated answer; counts, both missions):\n\n| injected \\ isolated |";
+  os << "\nConfusion matrix (rows: injected fault; columns: isolated answer; counts, both missions; "
+        "column \"" << kFalseAlarmColumn << "\": runs with an alarm before the onset, whatever their answer):\n\n| injected \\ isolated |";
   for (const std::string& c : confusion.isolated) os << " " << c << " |";
   os << "\n|---|";
   for (size_t j = 0; j < confusion.isolated.size(); ++j) os << "---|";
@@ -350,17 +532,23 @@ std::string StudyReport::ToMarkdown() const {
 
 std::string StudyReport::ToCsv() const {
   std::ostringstream os;
-  os << "fault_type,mission,residual,threshold,runs,detection_rate,detection_lo,detection_hi,"
-        "false_alarm_rate,false_alarm_lo,false_alarm_hi,missed,delay_median_s,delay_p90_s,delay_max_s\n";
+  os << "fault_type,mission,residual,threshold,runs,false_alarm_runs,false_alarm_rate,false_alarm_lo,"
+        "false_alarm_hi,at_risk_h,false_alarms_per_hour,false_alarms_per_hour_lo,false_alarms_per_hour_hi,"
+        "detected_runs,detection_rate,detection_lo,detection_hi,missed,within_1s_rate,within_1s_lo,"
+        "within_1s_hi,within_5s_rate,within_5s_lo,within_5s_hi,delay_median_s,delay_p90_s,delay_max_s\n";
   auto n = [](double v) { return std::isnan(v) ? std::string() : FormatNumber(v, "%.9g"); };
+  auto rate = [&](const RateEstimate& e) {
+    return e.trials == 0 ? std::string(",,") : n(e.rate) + "," + n(e.ci.lower) + "," + n(e.ci.upper);
+  };
   for (const ReportRow& r : rows) {
     const bool faulty = r.detection.trials > 0;
-    os << r.fault_type << "," << r.mission << "," << r.residual << "," << r.kind << "," << r.runs
-       << "," << (faulty ? n(r.detection.rate) : "") << "," << (faulty ? n(r.detection.ci.lower) : "")
-       << "," << (faulty ? n(r.detection.ci.upper) : "") << "," << n(r.false_alarm.rate) << ","
-       << n(r.false_alarm.ci.lower) << "," << n(r.false_alarm.ci.upper) << ","
-       << (faulty ? std::to_string(r.missed) : "") << "," << n(r.delay_median_s) << ","
-       << n(r.delay_p90_s) << "," << n(r.delay_max_s) << "\n";
+    const PoissonRate& h = r.false_alarms_per_hour;
+    os << r.fault_type << "," << r.mission << "," << r.residual << "," << r.kind << "," << r.runs << ","
+       << r.false_alarm.successes << "," << rate(r.false_alarm) << "," << n(h.exposure_h) << ","
+       << n(h.per_hour) << "," << n(h.lower) << "," << n(h.upper) << ","
+       << (faulty ? std::to_string(r.detection.successes) : "") << "," << rate(r.detection) << ","
+       << (faulty ? std::to_string(r.missed) : "") << "," << rate(r.within_1s) << "," << rate(r.within_5s)
+       << "," << n(r.delay_median_s) << "," << n(r.delay_p90_s) << "," << n(r.delay_max_s) << "\n";
   }
   return os.str();
 }

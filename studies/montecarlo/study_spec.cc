@@ -492,6 +492,7 @@ StudySpec ParseStudySpec(const std::string& yaml_text, const std::string& source
     // 2^(1/4) grid), so a coarser grid cannot compare the curves at false-alarm rates of 1–5 %.
     for (int i = 0; i <= 64; ++i) spec.roc_scales.push_back(std::pow(2.0, -2.0 + i / 16.0));
   }
+  spec.targets = ReadStudyTargets(root);
   const std::map<std::string, Distribution>& top_vary = layers.vary;
   if (!root.Has("groups")) root.Fail("groups", "a study needs a list of groups");
   const YAML::Node groups = root.Raw("groups");

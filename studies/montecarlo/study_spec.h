@@ -11,6 +11,8 @@
 //   quick_runs: 3          # runs per group with --quick (CI size)
 //   roc_scales: [0.5, 1, 2]  # threshold scale factors for the ROC curves (default 0.25…4, 65 log-spaced)
 //   vary: {KEY: DIST, ...} # distributions applied to every group
+//   targets: [...]         # what the report judges (studies/montecarlo/study_targets.h: metric,
+//                          # at_least|at_most, fault, mission, residual, threshold, magnitude range)
 //   groups:                # ≥ 1; runs of group g have indices g·1e6 + j, j = 0 … runs−1
 //     - name: nominal      # unique, [A-Za-z0-9_.-]
 //       runs: 500          # ≥ 1 (--runs N overrides every group's count)
@@ -76,6 +78,7 @@
 
 #include "core/config/yaml_reader.h"
 #include "mission/run_config.h"
+#include "studies/montecarlo/study_targets.h"
 
 namespace roverhm {
 
@@ -120,6 +123,7 @@ struct StudySpec {
   long quick_runs = 3;
   std::vector<double> roc_scales;
   std::vector<StudyGroup> groups;
+  std::vector<StudyTarget> targets;   // judged by the report; not part of the fingerprint
 
   // A short hash of everything that determines run results except the group sizes: two
   // studies with the same fingerprint give identical records for the same run index.

@@ -255,7 +255,7 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
     md += "| " + c.mission + " | " + c.label + " | " + DescribeRunEnd(r).word + " | " +
           Fmt(time) + " | " + cell(r.heading().adaptive) + " | " + cell(r.heading().fixed) + " | " +
           cell(r.velocity().adaptive) + " | " + cell(r.velocity().fixed) + " | " +
-          cell(r.detection.any.adaptive) + " | " + IsolationText(r.isolation) + " | " +
+          cell(r.detection.any.adaptive) + " | " + RunIsolationText(r) + " | " +
           Fmt(r.health_min, "%.3f") + " (" + Fmt(r.health_min_time_s) + ") | " +
           (std::isfinite(r.health_min_after_onset)
                ? Fmt(r.health_min_after_onset, "%.3f") + " (" + Fmt(r.health_min_after_onset_time_s) + ")"
@@ -273,9 +273,10 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
            DescribeRunEnd(r).Text() + "\"\n";
   }
   md += "\nOutcome: completed = every waypoint reached; time limit = the mission duration ran out "
-        "first; stopped = tip-over or left the terrain; solver failure. Verdicts: detected = first alarm within "
-        "the detection window after the onset (missed otherwise; the delay of a later alarm is shown); "
-        "false alarm = an alarm before the onset, or any alarm in a fault-free run.\n";
+        "first; stopped = tip-over or left the terrain; solver failure. Verdicts (core/monitor/detection_metrics.h): "
+        "false alarm = an alarm before the onset, or any alarm in a fault-free run — never a detection, and "
+        "its isolation is scored wrong; detected = no alarm before the onset and the first alarm within the "
+        "detection window after it; missed otherwise (the delay of a later alarm is shown).\n";
   WriteFileAtomically(out_dir + "/summary.md", md);
   WriteFileAtomically(out_dir + "/summary.csv", csv);
 }

@@ -16,9 +16,11 @@ nlohmann::json DetectionJson(const DetectionResult& d) {
   nlohmann::json j;
   j["first_alarm_s"] = d.any_alarm ? JsonNumber(d.first_alarm_s) : nlohmann::json();
   j["delay_s"] = (d.fault_present && d.detected) ? JsonNumber(d.detection_delay_s) : nlohmann::json();
+  j["verdict"] = ToString(d.verdict);
   j["false_alarm"] = d.false_alarm;
   j["detected"] = d.detected;
   j["missed_detection"] = d.missed_detection;
+  j["at_risk_s"] = d.at_risk_s;
   j["time_under_alarm_s"] = d.time_under_alarm_s;
   j["alarm_episodes"] = d.alarm_episodes;
   return j;

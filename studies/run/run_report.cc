@@ -71,18 +71,22 @@ std::string FaultText(const std::vector<FaultSpec>& faults) {
   return s.empty() ? "none (fault-free run)" : s;
 }
 
-std::string DetectionVerdict(const DetectionResult& d) {
-  if (!d.fault_present) return d.any_alarm ? "false alarm" : "no alarm";
-  const std::string outcome = d.detected ? "detected" : "missed";
-  return d.false_alarm ? "false alarm + " + outcome : outcome;
-}
+std::string DetectionVerdict(const DetectionResult& d) { return ToString(d.verdict); }
 
 std::string BriefVerdict(const DetectionResult& d) {
   const std::string verdict = DetectionVerdict(d);
-  if (!d.fault_present) return d.any_alarm ? verdict + " at " + Seconds(d.first_alarm_s) : verdict;
-  if (d.detected) return verdict + ", delay " + Seconds(d.detection_delay_s);
-  if (std::isfinite(d.detection_delay_s))
-    return verdict + ", first alarm " + Seconds(d.detection_delay_s) + " after the onset";
+  switch (d.verdict) {
+    case RunVerdict::kFalseAlarm:
+      return verdict + " at " + Seconds(d.first_alarm_s) + (d.fault_present ? " (before the onset)" : "");
+    case RunVerdict::kDetected:
+      return verdict + ", delay " + Seconds(d.detection_delay_s);
+    case RunVerdict::kMissed:
+      return std::isfinite(d.detection_delay_s)
+                 ? verdict + ", first alarm " + Seconds(d.detection_delay_s) + " after the onset"
+                 : verdict;
+    case RunVerdict::kNoAlarm:
+      break;
+  }
   return verdict;
 }
 
@@ -90,19 +94,22 @@ std::string FormatDetectionTable(const std::vector<FaultSpec>& faults, std::opti
                                  double window_s, const std::vector<DetectionRow>& rows) {
   std::string out = "fault: " + FaultText(faults) + "\n";
   if (onset_s) {
-    out += "detection window: " + FormatNumber(window_s, "%.3g") + " s after the onset (detected = first alarm in [" +
-           Seconds(*onset_s) + ", " + Seconds(*onset_s + window_s) + "]; an alarm before the onset is a false alarm)\n";
+    out += "detection window: " + FormatNumber(window_s, "%.3g") + " s after the onset (detected = no alarm before " +
+           Seconds(*onset_s) + " and the first alarm in [" + Seconds(*onset_s) + ", " +
+           Seconds(*onset_s + window_s) + "]; an alarm before the onset is a false alarm, not a detection)\n";
   } else {
     out += "detection window: none (fault-free run: any alarm is a false alarm)\n";
   }
-  const size_t w_res = 15, w_kind = 10, w_verdict = 24, w_first = 16;  // "false alarm + detected" + 2
+  const size_t w_res = 15, w_kind = 10, w_verdict = 13, w_first = 16;  // "false alarm" + 2
   out += "  " + Pad("residual", w_res) + Pad("threshold", w_kind) + Pad("verdict", w_verdict) +
          Pad("first alarm", w_first) + "delay\n";
   for (const auto& [name, rd] : rows) {
     for (const auto& [kind, d] : {std::pair<const char*, const DetectionResult*>{"adaptive", &rd.adaptive},
                                   {"static", &rd.fixed}}) {
       std::string delay = "—";
-      if (d->fault_present && std::isfinite(d->detection_delay_s))
+      if (d->fault_present && d->false_alarm)
+        delay = "— (false alarm: not scored)";
+      else if (d->fault_present && std::isfinite(d->detection_delay_s))
         delay = Seconds(d->detection_delay_s) + (d->detected ? "" : " (after the window)");
       out += "  " + Pad(name, w_res) + Pad(kind, w_kind) + Pad(DetectionVerdict(*d), w_verdict) +
              Pad(d->any_alarm ? Seconds(d->first_alarm_s) : "—", w_first) + delay + "\n";
@@ -119,13 +126,21 @@ std::string IsolationText(const IsolationResult& iso) {
   return out + ", decided by the alarm at t = " + Seconds(iso.time_s);
 }
 
+std::string RunIsolationText(const RunResult& r) {
+  // Isolation reads the adaptive alarms of every channel: after a false alarm of those before
+  // the onset, its answer was decided by it and is scored wrong (fault_isolation.h ScoreIsolation).
+  const bool decided_by_false_alarm = r.fault_onset_s && IsFalseAlarm(r.detection.any.adaptive.alarms);
+  return IsolationText(r.isolation) +
+         (decided_by_false_alarm ? " (an alarm before the onset decided it: scored wrong)" : "");
+}
+
 std::string FormatMonitorVerdict(const RunResult& r, const RunConfig& config) {
   std::vector<DetectionRow> rows;
   for (ResidualFamily f : kResidualFamilies)
     if (!IsActuatorFamily(f) || config.monitor.actuator_residuals) rows.push_back({ToString(f), r.detection.of(f)});
   rows.push_back({"any", r.detection.any});
   return FormatDetectionTable(config.faults, r.fault_onset_s, config.scoring.detection.window_s, rows) +
-         "isolation: " + IsolationText(r.isolation) + "\n";
+         "isolation: " + RunIsolationText(r) + "\n";
 }
 
 }  // namespace roverhm

@@ -8,15 +8,17 @@
 // "completed" means the mission, never merely that the integrator reached its final time.
 //
 // The verdict of the monitor (FormatDetectionTable): the fault and its onset, the detection
-// window, then one row per (residual, threshold kind) with
-//   fault run:       detected      first alarm at or after onset within the window (delay ≤ window)
-//                    missed        no alarm within the window (a later alarm is shown with its
-//                                  delay, marked as after the window)
-//                    either one prefixed "false alarm + " when an alarm came before the onset
+// window, then one row per (residual, threshold kind) with the verdict of the toolkit's one
+// scoring rule (core/monitor/detection_metrics.h ScoreRun):
+//   fault run:       false alarm   an alarm before the onset: not a detection, whatever follows
+//                                  (its delay is not scored)
+//                    detected      no alarm before the onset, first alarm within the window
+//                    missed        neither (a later alarm is shown with its delay, marked as
+//                                  after the window)
 //   fault-free run:  false alarm   any alarm
 //                    no alarm
-// (core/monitor/detection_metrics.h defines the quantities). The table is a function of a list
-// of (residual name, ResidualDetection) rows so that further residuals are further rows.
+// The table is a function of a list of (residual name, ResidualDetection) rows so that further
+// residuals are further rows.
 #pragma once
 
 #include <optional>
@@ -39,12 +41,13 @@ RunEnd DescribeRunEnd(const RunResult& result);
 // "; " for several faults; "none (fault-free run)" without one.
 std::string FaultText(const std::vector<FaultSpec>& faults);
 
-// One verdict word of a detection (header comment): "detected", "missed", "false alarm +
-// detected", "false alarm + missed", "false alarm", "no alarm".
+// One verdict word of a detection (header comment): "detected", "missed", "false alarm",
+// "no alarm".
 std::string DetectionVerdict(const DetectionResult& d);
 
 // The verdict with its time: "detected, delay 0.40 s", "missed, first alarm 56.84 s after the
-// onset", "missed", "false alarm at 3.20 s", "no alarm", "false alarm + detected, delay 0.00 s".
+// onset", "missed", "false alarm at 3.20 s" (fault-free), "false alarm at 8.50 s (before the
+// onset)", "no alarm".
 std::string BriefVerdict(const DetectionResult& d);
 
 using DetectionRow = std::pair<std::string, ResidualDetection>;  // residual name, detection
@@ -58,8 +61,13 @@ std::string FormatDetectionTable(const std::vector<FaultSpec>& faults,
 // "motor-failure, middle-left wheel, decided by the alarm at t = 12.00 s" or "none (no alarm)".
 std::string IsolationText(const IsolationResult& isolation);
 
+// IsolationText of a monitored run, with " (an alarm before the onset decided it: scored
+// wrong)" when the adaptive alarms isolation reads false-alarmed before the onset.
+std::string RunIsolationText(const RunResult& result);
+
 // What `run` and `monitor` print of a monitored run: the detection table with one row per
-// residual family the monitor ran and "any", then the "isolation: …" line.
+// residual family the monitor ran and "any", then the "isolation: …" line (which says so when a
+// false alarm before the onset decided the answer).
 std::string FormatMonitorVerdict(const RunResult& result, const RunConfig& config);
 
 }  // namespace roverhm

@@ -180,6 +180,14 @@ class Evaluator {
   }
   double Constraint(const double* u) { return Evaluate(u).constraint + options_.constraint_margin; }
 
+  // Whether scoring u would exceed the budget: the start point and max_evaluations candidates.
+  // NLopt's CRS2 checks maxeval only after a trial it rejects, so it can ask for more.
+  bool BudgetSpent(const double* u) const {
+    const bool repeat = count_ > 0 && std::equal(last_.u.begin(), last_.u.end(), u);
+    return !repeat && count_ - 1 >= options_.max_evaluations;
+  }
+  bool budget_stopped = false;  // an NLopt run was stopped by BudgetSpent
+
   int count() const { return count_; }
   int feasible_count() const { return feasible_count_; }
   bool has_feasible() const { return best_feasible_.has_value(); }
@@ -206,6 +214,10 @@ class Evaluator {
 // NLopt callbacks: no exception crosses into NLopt's C code except its own forced_stop.
 double ObjectiveCallback(unsigned /*n*/, const double* u, double* /*grad*/, void* data) {
   auto* ev = static_cast<Evaluator*>(data);
+  if (ev->BudgetSpent(u)) {
+    ev->budget_stopped = true;
+    throw nlopt::forced_stop();
+  }
   try {
     return ev->Objective(u);
   } catch (...) {
@@ -216,6 +228,10 @@ double ObjectiveCallback(unsigned /*n*/, const double* u, double* /*grad*/, void
 
 double ConstraintCallback(unsigned /*n*/, const double* u, double* /*grad*/, void* data) {
   auto* ev = static_cast<Evaluator*>(data);
+  if (ev->BudgetSpent(u)) {
+    ev->budget_stopped = true;
+    throw nlopt::forced_stop();
+  }
   try {
     return ev->Constraint(u);
   } catch (...) {
@@ -401,6 +417,7 @@ TuningResult TuneThresholds(const TraceScorer& scorer, const HealthMonitorParams
       return opt.optimize(x, f);
     } catch (const nlopt::forced_stop&) {
       if (ev.error) std::rethrow_exception(ev.error);
+      if (ev.budget_stopped) return nlopt::MAXEVAL_REACHED;
       return nlopt::FORCED_STOP;
     } catch (const std::runtime_error&) {  // roundoff_limited, generic failure: an outcome
       return opt.last_optimize_result();

@@ -18,9 +18,9 @@ namespace {
 
 bool SameNumber(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
 
+// alarms.fault_present is not compared: it is the record's fault_type, which SameResult compares.
 bool SameDetection(const DetectionRecord& a, const DetectionRecord& b) {
   return SameNumber(a.first_alarm_s, b.first_alarm_s) && SameNumber(a.alarms.delay_s, b.alarms.delay_s) &&
-         a.alarms.fault_present == b.alarms.fault_present &&
          a.alarms.alarm_before_onset == b.alarms.alarm_before_onset &&
          SameNumber(a.at_risk_s, b.at_risk_s) && a.detected == b.detected;
 }
@@ -32,7 +32,9 @@ bool SameRoc(const RocRecord& a, const RocRecord& b) {
   return true;
 }
 
-DetectionRecord FromResult(const DetectionResult& d) {
+}  // namespace
+
+DetectionRecord MakeDetectionRecord(const DetectionResult& d) {
   DetectionRecord r;
   r.first_alarm_s = d.any_alarm ? d.first_alarm_s : NAN;
   r.alarms = d.alarms;
@@ -40,6 +42,8 @@ DetectionRecord FromResult(const DetectionResult& d) {
   r.detected = d.detected;
   return r;
 }
+
+namespace {
 
 // The residual and threshold columns of a residual group's channels; static thresholds are
 // the constant levels of the run's configuration.
@@ -158,8 +162,8 @@ RunRecord MakeRunRecord(const StudyRun& run, const RunResult& result,
     for (Residual g : kResiduals) {
       const int r = static_cast<int>(g);
       const ResidualDetection& det = g == Residual::kAny ? result.detection.any : result.detection.family[r];
-      rec.detection[r][0] = FromResult(det.adaptive);
-      rec.detection[r][1] = FromResult(det.fixed);
+      rec.detection[r][0] = MakeDetectionRecord(det.adaptive);
+      rec.detection[r][1] = MakeDetectionRecord(det.fixed);
       const GroupTraces traces = TracesOf(result.series, g, run.config.monitor);
       for (ThresholdKind k : kThresholdKinds)
         rec.roc[r][int(k)] = Roc(result.series, traces, k, result.fault_onset_s, dp, roc_scales);

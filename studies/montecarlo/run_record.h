@@ -51,6 +51,9 @@ struct DetectionRecord {
   bool false_alarm() const { return IsFalseAlarm(alarms); }
 };
 
+// The record of a scored alarm series.
+DetectionRecord MakeDetectionRecord(const DetectionResult& d);
+
 struct RocRecord {
   std::vector<uint8_t> false_alarm;  // per scale
   std::vector<double> delay_s;       // per scale, NaN = not detected

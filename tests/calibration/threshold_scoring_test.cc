@@ -1,6 +1,6 @@
 // Candidate scoring on stored runs (calibration/threshold_scoring.h): per-run false alarms and
-// delays equal EvaluateDetection (core/monitor/detection_metrics.h) on the alarm series of a
-// sample-by-sample replay; the static detector by hand; the critical scale against scaled
+// delays equal EvaluateDetection (core/monitor/detection_metrics.h, the one scoring rule: a
+// faulty run that false-alarms is not detected) on the alarm series of a sample-by-sample replay; the static detector by hand; the critical scale against scaled
 // thresholds; no allocation per sample or per run; the benchmark hook.
 #include "calibration/threshold_scoring.h"
 
@@ -92,13 +92,15 @@ void ExpectScorerAgrees(const std::vector<RunTrace>& runs, const HealthMonitorPa
     SCOPED_TRACE(label + " " + ToString(d));
     ScoringWorkspace ws;
     const CandidateScore score = scorer.Score(p, d, ws);
-    long fa = 0, detected = 0, faulty = 0;
+    long fa = 0, detected = 0, faulty = 0, faulty_false_alarms = 0;
     double delay_sum = 0.0;
     for (size_t i = 0; i < runs.size(); ++i) {
       const RunTrace& r = runs[i];
       const std::optional<double> onset =
           r.fault_free() ? std::nullopt : std::optional<double>(r.onset_s);
-      const DetectionResult e = EvaluateDetection(r.t_s, AlarmSeries(r, p, d), onset, scorer.detection());
+      const std::vector<bool> active(r.active.begin(), r.active.end());
+      const DetectionResult e =
+          EvaluateDetection(r.t_s, AlarmSeries(r, p, d), active, onset, scorer.detection());
       EXPECT_EQ(ws.critical_scale[i] > 1.0, e.false_alarm) << "run " << i;
       fa += e.false_alarm;
       if (!onset) {
@@ -106,6 +108,7 @@ void ExpectScorerAgrees(const std::vector<RunTrace>& runs, const HealthMonitorPa
         continue;
       }
       ++faulty;
+      faulty_false_alarms += e.false_alarm;  // scored as not detected (δ = window) by both
       detected += e.detected;
       const double expected = e.detected ? e.detection_delay_s : scorer.detection().window_s;
       EXPECT_NEAR(ws.delay_s[i], expected, 1e-12) << "run " << i;
@@ -121,6 +124,7 @@ void ExpectScorerAgrees(const std::vector<RunTrace>& runs, const HealthMonitorPa
     EXPECT_GT(fa, 0);
     EXPECT_LT(fa, n);
     EXPECT_GT(detected, 0);
+    EXPECT_GT(faulty_false_alarms, 0);  // the case where the scoring rule matters
   }
 }
 
@@ -143,6 +147,60 @@ TEST(TraceScorer, AgreesWithEvaluateDetectionOnReplayedAlarmSeries) {
   q.heading_static.level = 0.035;
   q.velocity_static.level = 0.012;
   ExpectScorerAgrees(runs, q, "command input");
+}
+
+// Hand-made traces, static detector (|R| > level 0.05 rad / 0.05 m/s), noise-free: the scorer's
+// numbers are the rule's (EvaluateDetection of the same alarm series) case by case.
+TEST(TraceScorer, HandMadeTracesScoreAsTheRule) {
+  SyntheticTraceSpec spec;
+  spec.samples = 500;  // 0 … 9.98 s at 20 ms
+  spec.heading_noise_rad = spec.velocity_noise_m_s = 0.0;
+  auto trace = [&](double onset_s, std::vector<std::pair<long, long>> heading_on) {
+    SyntheticTraceSpec sp = spec;
+    sp.onset_s = onset_s;
+    RunTrace r = MakeSyntheticTrace(sp, 1, 0);
+    for (auto [lo, hi] : heading_on)
+      for (long k = lo; k <= hi; ++k) r.heading_residual[k] = 0.1;
+    return r;
+  };
+  const std::vector<RunTrace> runs = {
+      trace(NAN, {}),                      // fault-free, quiet
+      trace(NAN, {{300, 301}}),            // fault-free, alarm at 6 s
+      trace(4.0, {{200, 210}}),            // onset 4 s, alarm at onset: δ = 0
+      trace(4.0, {{100, 100}, {210, 220}}),  // alarm at 2 s, then δ = 0.2 s: a false alarm
+      trace(4.0, {{250, 260}}),            // δ = 1 s: detected within the 10 s window
+      trace(4.0, {}),                      // missed
+  };
+  HealthMonitorParams p;
+  p.heading_static.level = p.velocity_static.level = 0.05;
+  const TraceScorer scorer(runs, p);
+  ScoringWorkspace ws;
+  const CandidateScore score = scorer.Score(p, DetectorKind::kStatic, ws);
+  EXPECT_EQ(score.runs, 6);
+  EXPECT_EQ(score.faulty_runs, 4);
+  EXPECT_EQ(score.false_alarm_runs, 2);
+  EXPECT_EQ(score.detected_runs, 2);
+  const double window = scorer.detection().window_s;
+  constexpr double kSampleTol = 1e-9;  // δ = t_k − t_f with t_k = k·0.02: rounding only
+  EXPECT_NEAR(ws.delay_s[2], 0.0, kSampleTol);
+  EXPECT_EQ(ws.delay_s[3], window);  // the false alarm counts as not detected
+  EXPECT_NEAR(ws.delay_s[4], 1.0, kSampleTol);
+  EXPECT_EQ(ws.delay_s[5], window);
+  EXPECT_NEAR(score.mean_delay_s, (0.0 + window + 1.0 + window) / 4, kSampleTol);
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const RunTrace& r = runs[i];
+    std::vector<bool> alarm, active;
+    for (long k = 0; k < r.size(); ++k) {
+      alarm.push_back(std::abs(r.heading_residual[k]) > 0.05 || std::abs(r.velocity_residual[k]) > 0.05);
+      active.push_back(r.active[k] != 0);
+    }
+    const DetectionResult e = EvaluateDetection(
+        r.t_s, alarm, active, r.fault_free() ? std::nullopt : std::optional<double>(r.onset_s), scorer.detection());
+    EXPECT_EQ(ws.critical_scale[i] > 1.0, e.false_alarm) << "run " << i;
+    if (!r.fault_free()) {
+      EXPECT_NEAR(ws.delay_s[i], e.detected ? e.detection_delay_s : window, kSampleTol) << i;
+    }
+  }
 }
 
 TEST(TraceScorer, StaticDetectorAndCriticalScaleByHand) {

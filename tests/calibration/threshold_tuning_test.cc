@@ -214,7 +214,16 @@ TEST(TuneThresholds, ReportsInfeasibilityWhenNothingIsFeasible) {
 }
 
 TEST(TuneParetoFront, DelayNeverIncreasesWithTheFalseAlarmBound) {
-  const std::vector<RunTrace> runs = RampProblem(5);
+  // The fault-free runs' noise 1.5× that of the faulty runs' pre-onset parts: a looser bound
+  // lets fault-free runs false-alarm and buys a shorter delay. (A faulty run that false-alarms
+  // counts the whole window under the scoring rule, so the trade is made on fault-free runs.)
+  std::vector<RunTrace> runs = RampProblem(5);
+  for (RunTrace& r : runs)
+    if (r.fault_free())
+      for (long k = 0; k < r.size(); ++k) {
+        r.heading_residual[k] *= 1.5;
+        r.velocity_residual[k] *= 1.5;
+      }
   const TraceScorer scorer(runs, StaticStart());
   const std::vector<ParetoPoint> front = TuneParetoFront(scorer, StaticStart(), StaticSpace(),
                                                          StaticOptions("CRS2"), {0.2, 0.07, 0.12});

@@ -98,7 +98,7 @@ TEST(CalibrateTuneCli, CalibrationAndTuningFilesAreWrittenAndAccepted) {
   std::ifstream tuned_in(tuned);
   const std::string tuned_text((std::istreambuf_iterator<char>(tuned_in)), std::istreambuf_iterator<char>());
   EXPECT_THAT(tuned_text, HasSubstr("# old = --config calibration.yaml"));
-  EXPECT_THAT(tuned_text, HasSubstr("a miss counts as the 10 s window"));
+  EXPECT_THAT(tuned_text, HasSubstr("a run not detected counts as the 10 s window"));
   for (const auto& p : tj["pareto"]) {
     EXPECT_TRUE(p["feasible"].get<bool>());
     EXPECT_LE(p["false_alarm_upper"].get<double>(), p["alpha"].get<double>() + 1e-12);

@@ -1,5 +1,6 @@
 // Monte Carlo study layer: study-file parsing and sampling, the SQLite result store, threaded
 // execution (determinism, resume, failures) and the report's statistics.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/guidance/angles.h"
 #include "studies/detectability/detectability_spec.h"
 #include "studies/montecarlo/result_store.h"
 #include "studies/montecarlo/study_report.h"
@@ -309,7 +311,7 @@ RunRecord SampleRecord() {
   r.health_min = 0.2;
   r.health_min_time_s = 1.0;
   r.health_min_after_onset = 0.7;
-  r.at(Residual::kHeading, ThresholdKind::kAdaptive) = {5.02, 0.02, false, true};
+  r.at(Residual::kHeading, ThresholdKind::kAdaptive) = {5.02, {true, false, 0.02}, 4.9, true};
   r.roc[0][0] = {{0, 0, 1}, {0.02, NAN, 0.01}};
   r.steps = 1000;
   r.wall_s = 1.5;
@@ -325,7 +327,8 @@ TEST(ResultStore, RoundTripsRecordsIncludingNaNAndRejectsDuplicates) {
   const RunRecord r = SampleRecord();
   store.Insert(r);
   EXPECT_TRUE(store.Load(42).SameResult(r));
-  EXPECT_TRUE(std::isnan(store.Load(42).at(Residual::kVelocity, ThresholdKind::kStatic).delay_s));
+  EXPECT_TRUE(std::isnan(store.Load(42).at(Residual::kVelocity, ThresholdKind::kStatic).alarms.delay_s));
+  EXPECT_DOUBLE_EQ(store.Load(42).at(Residual::kHeading, ThresholdKind::kAdaptive).at_risk_s, 4.9);
   EXPECT_DOUBLE_EQ(store.Load(42).wall_s, 1.5);
   EXPECT_THAT([&] {
     try {
@@ -356,6 +359,7 @@ TEST(ResultStore, RoundTripsRecordsIncludingNaNAndRejectsDuplicates) {
   std::getline(csv, header);
   EXPECT_THAT(header, HasSubstr("run_index,grp,seed,status"));
   EXPECT_THAT(header, HasSubstr("heading_adaptive_delay_s"));
+  EXPECT_THAT(header, HasSubstr("heading_adaptive_at_risk_s"));
 }
 
 TEST(ResultStore, StoresEveryRunStatusAsItsText) {
@@ -404,7 +408,7 @@ TEST(StudyRunner, OneAndTwoThreadsGiveBitIdenticalResults) {
   for (const RunRecord& r : one.LoadAll()) {
     ASSERT_TRUE(r.ok()) << ToString(r.status) << ": " << r.reason;
     const DetectionRecord& h = r.at(Residual::kHeading, ThresholdKind::kAdaptive);
-    if (r.fault_type == "none") EXPECT_FALSE(h.false_alarm) << r.run_index;
+    if (r.fault_type == "none") EXPECT_FALSE(h.false_alarm()) << r.run_index;
     else EXPECT_TRUE(h.detected) << r.run_index;
     EXPECT_EQ(r.roc[0][0].false_alarm.size(), s.roc_scales.size());
   }
@@ -484,26 +488,45 @@ groups:
   EXPECT_EQ(rep.ToJson()["runs"]["by_status"]["left-terrain"], 1);
 }
 
+// A hand-made record: run i of `fault_type` (onset 5 s when faulty), every residual group and
+// threshold kind scored by EvaluateDetection on the same 0.1 s alarm series over 0 … 20 s,
+// alarmed at the samples `alarm_k`.
+RunRecord HandRecord(uint64_t i, const std::string& fault_type, const std::vector<int>& alarm_k,
+                     double magnitude = NAN) {
+  RunRecord r;
+  r.run_index = i;
+  r.mission_kind = "straight";
+  r.fault_type = fault_type;
+  r.fault_magnitude = magnitude;
+  const bool faulty = fault_type != "none";
+  if (faulty) r.fault_onset_s = 5.0;
+  std::vector<double> t;
+  std::vector<bool> alarm, active;
+  for (int k = 0; k <= 200; ++k) {
+    t.push_back(0.1 * k);
+    alarm.push_back(std::find(alarm_k.begin(), alarm_k.end(), k) != alarm_k.end());
+    active.push_back(true);
+  }
+  const DetectionResult d = EvaluateDetection(t, alarm, active, faulty ? std::optional<double>(5.0) : std::nullopt,
+                                              DetectionParams{});
+  for (auto& row : r.detection)
+    for (DetectionRecord& rec : row) rec = MakeDetectionRecord(d);
+  for (auto& row : r.roc)
+    for (auto& roc : row) roc = {{static_cast<uint8_t>(d.false_alarm)}, {d.detected ? d.detection_delay_s : NAN}};
+  r.health_min = 0.5;
+  r.health_min_after_onset = 0.5;
+  return r;
+}
+
 TEST(StudyReport, CountsRatesDelaysAndWilsonIntervals) {
   std::vector<RunRecord> runs;
-  // 10 fault-free runs, one with a heading false alarm; 10 faulty runs, 8 detected with
-  // delays 0.1 … 0.8 s by the adaptive heading threshold.
+  // 10 fault-free runs, one with a false alarm at 3 s; 10 faulty runs (onset 5 s), 8 detected
+  // with delays 0.1 … 0.8 s, 2 without an alarm.
   for (int i = 0; i < 20; ++i) {
-    RunRecord r;
-    r.run_index = i;
-    r.mission_kind = "straight";
-    r.fault_type = i < 10 ? "none" : "gyro-offset";
-    for (auto& row : r.roc)
-      for (auto& roc : row) roc = {{0}, {NAN}};
-    if (i == 3) r.at(Residual::kHeading, ThresholdKind::kAdaptive).false_alarm = true;
-    if (i >= 12) {
-      auto& d = r.at(Residual::kHeading, ThresholdKind::kAdaptive);
-      d.detected = true;
-      d.delay_s = 0.1 * (i - 11);
-    }
-    r.health_min = 0.5;
-    r.health_min_after_onset = 0.1 * (i - 9);
-    runs.push_back(r);
+    std::vector<int> alarms;
+    if (i == 3) alarms = {30};
+    if (i >= 12) alarms = {50 + (i - 11)};
+    runs.push_back(HandRecord(i, i < 10 ? "none" : "gyro-offset", alarms));
   }
   const StudyReport rep = MakeStudyReport(runs, {1.0});
   const ReportRow* nominal = nullptr;
@@ -520,11 +543,164 @@ TEST(StudyReport, CountsRatesDelaysAndWilsonIntervals) {
   EXPECT_NEAR(nominal->false_alarm.ci.upper, 0.4042, 5e-4);
   EXPECT_EQ(faulty->detection.successes, 8);
   EXPECT_EQ(faulty->missed, 2);
-  EXPECT_NEAR(faulty->delay_median_s, 0.4, 1e-12);  // 4th of 8 (nearest rank ⌈0.5·8⌉)
-  EXPECT_NEAR(faulty->delay_p90_s, 0.8, 1e-12);     // ⌈0.9·8⌉ = 8th
-  EXPECT_NEAR(faulty->delay_max_s, 0.8, 1e-12);
+  EXPECT_NEAR(faulty->delay_median_s, 0.4, 1e-9);  // 4th of 8 (nearest rank ⌈0.5·8⌉)
+  EXPECT_NEAR(faulty->delay_p90_s, 0.8, 1e-9);     // ⌈0.9·8⌉ = 8th
+  EXPECT_NEAR(faulty->delay_max_s, 0.8, 1e-9);
+  EXPECT_EQ(faulty->within_1s.successes, 8);
   ASSERT_EQ(rep.health.size(), 2u);
-  EXPECT_NEAR(rep.health[0].min, 0.1, 1e-12);  // "gyro-offset" sorts first: after-onset minima
+}
+
+// The report scores hand-made records with the rule: the run-5000082 case (an alarm before the
+// onset, then after it) is a false alarm — not within 1 s, its isolation wrong, counted in the
+// confusion matrix's "false alarm" column; false alarms per hour pool fault-free runs and the
+// pre-onset parts of faulty runs; targets are judged on the Wilson / Garwood bound.
+TEST(StudyReport, ScoresHandMadeRecordsByTheOneRule) {
+  std::vector<RunRecord> runs;
+  // Fault-free: 4 runs, one alarming at 15 s (at risk 15 s), the others 20 s each.
+  for (int i = 0; i < 3; ++i) runs.push_back(HandRecord(i, "none", {}));
+  runs.push_back(HandRecord(3, "none", {150}));
+  runs.back().isolated_fault = "gyro-drift";
+  // Motor failure on the middle-left wheel, onset 5 s: isolated right by the answer alone in
+  // every run; run 12 alarmed at 3.0 s first (at risk 3 s), run 13 at 6.5 s (δ = 1.5 s), run
+  // 14 never.
+  for (int i = 10; i < 15; ++i) {
+    std::vector<int> alarms = {52};  // δ = 0.2 s
+    if (i == 12) alarms = {30, 52};
+    if (i == 13) alarms = {65};
+    if (i == 14) alarms = {};
+    RunRecord r = HandRecord(i, "motor-failure", alarms);
+    r.fault_wheel = "middle-left";
+    r.isolated_fault = i == 14 ? "none" : "motor-failure";
+    r.isolated_wheel = i == 14 ? "" : "middle-left";
+    r.isolated_side = i == 14 ? "" : "left";
+    runs.push_back(r);
+  }
+  // Gyro offsets of 3° (run 20, detected 0.1 s) and 8° (run 21 detected 0.1 s, run 22 detected
+  // 2.0 s after the onset).
+  runs.push_back(HandRecord(20, "gyro-offset", {51}, DegToRad(3)));
+  runs.push_back(HandRecord(21, "gyro-offset", {51}, DegToRad(8)));
+  runs.push_back(HandRecord(22, "gyro-offset", {70}, DegToRad(8)));
+  for (RunRecord& r : runs)
+    if (r.fault_type == "gyro-offset") r.isolated_fault = "gyro-offset";
+
+  const StudySpec spec = ParseStudySpec(R"(seed: 1
+groups: [{name: g, runs: 1}]
+targets:
+  - {fault: motor-failure, metric: within_1s, at_least: 0.5}
+  - {fault: motor-failure, metric: wheel_isolated, at_least: 0.1}
+  - {fault: none, metric: false_alarm, at_most: 0.9}
+  - {metric: false_alarms_per_hour, at_most: 1000}
+  - {fault: gyro-offset, metric: within_1s, at_least: 0.01, magnitude_deg_at_least: 5}
+  - {fault: gyro-offset, metric: within_1s, at_least: 0.01, magnitude_deg_at_least: 20}
+)", "targets.yaml", ".");
+  const StudyReport rep = MakeStudyReport(runs, {1.0}, spec.targets);
+  const ReportRow* motor = nullptr;
+  for (const ReportRow& r : rep.rows)
+    if (r.fault_type == "motor-failure" && r.residual == "any" && r.kind == "adaptive") motor = &r;
+  ASSERT_TRUE(motor);
+  EXPECT_EQ(motor->runs, 5);
+  EXPECT_EQ(motor->false_alarm.successes, 1);  // run 12
+  EXPECT_EQ(motor->detection.successes, 3);    // 10, 11, 13 within the 10 s window
+  EXPECT_EQ(motor->missed, 1);                 // run 14
+  EXPECT_EQ(motor->within_1s.successes, 2);    // run 12's alarm 0.2 s after the onset does not count
+  EXPECT_EQ(motor->within_5s.successes, 3);
+  // Per hour, this row: 1 event in 4·5 + 3 s = 23 s.
+  EXPECT_EQ(motor->false_alarms_per_hour.events, 1);
+  EXPECT_NEAR(motor->false_alarms_per_hour.exposure_h, 23.0 / 3600, 1e-9);
+  // Isolation: the answer is right in runs 10–13, but run 12's was decided by its false alarm.
+  const IsolationRow* iso = nullptr;
+  for (const IsolationRow& i : rep.isolation)
+    if (i.fault_type == "motor-failure" && i.mission == "all") iso = &i;
+  ASSERT_TRUE(iso);
+  EXPECT_EQ(iso->fault.successes, 3);
+  EXPECT_EQ(iso->wheel.successes, 3);
+  // The confusion matrix puts runs 3 and 12 under "false alarm".
+  const ConfusionMatrix& m = rep.confusion;
+  const auto col = [&](const std::string& c) {
+    return static_cast<size_t>(std::find(m.isolated.begin(), m.isolated.end(), c) - m.isolated.begin());
+  };
+  const auto row = [&](const std::string& f) {
+    return static_cast<size_t>(std::find(m.injected.begin(), m.injected.end(), f) - m.injected.begin());
+  };
+  ASSERT_LT(col(kFalseAlarmColumn), m.isolated.size());
+  EXPECT_EQ(m.counts[row("motor-failure")][col(kFalseAlarmColumn)], 1);
+  EXPECT_EQ(m.counts[row("motor-failure")][col("motor-failure")], 3);
+  EXPECT_EQ(m.counts[row("none")][col(kFalseAlarmColumn)], 1);
+  EXPECT_EQ(m.counts[row("none")][col("none")], 3);
+  EXPECT_EQ(col("gyro-drift"), m.isolated.size());  // run 3's answer is not a column
+  // All runs pooled: 2 events (runs 3 and 12) in 3·20 + 15 + (4·5 + 3) + 3·5 = 113 s.
+  const PooledFalseAlarmRow* pooled = nullptr;
+  for (const PooledFalseAlarmRow& p : rep.pooled_false_alarms)
+    if (p.residual == "any" && p.kind == "adaptive") pooled = &p;
+  ASSERT_TRUE(pooled);
+  EXPECT_EQ(pooled->runs, 12);
+  const PoissonRate expected = FalseAlarmsPerHour(2, 113.0);
+  EXPECT_EQ(pooled->false_alarms_per_hour.events, 2);
+  EXPECT_NEAR(pooled->false_alarms_per_hour.exposure_h, expected.exposure_h, 1e-9);
+  EXPECT_NEAR(pooled->false_alarms_per_hour.upper, expected.upper, 1e-6 * expected.upper);
+  // Targets: within 1 s 2/5 has a Wilson lower bound 0.118 < 0.5: missed; wheel 3/5 lower 0.231
+  // ≥ 0.1: met; fault-free false alarms 1/4, upper 0.781 ≤ 0.9: met; per hour: 2 in 113 s,
+  // Garwood upper 7.22/(113/3600) = 230 /h ≤ 1000: met; of the two 8° gyro runs one is within
+  // 1 s (run 22 is 2 s late), 1/2, lower 0.095 ≥ 0.01: met; no run reaches 20°: missed.
+  ASSERT_EQ(rep.targets.size(), 6u);
+  EXPECT_FALSE(rep.targets[0].met);
+  EXPECT_NEAR(rep.targets[0].judged, WilsonScoreInterval(2, 5).lower, 1e-12);
+  EXPECT_STREQ(rep.targets[0].judged_on, "Wilson lower");
+  EXPECT_TRUE(rep.targets[1].met);
+  EXPECT_TRUE(rep.targets[2].met);
+  EXPECT_NEAR(rep.targets[2].judged, WilsonScoreInterval(1, 4).upper, 1e-12);
+  EXPECT_TRUE(rep.targets[3].met);
+  EXPECT_NEAR(rep.targets[3].judged, expected.upper, 1e-6 * expected.upper);
+  EXPECT_STREQ(rep.targets[3].judged_on, "Garwood upper");
+  EXPECT_EQ(rep.targets[4].runs, 2);
+  EXPECT_EQ(rep.targets[4].rate.successes, 1);
+  EXPECT_TRUE(rep.targets[4].met);
+  EXPECT_EQ(rep.targets[5].runs, 0);
+  EXPECT_FALSE(rep.targets[5].met);
+  const std::string md = rep.ToMarkdown();
+  EXPECT_THAT(md, HasSubstr("## Targets"));
+  EXPECT_THAT(md, HasSubstr("4 of 6 met"));
+  EXPECT_THAT(md, HasSubstr("motor-failure: within_1s >= 0.5"));
+  EXPECT_THAT(md, HasSubstr("gyro-offset, magnitude >= 5 deg: within_1s >= 0.01"));
+  EXPECT_THAT(md, HasSubstr("**missed** (no runs)"));
+  EXPECT_THAT(md, HasSubstr("| all runs | 12 |"));
+  const nlohmann::json j = rep.ToJson();
+  EXPECT_EQ(j["targets"].size(), 6u);
+  EXPECT_EQ(j["targets"][0]["met"], false);
+  EXPECT_EQ(j["false_alarms_all_runs"][0]["false_alarms_per_hour"]["false_alarm_runs"], 2);
+}
+
+TEST(StudyTargets, MalformedTargetsAreRejectedWithFileLineAndKey) {
+  auto error = [](const std::string& targets) {
+    return ConfigErrorOf("seed: 1\ngroups: [{name: g, runs: 1}]\ntargets:\n" + targets);
+  };
+  EXPECT_THAT(error("  - {fault: none, metric: false_alarm, at_least: 0.5}\n"),
+              HasSubstr("targets[0].at_least: metric false_alarm takes at_most"));
+  EXPECT_THAT(error("  - {fault: none, metric: false_alarm, at_least: 0.5}\n"), HasSubstr("bad.yaml:4:"));
+  EXPECT_THAT(error("  - {metric: within_1s}\n"), HasSubstr("targets[0].at_least: metric within_1s needs at_least"));
+  EXPECT_THAT(error("  - {metric: within_2s, at_least: 0.9}\n"), HasSubstr("unknown value 'within_2s'"));
+  EXPECT_THAT(error("  - {metric: within_1s, at_least: 1.5}\n"), HasSubstr("targets[0].at_least"));
+  EXPECT_THAT(error("  - {fault: none, metric: within_1s, at_least: 0.5}\n"),
+              HasSubstr("targets[0].fault: metric within_1s is measured on faulty runs"));
+  EXPECT_THAT(error("  - {fault: motor-failure, metric: within_1s, at_least: 0.5, magnitude_at_least: 1}\n"),
+              HasSubstr("targets[0].magnitude_at_least: needs a fault with a magnitude"));
+  EXPECT_THAT(error("  - {fault: friction, metric: within_1s, at_least: 0.5, magnitude_deg_at_least: 1}\n"),
+              HasSubstr("degrees apply to gyro-offset and gyro-drift only"));
+  EXPECT_THAT(error("  - {fault: gyro-offset, metric: within_1s, at_least: 0.5, magnitude_deg_at_least: 9, "
+                    "magnitude_deg_at_most: 5}\n"),
+              HasSubstr("the magnitude range is empty"));
+  EXPECT_THAT(error("  - {fault: motor-failure, metric: wheel_isolated, at_least: 0.5, residual: heading}\n"),
+              HasSubstr("targets[0].residual: metric wheel_isolated takes no residual"));
+  EXPECT_THAT(error("  - {metric: false_alarm, at_most: 0.5, colour: red}\n"), HasSubstr("unknown key 'colour'"));
+  EXPECT_THAT(error("  - {metric: false_alarm, at_most: 0.5, mission: moon}\n"), HasSubstr("unknown value 'moon'"));
+  EXPECT_THAT(error("  {metric: false_alarm}\n"), HasSubstr("targets: expected a list"));
+  // Targets are not part of the fingerprint: the same runs under other targets.
+  const StudySpec a = ParseStudySpec("seed: 1\ngroups: [{name: g, runs: 1}]\n", "a.yaml", ".");
+  const StudySpec b = ParseStudySpec(
+      "seed: 1\ngroups: [{name: g, runs: 1}]\ntargets: [{metric: false_alarm, at_most: 0.01}]\n", "a.yaml", ".");
+  EXPECT_EQ(a.Fingerprint(), b.Fingerprint());
+  ASSERT_EQ(b.targets.size(), 1u);
+  EXPECT_EQ(b.targets[0].description, "every run: false_alarm <= 0.01");
 }
 
 }  // namespace

@@ -158,6 +158,7 @@ TEST(Summary, CarriesTheRequiredFields) {
 }
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 // The table row of `residual` / `kind` ("heading", "adaptive"), or "" if absent.
 std::string Row(const std::string& table, const std::string& residual, const std::string& kind) {
@@ -183,7 +184,7 @@ DetectionResult Scored(std::optional<double> onset_s, const std::vector<double>&
   }
   DetectionParams p;
   p.window_s = window_s;
-  return EvaluateDetection(t, a, onset_s, p);
+  return EvaluateDetection(t, a, std::vector<bool>(t.size(), true), onset_s, p);
 }
 
 TEST(RunReport, VerdictTableSaysMissedDetectedAndFalseAlarm) {
@@ -201,7 +202,12 @@ TEST(RunReport, VerdictTableSaysMissedDetectedAndFalseAlarm) {
   EXPECT_THAT(Row(table, "heading", "adaptive"), HasSubstr("56.80 s (after the window)")) << table;
   EXPECT_THAT(Row(table, "heading", "static"), HasSubstr("detected")) << table;
   EXPECT_THAT(Row(table, "heading", "static"), HasSubstr("0.40 s")) << table;
-  EXPECT_THAT(Row(table, "velocity", "adaptive"), HasSubstr("false alarm + detected")) << table;
+  // An alarm at 3 s, before the 15 s onset, then one at 16 s: a false alarm, not a detection.
+  EXPECT_THAT(Row(table, "velocity", "adaptive"), HasSubstr("false alarm")) << table;
+  EXPECT_THAT(Row(table, "velocity", "adaptive"), Not(HasSubstr("detected"))) << table;
+  EXPECT_THAT(Row(table, "velocity", "adaptive"), HasSubstr("not scored")) << table;
+  EXPECT_EQ(BriefVerdict(velocity.adaptive), "false alarm at 3.00 s (before the onset)");
+  EXPECT_EQ(BriefVerdict(heading.fixed), "detected, delay 0.40 s");
   EXPECT_THAT(Row(table, "velocity", "static"), HasSubstr("missed")) << table;
   EXPECT_EQ(BriefVerdict(heading.adaptive), "missed, first alarm 56.80 s after the onset");
   EXPECT_EQ(BriefVerdict(velocity.fixed), "missed");

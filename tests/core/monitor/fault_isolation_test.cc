@@ -1,7 +1,8 @@
 // Fault isolation (core/monitor/fault_isolation.h) on synthetic traces: each row of the
 // signature table, its precedence (first matching row wins), the evidence window, the ambiguity
 // groups, "none" without an alarm (or with alarms only where the monitor is inactive), the
-// length check; and ScoreIsolation against injected faults.
+// length check; and ScoreIsolation against injected faults, wrong after a false alarm before
+// the onset whatever the answer.
 #include "core/monitor/fault_isolation.h"
 
 #include <cmath>
@@ -251,6 +252,14 @@ IsolationResult Answer(const std::string& fault, int wheel, int side) {
   return r;
 }
 
+// The alarm facts of a run whose alarms (if any) came at or after the onset.
+AlarmOutcome NoFalseAlarm(const std::string& fault_type) {
+  AlarmOutcome a;
+  a.fault_present = fault_type != "none";
+  a.delay_s = a.fault_present ? 0.5 : NAN;
+  return a;
+}
+
 void ExpectScore(const IsolationScore& s, bool fault, bool wheel, bool side, const std::string& what) {
   EXPECT_EQ(s.fault, fault) << what;
   EXPECT_EQ(s.wheel, wheel) << what;
@@ -258,35 +267,53 @@ void ExpectScore(const IsolationScore& s, bool fault, bool wheel, bool side, con
 }
 
 TEST(ScoreIsolation, ClassWheelAndSide) {
-  ExpectScore(ScoreIsolation(Answer("none", -1, -1), "none", -1), true, true, true, "none/none");
-  ExpectScore(ScoreIsolation(Answer("gyro-offset", -1, -1), "none", -1), false, false, false,
+  ExpectScore(ScoreIsolation(Answer("none", -1, -1), "none", -1, NoFalseAlarm("none")), true, true, true, "none/none");
+  ExpectScore(ScoreIsolation(Answer("gyro-offset", -1, -1), "none", -1, NoFalseAlarm("none")), false, false, false,
               "a false isolation on a fault-free run");
-  ExpectScore(ScoreIsolation(Answer("none", -1, -1), "motor-failure", 2), false, false, false, "missed");
+  ExpectScore(ScoreIsolation(Answer("none", -1, -1), "motor-failure", 2, NoFalseAlarm("motor-failure")), false, false, false, "missed");
   // Wheel faults: the wheel, else its side.
-  ExpectScore(ScoreIsolation(Answer("motor-failure", 2, 0), "motor-failure", 2), true, true, true, "exact");
-  ExpectScore(ScoreIsolation(Answer("motor-failure", 1, 0), "motor-failure", 2), true, false, true,
+  ExpectScore(ScoreIsolation(Answer("motor-failure", 2, 0), "motor-failure", 2, NoFalseAlarm("motor-failure")), true, true, true, "exact");
+  ExpectScore(ScoreIsolation(Answer("motor-failure", 1, 0), "motor-failure", 2, NoFalseAlarm("motor-failure")), true, false, true,
               "neighbour on the same side");
-  ExpectScore(ScoreIsolation(Answer("motor-failure", 4, 1), "motor-failure", 2), true, false, false,
+  ExpectScore(ScoreIsolation(Answer("motor-failure", 4, 1), "motor-failure", 2, NoFalseAlarm("motor-failure")), true, false, false,
               "other side");
-  ExpectScore(ScoreIsolation(Answer("motor-degradation", 2, 0), "motor-failure", 2), false, false, false,
+  ExpectScore(ScoreIsolation(Answer("motor-degradation", 2, 0), "motor-failure", 2, NoFalseAlarm("motor-failure")), false, false, false,
               "wrong class");
   // Sensor faults have no location.
-  ExpectScore(ScoreIsolation(Answer("gyro-offset", -1, -1), "gyro-offset", -1), true, true, true, "gyro");
-  ExpectScore(ScoreIsolation(Answer("gyro-drift", -1, -1), "gyro-offset", -1), false, false, false,
+  ExpectScore(ScoreIsolation(Answer("gyro-offset", -1, -1), "gyro-offset", -1, NoFalseAlarm("gyro-offset")), true, true, true, "gyro");
+  ExpectScore(ScoreIsolation(Answer("gyro-drift", -1, -1), "gyro-offset", -1, NoFalseAlarm("gyro-offset")), false, false, false,
               "drift for offset");
 }
 
 TEST(ScoreIsolation, AmbiguityGroupMatchesEachMemberAndOnlyThem) {
   const IsolationResult right_side = Answer("motor-degradation|friction", -1, 1);
-  ExpectScore(ScoreIsolation(right_side, "motor-degradation", 4), true, false, true, "member 1");
-  ExpectScore(ScoreIsolation(right_side, "friction", 5), true, false, true, "member 2");
-  ExpectScore(ScoreIsolation(right_side, "friction", 0), true, false, false, "member, other side");
-  ExpectScore(ScoreIsolation(right_side, "motor-failure", 4), false, false, false, "not a member");
-  ExpectScore(ScoreIsolation(right_side, "degradation", 4), false, false, false, "a substring is no member");
-  ExpectScore(ScoreIsolation(right_side, "motor", 4), false, false, false, "a prefix is no member");
+  ExpectScore(ScoreIsolation(right_side, "motor-degradation", 4, NoFalseAlarm("motor-degradation")), true, false, true, "member 1");
+  ExpectScore(ScoreIsolation(right_side, "friction", 5, NoFalseAlarm("friction")), true, false, true, "member 2");
+  ExpectScore(ScoreIsolation(right_side, "friction", 0, NoFalseAlarm("friction")), true, false, false, "member, other side");
+  ExpectScore(ScoreIsolation(right_side, "motor-failure", 4, NoFalseAlarm("motor-failure")), false, false, false, "not a member");
+  ExpectScore(ScoreIsolation(right_side, "degradation", 4, NoFalseAlarm("degradation")), false, false, false, "a substring is no member");
+  ExpectScore(ScoreIsolation(right_side, "motor", 4, NoFalseAlarm("motor")), false, false, false, "a prefix is no member");
   // Without a side (the velocity row): the class only.
-  ExpectScore(ScoreIsolation(Answer("motor-degradation|friction", -1, -1), "friction", 3), true, false,
+  ExpectScore(ScoreIsolation(Answer("motor-degradation|friction", -1, -1), "friction", 3, NoFalseAlarm("friction")), true, false,
               false, "no location");
+}
+
+TEST(ScoreIsolation, WrongAfterAnAlarmBeforeTheOnsetWhateverTheAnswer) {
+  // Run 5000082 of results/montecarlo/paper: motor failure at 23.35 s, alarmed at 8.5 s; the
+  // answer that alarm decided is wrong even when it names the injected fault and wheel.
+  AlarmOutcome early;
+  early.fault_present = true;
+  early.alarm_before_onset = true;
+  early.delay_s = 0.1;  // and an alarm after the onset too
+  ExpectScore(ScoreIsolation(Answer("motor-failure", 2, 0), "motor-failure", 2, early), false, false, false,
+              "right answer after a false alarm");
+  ExpectScore(ScoreIsolation(Answer("motor-failure", 2, 0), "motor-failure", 2, NoFalseAlarm("motor-failure")),
+              true, true, true, "the same answer without one");
+  // A fault-free run that false-alarmed: wrong, whatever it answered.
+  AlarmOutcome free_alarm;
+  free_alarm.alarm_before_onset = true;
+  ExpectScore(ScoreIsolation(Answer("none", -1, -1), "none", -1, free_alarm), false, false, false,
+              "fault-free false alarm");
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include "studies/detectability/alarm_rule.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -82,18 +83,42 @@ TEST(AlarmRule, AnyAlarmColumnCountsOnlyWhileTheMonitorIsActive) {
 TEST(AlarmRule, ScoresFalseAlarmsBeforeTheOnsetAndTheDelayAfterIt) {
   TimeSeries s = ZeroSeries(20);
   Set(s, 12, "alarm_psi", 1);  // t = 1.2
-  RuleDetection d = EvaluateRule(s, AlarmFamily::kAdaptive, 1.0);
-  EXPECT_FALSE(d.false_alarm);
+  AlarmOutcome d = EvaluateRule(s, AlarmFamily::kAdaptive, 1.0);
+  EXPECT_FALSE(IsFalseAlarm(d));
   EXPECT_NEAR(d.delay_s, 0.2, 1e-9);
-  EXPECT_TRUE(d.DetectedWithin(0.2));
-  EXPECT_FALSE(d.DetectedWithin(0.1));
+  EXPECT_TRUE(DetectedWithin(d, 0.2));  // the window's end is included
+  EXPECT_FALSE(DetectedWithin(d, 0.1));
   Set(s, 3, "alarm_V", 1);  // t = 0.3 < onset: a false alarm, so never "detected"
   d = EvaluateRule(s, AlarmFamily::kAdaptive, 1.0);
-  EXPECT_TRUE(d.false_alarm);
-  EXPECT_FALSE(d.DetectedWithin(5));
+  EXPECT_TRUE(IsFalseAlarm(d));
+  EXPECT_FALSE(DetectedWithin(d, 5));
   d = EvaluateRule(s, AlarmFamily::kStatic, 1.0);
-  EXPECT_FALSE(d.false_alarm);
+  EXPECT_FALSE(IsFalseAlarm(d));
   EXPECT_TRUE(std::isnan(d.delay_s));
+}
+
+// The detectability study reports the same numbers as the toolkit's rule on the same series:
+// EvaluateRule is EvaluateDetection of the family's alarm series, for every window.
+TEST(AlarmRule, SameVerdictAsEvaluateDetectionOnTheSameSeries) {
+  TimeSeries s = ZeroSeries(30);
+  Set(s, 15, "static_alarm_psi", 1);  // t = 1.5, onset 1.0: δ = 0.5
+  Set(s, 25, "alarm_psi", 1);         // t = 2.5: δ = 1.5
+  Set(s, 5, "alarm_V", 1);
+  Set(s, 5, "monitor_active", 0);     // an alarm where the monitor is off: not a false alarm
+  std::vector<bool> active;
+  for (double a : s.Column(Signal::kMonitorActive)) active.push_back(a > 0.5);
+  for (AlarmFamily fam : kAlarmFamilies) {
+    const AlarmOutcome rule = EvaluateRule(s, fam, 1.0);
+    const DetectionResult direct =
+        EvaluateDetection(s.Column(Signal::kTime), AnyAlarm(s, fam), active, 1.0, DetectionParams{});
+    EXPECT_EQ(rule.alarm_before_onset, direct.alarms.alarm_before_onset) << ToString(fam);
+    EXPECT_NEAR(rule.delay_s, direct.detection_delay_s, 1e-12) << ToString(fam);
+    for (double w : {0.4, 0.5, 1.0, 1.5, 5.0})
+      EXPECT_EQ(DetectedWithin(rule, w), ScoreRun(direct.alarms, w) == RunVerdict::kDetected) << w;
+  }
+  EXPECT_TRUE(DetectedWithin(EvaluateRule(s, AlarmFamily::kStatic, 1.0), 0.5));
+  EXPECT_FALSE(DetectedWithin(EvaluateRule(s, AlarmFamily::kAdaptive, 1.0), 1.0));
+  EXPECT_TRUE(DetectedWithin(EvaluateRule(s, AlarmFamily::kAdaptive, 1.0), 1.5));
 }
 
 TEST(AlarmRule, RefusesASeriesWithoutTheMonitorBlock) {

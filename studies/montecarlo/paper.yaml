@@ -8,6 +8,16 @@
 # group (CI size).
 seed: 2024
 quick_runs: 3
+# The detection targets (judged in summary.md's Targets table on the Wilson / Garwood bound:
+# a "≥ p" target needs the lower end of the 95 % interval ≥ p, a "≤ p" one the upper end ≤ p).
+targets:
+  - {fault: none, metric: false_alarm, at_most: 0.01}
+  - {metric: false_alarms_per_hour, at_most: 0.5}
+  - {fault: gyro-offset, metric: within_1s, at_least: 0.99}
+  - {fault: motor-failure, metric: within_1s, at_least: 0.99}
+  - {fault: motor-failure, metric: wheel_isolated, at_least: 0.95}
+  - {fault: motor-degradation, metric: within_5s, at_least: 0.90}
+  - {fault: motor-degradation, metric: side_isolated, at_least: 0.80}
 vary:
   terrain.synthetic.seed: {uniform_int: [1, 20]}
   mission.start.x_m: {uniform: [-2, 2]}

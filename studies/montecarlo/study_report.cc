@@ -726,7 +726,7 @@ void WriteStudyReport(const StudyReport& report, const std::string& dir, const s
     if (fault_types.empty())
       fig.title += " - no data: the study has no faulty runs";
     else if (!any_delay)
-      fig.title += " - no data: no faulty run was detected within the missed-detection window";
+      fig.title += " - no data: no faulty run was detected within its detection window";
     fig.panels.push_back(p);
     render(fig, "delay");
   }

@@ -49,12 +49,24 @@ void ScoringParams::Validate() const {
   isolation.Validate("scoring.isolation");
 }
 
+void ObserverKnowledge::SetAll(bool realistic) {
+  onboard_map = nominal_soil = start_from_navigation = realistic;
+}
+
+void ObserverKnowledge::Validate() const {
+  if (!(map_spacing_m > 0) || !std::isfinite(map_spacing_m))
+    ThrowInvalidField("observer.map", "spacing_m", map_spacing_m, "finite > 0");
+  if (!(soil_peak_friction_coefficient > 0) || !std::isfinite(soil_peak_friction_coefficient))
+    ThrowInvalidField("observer.soil", "peak_friction_coefficient", soil_peak_friction_coefficient, "finite > 0");
+}
+
 void RunConfig::ValidateFields() const {
   mission.Validate();
   terrain.synthetic.Validate();
   terrain.dtm.Validate();
   rover.Validate();
   mismatch.Validate();
+  observer_knowledge.Validate();
   sensors.Validate();
   if (!(sample_period_s > 0) || !std::isfinite(sample_period_s))
     ThrowInvalidField("sensors", "sample_period_s", sample_period_s, "finite > 0");
@@ -128,6 +140,9 @@ void ApplyRunConfigPreset(const std::string& name, RunConfig& c) {
   // that collects the waypoints on its own position.
   if (paper) c.navigation.mode = NavigationMode::kRaw;
   c.observer_follows_waypoints = !paper;
+  // The paper's observer is an idealised copy of the rover: it knows the terrain, the soil and
+  // the start pose (docs/model.md, "What the onboard model knows").
+  c.observer_knowledge.SetAll(!paper);
 }
 
 namespace {
@@ -246,9 +261,10 @@ void ReadWaypointItem(YamlMap& m, const std::string& key, long index, RunConfig&
 // Sections written on one line.
 const std::set<std::string>& FlowSections() {
   static const std::set<std::string> s = [] {
-    std::set<std::string> f = {"mission.start",   "terrain.synthetic", "terrain.dtm",      "rover.motor",
-                               "observer.mismatch", "guidance",        "control.heading", "control.speed",
-                               "scoring.detection", "scoring.isolation"};
+    std::set<std::string> f = {"mission.start",     "terrain.synthetic", "terrain.dtm",       "rover.motor",
+                               "observer.mismatch", "observer.map",      "observer.soil",     "observer.start",
+                               "guidance",          "control.heading",   "control.speed",     "scoring.detection",
+                               "scoring.isolation"};
     for (ResidualFamily fam : kResidualFamilies)
       for (const char* filter : {".hpf", ".lpf"}) f.insert("monitor." + ThresholdKey(fam) + filter);
     return f;
@@ -278,8 +294,9 @@ const FieldTable<RunConfig>& RunConfigFields() {
     FieldTable<C> t;
     t.push_back(Custom<C>(
         "preset", "default|paper", "", "",
-        "wiring; resets the monitor and navigation sections and observer.follow_waypoints before the keys "
-        "below (paper: the paper's monitor, navigation.mode raw, observer.follow_waypoints false)",
+        "wiring; resets the monitor and navigation sections, observer.follow_waypoints and observer.knowledge "
+        "before the keys below (paper: the paper's monitor, navigation.mode raw, observer.follow_waypoints "
+        "false, observer.knowledge oracle)",
         [](YamlMap& m, const std::string& key, C& c) {
           if (!m.Has(key)) return;
           std::string name = c.preset;
@@ -404,6 +421,7 @@ const FieldTable<RunConfig>& RunConfigFields() {
           c.rover = RoverPreset(c.rover_preset);
           c.guidance = DefaultGuidanceParams(c.rover);
           c.control = DefaultControllerParams(c.rover);
+          c.observer_knowledge.soil_peak_friction_coefficient = c.rover.traction.peak_friction_coefficient;
         },
         [](const C& c, int) { return std::optional<std::string>(" " + c.rover_preset); }));
     t.push_back(Number<C>("rover.mass_kg", [](auto& c) -> auto& { return c.rover.body.mass_kg; }, "kg",
@@ -445,6 +463,38 @@ const FieldTable<RunConfig>& RunConfigFields() {
                           "observer Kt and Ke / plant's"));
     t.push_back(Number<C>("observer.mismatch.friction_scale", [](auto& c) -> auto& { return c.mismatch.friction_scale; },
                           "1", Between(0, 100, true), "observer wheel friction and rolling resistance / plant's"));
+    // What the observer knows (ObserverKnowledge, docs/model.md "What the onboard model knows").
+    t.push_back(Custom<C>(
+        "observer.knowledge", "realistic|oracle", "", "",
+        "sets the three sources below: realistic = onboard, nominal, navigation (what a rover knows); "
+        "oracle = truth for all three (the paper's idealised observer, ablations)",
+        [](YamlMap& m, const std::string& key, C& c) {
+          if (!m.Has(key)) return;
+          std::string k;
+          m.Read(key, k, {"realistic", "oracle"});
+          c.observer_knowledge.SetAll(k == "realistic");
+        },
+        [](const C& c, int) {
+          return std::optional<std::string>(c.observer_knowledge.IsOracle() ? " oracle" : " realistic");
+        }));
+    t.push_back(BoolChoice<C>("observer.map.source", [](auto& c) -> auto& { return c.observer_knowledge.onboard_map; },
+                              "onboard", "truth",
+                              "observer's terrain: the onboard map (footprint means at spacing_m posts, like an "
+                              "orbital DTM) or the true terrain"));
+    t.push_back(Number<C>("observer.map.spacing_m", [](auto& c) -> auto& { return c.observer_knowledge.map_spacing_m; },
+                          "m", Between(0, 1e4, true), "post spacing of the onboard map (HiRISE DTMs: 1-2 m)"));
+    t.push_back(BoolChoice<C>("observer.soil.source", [](auto& c) -> auto& { return c.observer_knowledge.nominal_soil; },
+                              "nominal", "truth",
+                              "observer's soil: the nominal friction below or the run's rover.peak_friction_coefficient"));
+    t.push_back(Number<C>("observer.soil.peak_friction_coefficient",
+                          [](auto& c) -> auto& { return c.observer_knowledge.soil_peak_friction_coefficient; }, "1",
+                          Between(0, 10, true), "nominal peak wheel-soil friction (default: the rover preset's)"));
+    t.push_back(BoolChoice<C>("observer.start.source",
+                              [](auto& c) -> auto& { return c.observer_knowledge.start_from_navigation; }, "navigation",
+                              "truth",
+                              "observer's start: at rest at the real rover's sample-0 navigation (measured position, "
+                              "estimated heading; monitor: the log's first row) or at the true start pose (monitor: "
+                              "mission.start)"));
     // sensors
     t.push_back(Number<C>("sensors.sample_period_s", [](auto& c) -> auto& { return c.sample_period_s; }, "s",
                           Between(0, 10, true),
@@ -512,8 +562,8 @@ const FieldTable<RunConfig>& RunConfigFields() {
                           "natural frequency of the heading command prefilter (0 = none)"));
     // monitor (core/monitor/health_monitor.h), after its old preset key
     const RenamedKey monitor_preset_key{"monitor.preset", "preset",
-                                        "it resets the monitor section only; preset also sets navigation.mode "
-                                        "and observer.follow_waypoints"};
+                                        "it resets the monitor section only; preset also sets navigation.mode, "
+                                        "observer.follow_waypoints and observer.knowledge"};
     Field<C> monitor_preset = Custom<C>(
         "monitor.preset", "default|paper", "", "", "",
         [monitor_preset_key](YamlMap& m, const std::string& key, C& c) {

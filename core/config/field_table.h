@@ -179,6 +179,22 @@ Field<T> Flag(std::string path, Get get, std::string doc) {
   return f;
 }
 
+// A two-valued choice held as a bool: the text `yes` reads as true, `no` as false.
+template <class T, class Get>
+Field<T> BoolChoice(std::string path, Get get, std::string yes, std::string no, std::string doc) {
+  Field<T> f;
+  f.path = std::move(path);
+  f.type = yes + "|" + no;
+  f.doc = std::move(doc);
+  f.read = [get, yes, no](YamlMap& m, const std::string& key, T& o) {
+    std::string s = get(o) ? yes : no;
+    m.Read(key, s, {yes, no});
+    get(o) = s == yes;
+  };
+  f.write = [get, yes, no](const T& o, int) { return std::optional<std::string>(" " + (get(o) ? yes : no)); };
+  return f;
+}
+
 // An enumeration written by ToString(value) and parsed by `parse(text, key)`.
 template <class T, class Get, class Parse>
 Field<T> Choice(std::string path, Get get, std::vector<std::string> allowed, Parse parse, std::string doc) {

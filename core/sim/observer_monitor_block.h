@@ -59,6 +59,11 @@ class ObserverMonitorBlock {
   // The observer's resting start state into its segment; the monitor's states are set at the
   // first sample (HealthMonitor::Step).
   void InitialiseState(Eigen::Ref<Eigen::VectorXd> x_full, RoverWorkspace& ws) const;
+  // Before its first sample: the observer starts over, at rest at `start` with heading
+  // `heading_rad` instead of the mission's start (the real rover's navigation estimate at t_0:
+  // docs/model.md, "What the onboard model knows"), and its resting state goes into x_full.
+  void RestartObserverAt(const Waypoint& start, double heading_rad, Eigen::Ref<Eigen::VectorXd> x_full,
+                         RoverWorkspace& ws);
   void CalcDerivatives(const Eigen::Ref<const Eigen::VectorXd>& x_full,
                        Eigen::Ref<Eigen::VectorXd> xdot_full, RoverWorkspace& ws) const;
   // The block's diagonal block of ∂ẋ/∂x into J_full (zeroed by the caller).
@@ -87,6 +92,7 @@ class ObserverMonitorBlock {
   double SignalValue(Signal signal, int wheel, bool real_complete) const;
 
  private:
+  MissionSpec mission_;
   RoverAgent observer_;
   std::optional<HealthMonitor> monitor_;
   HealthMonitorData monitor_data_;

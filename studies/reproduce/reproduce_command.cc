@@ -4,13 +4,16 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <mutex>
 #include <thread>
 #include <utility>
 
 #include "core/guidance/angles.h"
+#include "studies/io/finite_output.h"
 #include "studies/io/atomic_file.h"
+#include "studies/io/exit_codes.h"
 #include "studies/plot/gnuplot.h"
 #include "studies/run/run_outputs.h"
 #include "studies/run/run_report.h"
@@ -282,8 +285,14 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
 }
 
 void Reproduce(const ReproduceOptions& o) {
+  // The paper's observer is an idealised copy of the rover that shares its world (docs/model.md,
+  // "What the onboard model knows"): the six runs start from the oracle, which a config may change.
   RunConfig base;
-  if (!o.config_path.empty()) base = LoadRunConfig(o.config_path);
+  base.observer_knowledge.SetAll(false);
+  if (!o.config_path.empty()) {
+    YamlMap root = YamlMap::LoadFile(o.config_path);
+    ReadRunConfig(root, base);
+  }
   std::vector<Case> cases = MakeCases(base);
   PrepareOutputDirectory(o.out_dir, o.force);
   for (const Case& c : cases) std::filesystem::create_directories(o.out_dir + "/" + c.mission + "/" + c.name);
@@ -292,11 +301,12 @@ void Reproduce(const ReproduceOptions& o) {
   ro.terrain = BuildTerrain(base.terrain);
   std::atomic<size_t> next{0};
   std::mutex io;
-  std::vector<std::string> errors(cases.size());
+  std::vector<std::exception_ptr> errors(cases.size());  // whole: the class is the exit code
   auto worker = [&]() {
     for (size_t i; (i = next++) < cases.size();) {
       try {
         cases[i].result = RunMission(cases[i].config, ro);
+        RequireFiniteComputedColumns(cases[i].result.series, "reproduce");
         WriteRunOutputs(cases[i].result, cases[i].config,
                         o.out_dir + "/" + cases[i].mission + "/" + cases[i].name);
         if (!o.quiet) {
@@ -305,8 +315,8 @@ void Reproduce(const ReproduceOptions& o) {
                        cases[i].label.c_str(), DescribeRunEnd(cases[i].result).Text().c_str(),
                        cases[i].result.report.wall_s);
         }
-      } catch (const std::exception& e) {
-        errors[i] = e.what();
+      } catch (...) {
+        errors[i] = std::current_exception();
       }
     }
   };
@@ -314,8 +324,7 @@ void Reproduce(const ReproduceOptions& o) {
   for (int t = 0; t < std::max(1, o.threads); ++t) pool.emplace_back(worker);
   for (auto& th : pool) th.join();
   for (size_t i = 0; i < cases.size(); ++i)
-    if (!errors[i].empty())
-      throw std::runtime_error("reproduce: " + cases[i].mission + " " + cases[i].name + ": " + errors[i]);
+    if (errors[i]) RethrowWithContext(errors[i], "reproduce: " + cases[i].mission + " " + cases[i].name + ": ");
   RenderMissionFigure(cases, "straight", o.out_dir);
   RenderMissionFigure(cases, "serpentine", o.out_dir);
   WriteTables(cases, o.out_dir);
@@ -335,7 +344,8 @@ void Reproduce(const ReproduceOptions& o) {
 void AddReproduceCommand(CLI::App& app) {
   auto o = std::make_shared<ReproduceOptions>();
   CLI::App* cmd = app.add_subcommand("reproduce", "The paper's six runs (2 missions x 3 test cases) with figures and tables");
-  cmd->add_option("config", o->config_path, "Base YAML configuration applied to all six runs")
+  cmd->add_option("config", o->config_path,
+                  "Base YAML configuration applied to all six runs, over observer.knowledge: oracle (the paper's observer)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out_dir, "Output directory")->capture_default_str();
   cmd->add_option("--threads", o->threads, "Runs in parallel")->capture_default_str()->check(CLI::Range(1, 64));

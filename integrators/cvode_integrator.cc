@@ -432,6 +432,14 @@ void CvodeIntegrator::Reset(double t0, const Eigen::Ref<const Eigen::VectorXd>& 
   s.initialised = true;
 }
 
+void CvodeIntegrator::ContinueAfterInputChange() {
+  Impl& s = *impl_;
+  if (!s.initialised) throw std::logic_error("ContinueAfterInputChange before Reset");
+  // Nothing to undo: the Nordsieck history stays, and the next step's predictor, corrector
+  // and error test see the new right-hand side.
+  ++s.cumulative.continuations;
+}
+
 AdvanceResult CvodeIntegrator::AdvanceTo(double t_stop) {
   Impl& s = *impl_;
   AdvanceResult r;
@@ -486,9 +494,9 @@ const Eigen::VectorXd& CvodeIntegrator::state() const { return impl_->state; }
 const IntegratorStats& CvodeIntegrator::cumulative_stats() const { return impl_->cumulative; }
 const IntegratorOptions& CvodeIntegrator::options() const { return impl_->options; }
 
-double CvodeIntegrator::last_step_s() const {
+double CvodeIntegrator::NextStepSize() const {
   realtype h = 0.0;
-  Check(CVodeGetLastStep(impl_->mem, &h), "CVodeGetLastStep");
+  Check(CVodeGetCurrentStep(impl_->mem, &h), "CVodeGetCurrentStep");
   return h;
 }
 

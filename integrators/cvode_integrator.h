@@ -24,14 +24,13 @@ class CvodeIntegrator final : public Integrator {
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
 
   void Reset(double t0, const Eigen::Ref<const Eigen::VectorXd>& x0) override;
+  void ContinueAfterInputChange() override;
   AdvanceResult AdvanceTo(double t_stop) override;
+  double NextStepSize() const override;
   double time() const override;
   const Eigen::VectorXd& state() const override;
   const IntegratorStats& cumulative_stats() const override;
   const IntegratorOptions& options() const override;
-
-  // Step size CVODE would try next, and the last one taken (0 before the first step).
-  double last_step_s() const;
 
   struct Impl;
 

@@ -56,6 +56,19 @@ void ExplicitIntegrator::Reset(double t0, const Eigen::Ref<const Eigen::VectorXd
   initialised_ = true;
 }
 
+void ExplicitIntegrator::ContinueAfterInputChange() {
+  if (!initialised_) throw std::logic_error("ContinueAfterInputChange before Reset");
+  // FSAL: the stored f_ is the old right-hand side's; the step size h_ is kept.
+  Eval(t_, x_, f_);
+  cumulative_.rhs_evals += call_.rhs_evals;
+  call_ = IntegratorStats{};
+  ++cumulative_.continuations;
+}
+
+double ExplicitIntegrator::NextStepSize() const {
+  return options_.method == IntegrationMethod::kRk4 ? options_.fixed_step_s : h_;
+}
+
 double ExplicitIntegrator::InitialStep() {
   // Hairer, Nørsett & Wanner, II.4 "starting step size", order p = 5.
   Eigen::VectorXd sc = atol_.array() + options_.rtol * x_.array().abs();

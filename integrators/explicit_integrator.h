@@ -20,7 +20,9 @@ class ExplicitIntegrator final : public Integrator {
   ExplicitIntegrator(const OdeSystem& system, const IntegratorOptions& options);
 
   void Reset(double t0, const Eigen::Ref<const Eigen::VectorXd>& x0) override;
+  void ContinueAfterInputChange() override;
   AdvanceResult AdvanceTo(double t_stop) override;
+  double NextStepSize() const override;
   double time() const override { return t_; }
   const Eigen::VectorXd& state() const override { return x_; }
   const IntegratorStats& cumulative_stats() const override { return cumulative_; }

@@ -1,5 +1,7 @@
 #include "integrators/hybrid_driver.h"
 
+#include "core/config/validation.h"
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -18,6 +20,26 @@ const char* ToString(HybridStatus s) {
   return "?";
 }
 
+const char* ToString(RestartPolicy p) {
+  switch (p) {
+    case RestartPolicy::kEverySample: return "every-sample";
+    case RestartPolicy::kOnJump: return "on-jump";
+  }
+  return "?";
+}
+
+RestartPolicy ParseRestartPolicy(const std::string& s, const std::string& option) {
+  if (s == "every-sample") return RestartPolicy::kEverySample;
+  if (s == "on-jump") return RestartPolicy::kOnJump;
+  throw std::invalid_argument(option + ": unknown restart policy '" + s +
+                              "' (allowed: every-sample|on-jump)");
+}
+
+void RestartOptions::Validate() const {
+  if (!(jump_bound >= 0.0) || !std::isfinite(jump_bound))
+    ThrowInvalidField("integrator", "restart_jump_bound", jump_bound, "finite >= 0");
+}
+
 void HybridDriverOptions::Validate() const {
   if (!std::isfinite(t_start_s) || !std::isfinite(t_final_s) || !(t_final_s > t_start_s)) {
     std::ostringstream os;
@@ -27,7 +49,24 @@ void HybridDriverOptions::Validate() const {
   }
   if (!(time_tolerance > 0.0 && time_tolerance < 1e-3))
     throw std::invalid_argument("hybrid driver: time_tolerance must be in (0, 1e-3)");
+  restart.Validate();
 }
+
+namespace {
+
+// J = h·‖Δf‖_W of the header comment, with the integrator's tolerances at the state x.
+double WeightedJump(const Eigen::VectorXd& jump, const Eigen::VectorXd& x, double h,
+                    const IntegratorOptions& io) {
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double atol = io.atol_vector.empty() ? io.atol : io.atol_vector[static_cast<size_t>(i)];
+    const double v = h * jump[i] / (io.rtol * std::abs(x[i]) + atol);
+    sum += v * v;
+  }
+  return std::sqrt(sum / static_cast<double>(std::max<Eigen::Index>(1, x.size())));
+}
+
+}  // namespace
 
 HybridReport RunHybrid(HybridSystem& system, Integrator& integrator, Eigen::VectorXd& x,
                        const HybridDriverOptions& options) {
@@ -77,6 +116,8 @@ HybridReport RunHybrid(HybridSystem& system, Integrator& integrator, Eigen::Vect
   }
   integrator.Reset(t0, x);
   double t = t0;
+  const bool on_jump = options.restart.policy == RestartPolicy::kOnJump;
+  Eigen::VectorXd jump = Eigen::VectorXd::Zero(on_jump ? x.size() : 0);
 
   while (t < tf && !close(t, tf)) {
     const double t_sample = t0 + static_cast<double>(k + 1) * T;
@@ -104,12 +145,12 @@ HybridReport RunHybrid(HybridSystem& system, Integrator& integrator, Eigen::Vect
       continue;
     }
     t = t_stop;
-    bool discrete_change = false;
+    bool event_applied = false, sampled = false;
     while (next_event < events.size() && close(events[next_event], t)) {
       ++report.events;
       DiscreteOutcome o = system.OnEvent(static_cast<int>(next_event), t, x);
       ++next_event;
-      discrete_change = true;
+      event_applied = true;
       if (o.stop) return finish(HybridStatus::kStoppedBySystem, t, o.stop_reason);
     }
     if (t == t_sample) {
@@ -117,10 +158,21 @@ HybridReport RunHybrid(HybridSystem& system, Integrator& integrator, Eigen::Vect
       DiscreteOutcome o = system.OnSample(k, t, x);
       ++report.samples;
       if (options.on_sample) options.on_sample(k, t, x);
-      discrete_change = true;
+      sampled = true;
       if (o.stop) return finish(HybridStatus::kStoppedBySystem, t, o.stop_reason);
     }
-    if (discrete_change && !close(t, tf)) integrator.Reset(t, x);
+    if ((!event_applied && !sampled) || close(t, tf)) continue;
+    bool restart = !on_jump || event_applied || x != integrator.state() ||
+                   !system.CalcHeldInputJump(jump);
+    if (!restart) {
+      const double J = WeightedJump(jump, x, std::min(std::abs(integrator.NextStepSize()), T),
+                                    integrator.options());
+      restart = !(J <= options.restart.jump_bound);
+      if (restart) ++report.jump_restarts;
+      else report.max_continued_jump = std::max(report.max_continued_jump, J);
+    }
+    if (restart) integrator.Reset(t, x);
+    else integrator.ContinueAfterInputChange();
   }
   return finish(HybridStatus::kCompleted, tf, "reached t_final");
 }

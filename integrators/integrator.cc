@@ -115,6 +115,7 @@ IntegratorStats& IntegratorStats::operator+=(const IntegratorStats& o) {
   nonlinear_conv_failures += o.nonlinear_conv_failures;
   root_evals += o.root_evals;
   restarts += o.restarts;
+  continuations += o.continuations;
   return *this;
 }
 
@@ -130,6 +131,7 @@ IntegratorStats operator-(IntegratorStats later, const IntegratorStats& earlier)
   later.nonlinear_conv_failures -= earlier.nonlinear_conv_failures;
   later.root_evals -= earlier.root_evals;
   later.restarts -= earlier.restarts;
+  later.continuations -= earlier.continuations;
   return later;
 }
 
@@ -138,7 +140,7 @@ std::string IntegratorStats::BriefReport() const {
   os << "steps=" << steps << " rhs=" << rhs_evals << " rhs(jac)=" << rhs_evals_jacobian
      << " jac=" << jac_evals << " (reused " << jacobians_reused << ") setups=" << linear_setups << " etf=" << error_test_failures
      << " nli=" << nonlinear_iterations << " ncf=" << nonlinear_conv_failures
-     << " restarts=" << restarts;
+     << " restarts=" << restarts << " continuations=" << continuations;
   return os.str();
 }
 

@@ -84,6 +84,7 @@ struct IntegratorStats {
   long nonlinear_conv_failures = 0;
   long root_evals = 0;
   long restarts = 0;             // Reset() calls after the first initialisation
+  long continuations = 0;        // ContinueAfterInputChange() calls (history kept across a sample)
   IntegratorStats& operator+=(const IntegratorStats& o);
   // Counters accumulated between two readings: later - earlier, field by field.
   friend IntegratorStats operator-(IntegratorStats later, const IntegratorStats& earlier);
@@ -108,8 +109,17 @@ class Integrator {
   virtual ~Integrator() = default;
   // (Re)start at (t0, x0): order 1, fresh step-size estimate, new Jacobian.
   virtual void Reset(double t0, const Eigen::Ref<const Eigen::VectorXd>& x0) = 0;
+  // Continue from (time(), state()) after the right-hand side changed there through held
+  // inputs, the state itself untouched, keeping what the method has learnt: CVODE keeps its
+  // BDF history (order, step size, Nordsieck array, Jacobian) and lets its error control
+  // absorb the change (integrators/hybrid_driver.h says when that is accurate); the explicit
+  // methods keep their step size and re-evaluate the derivative at the current point.
+  virtual void ContinueAfterInputChange() = 0;
   // Integrate from time() to exactly t_stop (> time()), or to a root, or until failure.
   virtual AdvanceResult AdvanceTo(double t_stop) = 0;
+  // The step size the method will attempt next (0 before the first AdvanceTo after a Reset;
+  // the fixed step for rk4).
+  virtual double NextStepSize() const = 0;
   virtual double time() const = 0;
   virtual const Eigen::VectorXd& state() const = 0;
   virtual const IntegratorStats& cumulative_stats() const = 0;

@@ -162,6 +162,7 @@ HybridReport IntegrateRun(HybridSystem& system, const RunConfig& config, std::ve
   IntegratorOptions io = config.integrator;
   io.atol_vector = std::move(atol);
   auto integrator = MakeIntegrator(system, io);
+  driver.restart = config.restart;
   if (options.progress)
     driver.on_sample = [&](long, double t, const Eigen::VectorXd&) { options.progress(t, driver.t_final_s); };
   return RunHybrid(system, *integrator, x0, driver);

@@ -86,8 +86,8 @@ RoverAgentConfig RealAgentConfig(const RunConfig& config);
 RoverAgentConfig ObserverAgentConfig(const RunConfig& config);
 
 // The integration RunMission and MonitorTelemetry share: `system` from x0 with
-// config.integrator and the per-component absolute tolerances `atol`, driven by `driver`
-// (options.progress reports each sample against driver.t_final_s).
+// config.integrator and the per-component absolute tolerances `atol`, driven by `driver` with
+// config.restart (options.progress reports each sample against driver.t_final_s).
 HybridReport IntegrateRun(HybridSystem& system, const RunConfig& config, std::vector<double> atol,
                           Eigen::VectorXd x0, HybridDriverOptions driver, const RunOptions& options);
 

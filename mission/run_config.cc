@@ -64,6 +64,7 @@ void RunConfig::ValidateFields() const {
   if (!(atol_scale > 0) || !std::isfinite(atol_scale))
     ThrowInvalidField("integrator", "atol_scale", atol_scale, "finite > 0");
   integrator.Validate(1);
+  restart.Validate();
 }
 
 void RunConfig::Validate() const {
@@ -721,6 +722,12 @@ const std::vector<Field<RunConfig>>& RunConfigTable() {
                         "answer CVODE's first Jacobian request after each per-sample restart with the last one"));
     t.push_back(Number<C>("integrator.fixed_step_s", [](auto& c) -> auto& { return c.integrator.fixed_step_s; }, "s",
                           Between(0, 1, true), "step of rk4"));
+    // The restart policy (integrators/hybrid_driver.h).
+    t.push_back(Choice<C>("integrator.restart", [](auto& c) -> auto& { return c.restart.policy; },
+                          {"every-sample", "on-jump"}, ParseRestartPolicy,
+                          "restart the integrator at every sample, or only where the held-input jump J exceeds the bound"));
+    t.push_back(Number<C>("integrator.restart_jump_bound", [](auto& c) -> auto& { return c.restart.jump_bound; }, "",
+                          kNonNegative, "on-jump: restart when J = h |df|_W (tolerance units) exceeds this"));
     return t;
   }();
   return table;

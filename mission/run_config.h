@@ -27,6 +27,7 @@
 #include "core/sim/mission.h"
 #include "core/sim/mission_system.h"
 #include "core/sim/rover_agent.h"
+#include "integrators/hybrid_driver.h"
 #include "integrators/integrator.h"
 #include "terrain/dtm_loader.h"
 #include "terrain/synthetic_terrain.h"
@@ -75,6 +76,8 @@ struct RunConfig {
   HealthMonitorParams monitor;
   IntegratorOptions integrator = DefaultMissionIntegratorOptions();
   double atol_scale = 1e-5;  // per-component absolute tolerances = scale × natural size
+  // When the driver restarts the integrator at a sample (integrators/hybrid_driver.h).
+  RestartOptions restart;
 
   // The solver configuration chosen by measurement (see `roverhm bench`).
   static IntegratorOptions DefaultMissionIntegratorOptions();

@@ -9,8 +9,10 @@
 // witnesses of conditions that end a run (tip-over).
 //
 // The driver (integrators/hybrid_driver.h) integrates only up to the next sample or event,
-// applies it, re-initialises the integrator and continues (Drake's simulator loop,
-// SUNDIALS' stop time + CVodeReInit).
+// applies it, and continues (Drake's simulator loop, SUNDIALS' stop time). It re-initialises
+// the integrator there (CVodeReInit) after an event, a root, a state reset in place, or a held
+// input jump too large for the integrator's error control to absorb; the system reports how
+// far its held inputs moved through CalcHeldInputJump.
 #pragma once
 
 #include <string>
@@ -40,6 +42,14 @@ class HybridSystem : public OdeSystem {
   // Discrete update at sample k (t = t_0 + k*T_s, k = 0 before any integration).
   // x (dim StateSize()) may be reset in place.
   virtual DiscreteOutcome OnSample(long k, double t, Eigen::Ref<Eigen::VectorXd> x) = 0;
+
+  // How far the last OnSample moved the held inputs, as the jump it made in the right-hand
+  // side at the state it left:
+  //     jump = f(t_k, x_k; u_k) − f(t_k, x_k; u_{k−1})      (dim StateSize(), units of ẋ),
+  // the derivative the integrator's history does not know about. The driver weighs it with
+  // the integrator's tolerances to decide whether to restart (hybrid_driver.h). Returns false
+  // when the system cannot say (the default): the driver then restarts at every sample.
+  virtual bool CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> /*jump*/) const { return false; }
 
   // Scheduled event `index` (into EventTimes()) at time t.
   virtual DiscreteOutcome OnEvent(int /*index*/, double /*t*/, Eigen::Ref<Eigen::VectorXd> /*x*/) {

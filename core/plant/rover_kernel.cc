@@ -310,6 +310,16 @@ void RoverModel::CalcDerivatives(const RoverInputs& inputs, const PlantFaultStat
   ++workspace.rhs_evaluations;
 }
 
+void RoverModel::CalcInputJump(const RoverInputs& from, const RoverInputs& to,
+                               Eigen::Ref<Eigen::VectorXd> jump) const {
+  assert(jump.size() == kStateSize);
+  jump.setZero();
+  const double inductance_H = parameters_.motor.inductance_H;  // the kernel's current row
+  for (int i = 0; i < kWheelCount; ++i)
+    jump(RoverState::MotorCurrent(i)) =
+        (to.motor_voltage_V[i] - from.motor_voltage_V[i]) / inductance_H;
+}
+
 void RoverModel::CalcDerivativesAndJacobian(const RoverInputs& inputs,
                                             const PlantFaultState& faults,
                                             const Eigen::Ref<const Eigen::VectorXd>& x,

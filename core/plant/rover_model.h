@@ -239,6 +239,12 @@ class RoverModel {
                                   Eigen::Ref<Eigen::VectorXd> xdot, Eigen::Ref<Eigen::MatrixXd> J,
                                   RoverWorkspace& workspace) const;
 
+  // f(x; to) − f(x; from) (dim 24) for a change of the held voltages alone. ẋ is affine in
+  // them: only the currents' rows see V, L di/dt = V − R i − s K_e ω, so the jump is
+  // (V_to − V_from)/L there and 0 elsewhere, whatever x and the faults are.
+  void CalcInputJump(const RoverInputs& from, const RoverInputs& to,
+                     Eigen::Ref<Eigen::VectorXd> jump) const;
+
   // Sensor and diagnostic outputs at x (dim 24).
   void CalcOutputs(const RoverInputs& inputs, const PlantFaultState& faults,
                    const Eigen::Ref<const Eigen::VectorXd>& x, RoverWorkspace& workspace,

@@ -52,6 +52,7 @@ MissionSystem::MissionSystem(std::shared_ptr<const RoverModel> real_model,
     n_ += monitor_->StateSize();
     monitor_jacobian_ = Eigen::MatrixXd::Zero(monitor_->StateSize(), monitor_->StateSize());
     monitor_->CalcJacobian(monitor_jacobian_);
+    monitor_rate_before_ = monitor_jump_ = Eigen::VectorXd::Zero(monitor_->StateSize());
   }
   // Scheduled events: onsets of the real rover's faults, ascending.
   std::vector<int> order(real_.config().faults.size());
@@ -163,8 +164,12 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
     const MonitorInputs in =
         MakeMonitorInputs(MonitoredSignalsOf(rs, real_.inputs()),
                           MonitoredSignalsOf(observer_->last_sample(), observer_->inputs()));
-    monitor_sample_ = monitor_->Step(k, t, x.segment(monitor_offset_, monitor_->StateSize()), in);
+    auto xm = x.segment(monitor_offset_, monitor_->StateSize());
+    monitor_->CalcDerivatives(t, xm, monitor_rate_before_);
+    monitor_sample_ = monitor_->Step(k, t, xm, in);
     monitor_inputs_ = in;
+    monitor_->CalcDerivatives(t, xm, monitor_jump_);
+    monitor_jump_ -= monitor_rate_before_;
   }
   Record(t, x);
   if (!rs.contacts_valid) {
@@ -182,6 +187,14 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
     }
   }
   return DiscreteOutcome::Continue();
+}
+
+bool MissionSystem::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump) const {
+  jump.setZero();
+  real_.CalcHeldInputJump(jump);
+  if (observer_) observer_->CalcHeldInputJump(jump);
+  if (monitor_) jump.segment(monitor_offset_, monitor_->StateSize()) = monitor_jump_;
+  return true;
 }
 
 void MissionSystem::DeclareColumns() {

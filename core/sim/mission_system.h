@@ -84,6 +84,9 @@ class MissionSystem final : public HybridSystem {
   double SamplePeriod() const override { return real_.config().sample_period_s; }
   std::vector<double> EventTimes() const override;
   DiscreteOutcome OnSample(long k, double t, Eigen::Ref<Eigen::VectorXd> x) override;
+  // Both rovers' voltage jumps and the monitor filters' (their rates before and after the
+  // sample's held inputs, at the same state).
+  bool CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump) const override;
   DiscreteOutcome OnEvent(int index, double t, Eigen::Ref<Eigen::VectorXd> x) override;
   DiscreteOutcome OnRoot(const std::vector<int>& roots, double t,
                          Eigen::Ref<Eigen::VectorXd> x) override;
@@ -119,6 +122,7 @@ class MissionSystem final : public HybridSystem {
   MonitorInputs monitor_inputs_;  // inputs of the last sample (logged: commands)
   int monitor_offset_ = -1;
   Eigen::MatrixXd monitor_jacobian_;  // constant
+  Eigen::VectorXd monitor_rate_before_, monitor_jump_;  // CalcHeldInputJump's monitor block
   int n_ = 0;
   std::vector<int> event_fault_index_;  // EventTimes()[j] -> index into real faults
   TimeSeries series_;

@@ -113,6 +113,7 @@ TrueSignals RoverAgent::CalcTruth(const Eigen::Ref<const Eigen::VectorXd>& x_ful
 const AgentSample& RoverAgent::OnSample(long k, double t,
                                         const Eigen::Ref<const Eigen::VectorXd>& x_full,
                                         const RoverInputs* forced, int follow_target_index) {
+  previous_inputs_ = inputs_;
   sample_.truth = CalcTruth(x_full, &outputs_);
   sample_.contacts_valid = outputs_.all_contacts_valid;
   sample_.measurement = sensors_.Sample(k, t, sample_.truth);
@@ -135,6 +136,10 @@ const AgentSample& RoverAgent::OnSample(long k, double t,
     inputs_ = RoverInputs::Sides(sample_.control.v_left_V, sample_.control.v_right_V);
   }
   return sample_;
+}
+
+void RoverAgent::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump_full) const {
+  model_->CalcInputJump(previous_inputs_, inputs_, jump_full.segment<RoverState::kSize>(offset_));
 }
 
 void RoverAgent::OnFaultOnset(int index, Eigen::Ref<Eigen::VectorXd> x_full) {

@@ -81,6 +81,10 @@ class RoverAgent {
   const AgentSample& OnSample(long k, double t, const Eigen::Ref<const Eigen::VectorXd>& x_full,
                               const RoverInputs* forced = nullptr, int follow_target_index = -1);
 
+  // f(x; inputs()) − f(x; inputs before the last OnSample) on this rover's segment of
+  // jump_full (RoverModel::CalcInputJump); the other entries are left alone.
+  void CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump_full) const;
+
   // Fault `index` of config().faults starts at t: update the plant fault state (wheel faults)
   // and apply the discrete onset (locked wheel stops).
   void OnFaultOnset(int index, Eigen::Ref<Eigen::VectorXd> x_full);
@@ -97,6 +101,7 @@ class RoverAgent {
   LosGuidance guidance_;
   RoverController controller_;
   RoverInputs inputs_;
+  RoverInputs previous_inputs_;  // held before the last OnSample
   PlantFaultState plant_faults_;
   AgentSample sample_;
   Waypoint start_;

@@ -31,6 +31,7 @@ TelemetrySystem::TelemetrySystem(std::shared_ptr<const RoverModel> observer_mode
   n_ = monitor_offset_ + monitor_.StateSize();
   monitor_jacobian_ = Eigen::MatrixXd::Zero(monitor_.StateSize(), monitor_.StateSize());
   monitor_.CalcJacobian(monitor_jacobian_);
+  monitor_rate_before_ = monitor_jump_ = Eigen::VectorXd::Zero(monitor_.StateSize());
   columns_ = SignalColumns(true, true);
   for (const SignalColumn& c : columns_) series_.AddColumn(c.name, c.unit);
   series_.ReserveRows(log_.LastSample() + 1);  // one row per sample instant of the log
@@ -107,8 +108,12 @@ DiscreteOutcome TelemetrySystem::OnSample(long k, double t, Eigen::Ref<Eigen::Ve
   if (!log_.has_velocity_command) real.velocity_command_m_s = obs.velocity_command_m_s;
 
   const MonitorInputs in = MakeMonitorInputs(real, obs);
-  monitor_sample_ = monitor_.Step(k, t, x.segment(monitor_offset_, monitor_.StateSize()), in);
+  auto xm = x.segment(monitor_offset_, monitor_.StateSize());
+  monitor_.CalcDerivatives(t, xm, monitor_rate_before_);
+  monitor_sample_ = monitor_.Step(k, t, xm, in);
   monitor_inputs_ = in;
+  monitor_.CalcDerivatives(t, xm, monitor_jump_);
+  monitor_jump_ -= monitor_rate_before_;
   Record(t, real, row_);
   if (real.complete && !outcome_.completed) {
     outcome_.completed = true;
@@ -120,6 +125,13 @@ DiscreteOutcome TelemetrySystem::OnSample(long k, double t, Eigen::Ref<Eigen::Ve
     return Stop(outcome_.completed ? RunStatus::kCompleted : RunStatus::kTimeLimit, msg.str());
   }
   return DiscreteOutcome::Continue();
+}
+
+bool TelemetrySystem::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump) const {
+  jump.setZero();
+  observer_.CalcHeldInputJump(jump);
+  jump.segment(monitor_offset_, monitor_.StateSize()) = monitor_jump_;
+  return true;
 }
 
 void TelemetrySystem::Record(double t, const MonitoredSignals& real, size_t row) {

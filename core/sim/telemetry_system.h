@@ -60,6 +60,8 @@ class TelemetrySystem final : public HybridSystem {
 
   double SamplePeriod() const override { return log_.period_s; }
   DiscreteOutcome OnSample(long k, double t, Eigen::Ref<Eigen::VectorXd> x) override;
+  // As MissionSystem's: the observer's voltage jump and the monitor filters'.
+  bool CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump) const override;
   DiscreteOutcome OnRoot(const std::vector<int>& roots, double t,
                          Eigen::Ref<Eigen::VectorXd> x) override;
 
@@ -82,6 +84,7 @@ class TelemetrySystem final : public HybridSystem {
   MonitorInputs monitor_inputs_;
   int monitor_offset_ = 0;
   Eigen::MatrixXd monitor_jacobian_;
+  Eigen::VectorXd monitor_rate_before_, monitor_jump_;  // CalcHeldInputJump's monitor block
   int n_ = 0;
   size_t row_ = 0;  // log row of the current sample (the last at or before it)
   long held_samples_ = 0;

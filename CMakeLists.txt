@@ -88,6 +88,8 @@ install(TARGETS ${ROVERHM_LAYERS} roverhm EXPORT roverhmTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The GDAL module LoadDtm loads on first use (terrain/dtm_gdal_module.h); not linked by anyone.
+install(TARGETS roverhm_gdal LIBRARY DESTINATION ${ROVERHM_GDAL_MODULE_DESTINATION})
 foreach(_dir terrain core integrators mission calibration studies)
   install(DIRECTORY ${_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/roverhm/${_dir}
     FILES_MATCHING PATTERN "*.h")

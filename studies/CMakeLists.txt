@@ -14,6 +14,7 @@ add_executable(roverhm main.cc)
 target_compile_options(roverhm PRIVATE ${ROVERHM_WARNINGS})
 target_link_libraries(roverhm PRIVATE roverhm_studies CLI11::CLI11)
 set_target_properties(roverhm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_dependencies(roverhm roverhm_gdal)  # loaded by LoadDtm at run time
 
 # MPI scale-out of `roverhm montecarlo` (optional: without MPI a study runs on threads only).
 option(ROVERHM_WITH_MPI "Build roverhm montecarlo with MPI support" ON)

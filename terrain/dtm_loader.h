@@ -43,6 +43,10 @@
 // file whose label claims 100000 x 100000 floats is refused as truncated instead of allocating
 // 80 GB; and the window read may hold at most kDtmMaxWindowCells samples (crop a larger raster).
 //
+// GDAL is loaded with the first call: the GDAL code is the module libroverhm_gdal.so
+// (terrain/dtm_gdal_module.h), so that commands which read no DTM do not pay GDAL's start-up.
+// If the module cannot be loaded, LoadDtm and ExportGeoTiff throw std::runtime_error saying so.
+//
 // Errors: bad options -> std::invalid_argument naming the field; anything about the file
 // (missing, unreadable, truncated, corrupt, claimed size beyond the file or the cell limit,
 // unsupported band type, crop outside the raster, fewer than 3x3 pixels, every sample no-data)

@@ -25,6 +25,7 @@ function(roverhm_test name dir)
   target_compile_definitions(${_exe} PRIVATE
     ROVERHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ROVERHM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${_exe} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${T_LABELS})
+  add_dependencies(${_exe} roverhm_gdal)  # loaded by LoadDtm at run time
   add_dependencies(roverhm_tests ${_exe})
 endfunction()
 
@@ -67,5 +68,6 @@ if(ROVERHM_FUZZ)
     target_link_options(roverhm_${_reader}_fuzzer PRIVATE -fsanitize=fuzzer)
     target_link_libraries(roverhm_${_reader}_fuzzer PRIVATE ${_lib})
     set_target_properties(roverhm_${_reader}_fuzzer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+    add_dependencies(roverhm_${_reader}_fuzzer roverhm_gdal)
   endforeach()
 endif()

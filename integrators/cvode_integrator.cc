@@ -3,10 +3,8 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_band.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunlinsol/sunlinsol_klu.h>
-#include <sunmatrix/sunmatrix_band.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
@@ -16,23 +14,17 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "integrators/block_dense_solver.h"
 #include "integrators/difference_quotient.h"
 
 namespace roverhm {
 
 namespace {
 
-// Solvers whose SUNMatrix is SUNDIALS dense storage (the Jacobian is written column-major).
-bool DenseStorage(LinearSolverKind solver) {
-  return solver == LinearSolverKind::kDense || solver == LinearSolverKind::kBlockDense;
-}
-
 // How the Newton matrix's Jacobian is obtained.
 enum class JacobianMode {
-  kCvodeDq,        // CVODE's own dense/band difference quotients (no pattern known)
+  kCvodeDq,        // CVODE's own dense difference quotients (no pattern known)
   kGroupedDq,      // our column-grouped DQ over JacobianPattern() (any solver)
-  kAnalyticDense,  // system's dense Jacobian (dense or band solver, or KLU via the pattern)
+  kAnalyticDense,  // system's dense Jacobian (dense solver, or KLU via the pattern)
   kAnalyticSparse  // system's sparse Jacobian (KLU)
 };
 
@@ -76,10 +68,9 @@ struct CvodeIntegrator::Impl {
   long jacobians_reused = 0;  // since (Re)Init
 
   JacobianMode jacobian_mode = JacobianMode::kCvodeDq;
-  int band_upper = 0, band_lower = 0;
   std::optional<GroupedDifferenceQuotient> dq;
   Eigen::SparseMatrix<double> J_sparse;  // pattern-shaped scratch (grouped DQ, KLU)
-  Eigen::MatrixXd J_dense;               // scratch for band/KLU from a dense Jacobian
+  Eigen::MatrixXd J_dense;               // scratch for KLU from a dense Jacobian
   Eigen::VectorXd dq_scale;              // atol_j / rtol
 
   Eigen::VectorXd state;
@@ -204,7 +195,7 @@ struct CvodeIntegrator::Impl {
         in_sparse = true;
         break;
       case JacobianMode::kAnalyticDense:
-        if (DenseStorage(solver)) {
+        if (solver == LinearSolverKind::kDense) {
           SUNMatZero(Jm);
           Eigen::Map<Eigen::MatrixXd> J(SUNDenseMatrix_Data(Jm), n, n);
           system.CalcDenseJacobian(tt, x, J);
@@ -218,27 +209,12 @@ struct CvodeIntegrator::Impl {
     }
     // Stage 2: copy into the solver's storage.
     switch (solver) {
-      case LinearSolverKind::kDense:
-      case LinearSolverKind::kBlockDense: {
+      case LinearSolverKind::kDense: {
         SUNMatZero(Jm);
         Eigen::Map<Eigen::MatrixXd> J(SUNDenseMatrix_Data(Jm), n, n);
         for (int j = 0; j < n; ++j)
           for (Eigen::SparseMatrix<double>::InnerIterator it(J_sparse, j); it; ++it)
             J(it.row(), j) = it.value();
-        break;
-      }
-      case LinearSolverKind::kBand: {
-        SUNMatZero(Jm);
-        for (int j = 0; j < n; ++j) {
-          if (in_sparse) {
-            for (Eigen::SparseMatrix<double>::InnerIterator it(J_sparse, j); it; ++it)
-              if (it.row() >= j - band_upper && it.row() <= j + band_lower)
-                SM_ELEMENT_B(Jm, it.row(), j) = it.value();
-          } else {
-            const int i0 = std::max(0, j - band_upper), i1 = std::min(n - 1, j + band_lower);
-            for (int i = i0; i <= i1; ++i) SM_ELEMENT_B(Jm, i, j) = J_dense(i, j);
-          }
-        }
         break;
       }
       case LinearSolverKind::kSparseKlu: {
@@ -347,33 +323,13 @@ struct CvodeIntegrator::Impl {
       GroupedDifferenceQuotient shape(n, full_pattern);
       J_sparse = shape.structure();
     }
-    if (jacobian_mode == JacobianMode::kAnalyticDense && !DenseStorage(solver))
+    if (jacobian_mode == JacobianMode::kAnalyticDense && solver != LinearSolverKind::kDense)
       J_dense.resize(n, n);
 
     switch (solver) {
       case LinearSolverKind::kDense:
         A = CheckPtr(SUNDenseMatrix(n, n, ctx), "SUNDenseMatrix");
         LS = CheckPtr(SUNLinSol_Dense(y, A, ctx), "SUNLinSol_Dense");
-        break;
-      case LinearSolverKind::kBand: {
-        int mu = 0, ml = 0;
-        if (has_pattern) {
-          for (const auto& tr : pattern) {
-            mu = std::max(mu, tr.col() - tr.row());
-            ml = std::max(ml, tr.row() - tr.col());
-          }
-        } else {
-          mu = ml = n - 1;
-        }
-        band_upper = options.band_upper >= 0 ? options.band_upper : mu;
-        band_lower = options.band_lower >= 0 ? options.band_lower : ml;
-        A = CheckPtr(SUNBandMatrix(n, band_upper, band_lower, ctx), "SUNBandMatrix");
-        LS = CheckPtr(SUNLinSol_Band(y, A, ctx), "SUNLinSol_Band");
-        break;
-      }
-      case LinearSolverKind::kBlockDense:
-        A = CheckPtr(SUNDenseMatrix(n, n, ctx), "SUNDenseMatrix");
-        LS = MakeBlockDenseLinearSolver(DiagonalBlocks(n, full_pattern), ctx);
         break;
       case LinearSolverKind::kSparseKlu:
         A = CheckPtr(SUNSparseMatrix(n, n, J_sparse.nonZeros(), CSC_MAT, ctx), "SUNSparseMatrix");

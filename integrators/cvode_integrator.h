@@ -3,8 +3,8 @@
 // Solves x' = f(t, x) with the BDF formulas of order q ≤ 5,
 //     Σ_{j=0..q} α_j x_{n-j} = h β_0 f(t_n, x_n),
 // each step by Newton's method on the matrix M = I − γ J (γ = h β_0), J ≈ ∂f/∂x from the
-// system's analytic Jacobian or difference quotients, factorised by a dense, band or KLU
-// sparse direct solver. Owns every SUNDIALS handle (RAII), including its own SUNContext, so
+// system's analytic Jacobian or difference quotients, factorised by a dense or KLU sparse
+// direct solver. Owns every SUNDIALS handle (RAII), including its own SUNContext, so
 // instances are independent across threads. No C++ exception crosses a CVODE callback:
 // RecoverableEvaluationError and non-finite derivatives return +1 (CVODE retries with a
 // smaller step); any other exception returns −1 and its message is reported in the result.

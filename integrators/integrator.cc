@@ -23,9 +23,7 @@ const char* ToString(IntegrationMethod m) {
 const char* ToString(LinearSolverKind k) {
   switch (k) {
     case LinearSolverKind::kDense: return "dense";
-    case LinearSolverKind::kBand: return "band";
     case LinearSolverKind::kSparseKlu: return "klu";
-    case LinearSolverKind::kBlockDense: return "block-dense";
   }
   return "?";
 }
@@ -59,9 +57,7 @@ IntegrationMethod ParseIntegrationMethod(const std::string& s, const std::string
 }
 
 LinearSolverKind ParseLinearSolverKind(const std::string& s, const std::string& option) {
-  static const LinearSolverKind kAll[] = {LinearSolverKind::kDense, LinearSolverKind::kBand,
-                                          LinearSolverKind::kSparseKlu,
-                                          LinearSolverKind::kBlockDense};
+  static const LinearSolverKind kAll[] = {LinearSolverKind::kDense, LinearSolverKind::kSparseKlu};
   return ParseEnum(s, option, kAll);
 }
 
@@ -97,10 +93,6 @@ void IntegratorOptions::Validate(int state_size) const {
     ThrowInvalidField("integrator", "max_error_test_failures", max_error_test_failures, "1..1000");
   if (method == IntegrationMethod::kRk4 && (!(fixed_step_s > 0.0) || !std::isfinite(fixed_step_s)))
     ThrowInvalidField("integrator", "fixed_step_s", fixed_step_s, "finite > 0");
-  if (band_upper < -1 || band_upper >= std::max(state_size, 1))
-    ThrowInvalidField("integrator", "band_upper", band_upper, "-1 (from pattern) or 0..n-1");
-  if (band_lower < -1 || band_lower >= std::max(state_size, 1))
-    ThrowInvalidField("integrator", "band_lower", band_lower, "-1 (from pattern) or 0..n-1");
 }
 
 IntegratorStats& IntegratorStats::operator+=(const IntegratorStats& o) {

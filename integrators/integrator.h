@@ -2,7 +2,7 @@
 //
 // Two families sit behind this one interface:
 //   * kCvodeBdf — SUNDIALS CVODE, variable-order BDF (1..5) with Newton iteration and a
-//     dense, band or KLU-sparse direct linear solver; the stiff workhorse.
+//     dense or KLU-sparse direct linear solver; the stiff workhorse.
 //   * kDormandPrince — adaptive explicit Runge–Kutta 5(4) with the Hairer–Wanner error norm,
 //     and kRk4 — classical fixed-step RK4; non-stiff references for cross-checks and benchmarks.
 //
@@ -24,7 +24,7 @@
 namespace roverhm {
 
 enum class IntegrationMethod { kCvodeBdf, kDormandPrince, kRk4 };
-enum class LinearSolverKind { kDense, kBand, kSparseKlu, kBlockDense };
+enum class LinearSolverKind { kDense, kSparseKlu };
 // kAuto: the system's analytic Jacobian when it has one for the chosen solver, else
 // difference quotients. kAnalytic: required (error if the system has none).
 enum class JacobianKind { kAuto, kAnalytic, kDifferenceQuotient };
@@ -32,9 +32,7 @@ enum class JacobianKind { kAuto, kAnalytic, kDifferenceQuotient };
 const char* ToString(IntegrationMethod m);
 const char* ToString(LinearSolverKind k);
 const char* ToString(JacobianKind k);
-// kBlockDense: dense storage, LU of each diagonal block of the Jacobian pattern
-// (integrators/block_dense_solver.h).
-// Parse "cvode-bdf|dormand-prince|rk4", "dense|band|klu|block-dense", "auto|analytic|dq"; throw
+// Parse "cvode-bdf|dormand-prince|rk4", "dense|klu", "auto|analytic|dq"; throw
 // std::invalid_argument naming `option` and the allowed values otherwise.
 IntegrationMethod ParseIntegrationMethod(const std::string& s, const std::string& option);
 LinearSolverKind ParseLinearSolverKind(const std::string& s, const std::string& option);
@@ -64,7 +62,6 @@ struct IntegratorOptions {
   bool reuse_jacobian_across_resets = false;
   LinearSolverKind linear_solver = LinearSolverKind::kDense;
   JacobianKind jacobian = JacobianKind::kAuto;
-  int band_upper = -1, band_lower = -1;  // band widths; -1 = derived from JacobianPattern()
   double fixed_step_s = 1e-3;         // kRk4 only: step, > 0 (shortened to land on t_stop)
 
   // Throws std::invalid_argument naming the offending option, its value and what is allowed.

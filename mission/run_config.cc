@@ -705,7 +705,7 @@ const std::vector<Field<RunConfig>>& RunConfigTable() {
     t.push_back(Number<C>("integrator.atol_scale", [](auto& c) -> auto& { return c.atol_scale; }, "",
                           Between(0, 1.0, true), "absolute tolerance per state = scale x its natural size"));
     t.push_back(Choice<C>("integrator.linear_solver", [](auto& c) -> auto& { return c.integrator.linear_solver; },
-                          {"dense", "band", "klu", "block-dense"}, ParseLinearSolverKind, "CVODE Newton linear solver"));
+                          {"dense", "klu"}, ParseLinearSolverKind, "CVODE Newton linear solver"));
     t.push_back(Choice<C>("integrator.jacobian", [](auto& c) -> auto& { return c.integrator.jacobian; },
                           {"auto", "analytic", "dq"}, ParseJacobianKind, "Jacobian: autodiff, analytic or difference quotients"));
     t.push_back(Number<C>("integrator.max_step_s", [](auto& c) -> auto& { return c.integrator.max_step_s; }, "s",

@@ -85,7 +85,7 @@ CLI::App* AddAccuracyCommand(CLI::App& app) {
                   "cvode-bdf, or dormand-prince (stiff problems only when named explicitly). "
                   "Default: auto.");
   cmd->add_option("--linear-solver", args->linear_solver,
-                  "CVODE linear solver: dense, band, klu or block-dense (default: dense).");
+                  "CVODE linear solver: dense or klu (default: dense).");
   cmd->add_option("--jacobian", args->jacobian,
                   "CVODE Jacobian: auto (analytic when available), analytic, or dq "
                   "(difference quotients) (default: auto).");

@@ -1,6 +1,5 @@
 #include "studies/bench/bench_command.h"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,10 +9,7 @@
 #include <vector>
 
 #include "calibration/threshold_scoring.h"
-#include "integrators/hybrid_driver.h"
-#include "integrators/integrator.h"
 #include "mission/run_config.h"
-#include "studies/bench/block_rover_problem.h"
 #include "studies/bench/mission_bench.h"
 #include "studies/bench/tolerance_study.h"
 #include "studies/montecarlo/result_store.h"
@@ -27,8 +23,6 @@ namespace {
 struct BenchOptions {
   double duration_s = 60.0;
   int repeat = 3;
-  double rtol = 1e-4;
-  double atol = 1e-6;
   std::string out_dir = "results/bench";
   bool quick = false;
   // --tolerance: the tolerance study alone (studies/bench/tolerance_study.h).
@@ -37,46 +31,8 @@ struct BenchOptions {
   long runs = 17;               // per (mission, fault) group
   int threads = 2;
   std::vector<double> rtols;    // empty: the study's candidates (quick: 1e-3, 1e-4)
+  std::vector<std::string> restarts;  // empty: the study's (every-sample, on-jump)
 };
-
-using Clock = std::chrono::steady_clock;
-double Seconds(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
-
-struct Row {
-  std::string name;
-  double wall_s = 0;
-  double sim_s = 0;
-  IntegratorStats stats;
-  long samples = 0;
-  std::string status;
-};
-
-Row RunMission(const std::string& name, IntegratorOptions io, bool expose_pattern,
-               const BenchOptions& bo) {
-  Row best;
-  best.name = name;
-  best.wall_s = 1e300;
-  for (int rep = 0; rep < bo.repeat; ++rep) {
-    BlockRoverProblem problem;
-    problem.set_expose_pattern(expose_pattern);
-    io.atol_vector = problem.AbsoluteTolerances(bo.atol);
-    auto integ = MakeIntegrator(problem, io);
-    Eigen::VectorXd x = problem.InitialState();
-    HybridDriverOptions ho;
-    ho.t_final_s = bo.duration_s;
-    HybridReport rep_r = RunHybrid(problem, *integ, x, ho);
-    if (rep_r.wall_s < best.wall_s) {
-      best.wall_s = rep_r.wall_s;
-      best.stats = rep_r.stats;
-      best.samples = rep_r.samples;
-      best.sim_s = rep_r.t_end_s;
-      best.status = ToString(rep_r.status);
-    }
-  }
-  return best;
-}
 
 void RunBench(const BenchOptions& bo_in) {
   BenchOptions bo = bo_in;
@@ -86,119 +42,26 @@ void RunBench(const BenchOptions& bo_in) {
   }
   if (!(bo.duration_s > 0)) throw std::invalid_argument("--duration must be > 0");
   if (bo.repeat < 1) throw std::invalid_argument("--repeat must be >= 1");
-
-  std::printf("roverhm bench: block-sparse stand-in, %d states (2 x %d rover-like + %d filters), "
-              "%.0f s mission, 50 Hz samples, rtol %.0e, atol %.0e (currents x100), best of %d\n\n",
-              BlockRoverProblem::kStates, BlockRoverProblem::kBlock, BlockRoverProblem::kFilters,
-              bo.duration_s, bo.rtol, bo.atol, bo.repeat);
-
-  // 1. Cost per RHS evaluation.
-  BlockRoverProblem problem;
-  Eigen::VectorXd x = problem.InitialState(), f(problem.StateSize());
-  problem.OnSample(0, 0.0, x);
-  x.setConstant(0.1);
-  const int n_rhs = bo.quick ? 20000 : 200000;
-  auto t0 = Clock::now();
-  for (int i = 0; i < n_rhs; ++i) {
-    x[0] += 1e-12;
-    problem.CalcDerivatives(0.0, x, f);
-  }
-  const double rhs_us = Seconds(t0, Clock::now()) / n_rhs * 1e6;
-  std::printf("RHS evaluation: %.3f us (%d calls; checksum %.3g)\n", rhs_us, n_rhs, f.sum());
-
-  // 2. Cost of one restart alone (CVodeReInit + bookkeeping).
-  IntegratorOptions io;
-  io.rtol = bo.rtol;
-  io.atol_vector = problem.AbsoluteTolerances(bo.atol);
-  {
-    auto integ = MakeIntegrator(problem, io);
-    const int n_reset = bo.quick ? 2000 : 20000;
-    t0 = Clock::now();
-    for (int i = 0; i < n_reset; ++i) integ->Reset(0.0, x);
-    std::printf("Reset (CVodeReInit) alone: %.3f us\n\n", Seconds(t0, Clock::now()) / n_reset * 1e6);
-  }
-
-  // 3. Strategies on the sampled mission.
-  struct Variant { std::string name; LinearSolverKind ls; JacobianKind jk; bool pattern;
-                   IntegrationMethod method; };
-  std::vector<Variant> variants = {
-      {"cvode dense, CVODE DQ Jacobian", LinearSolverKind::kDense, JacobianKind::kDifferenceQuotient, false, IntegrationMethod::kCvodeBdf},
-      {"cvode dense, grouped DQ", LinearSolverKind::kDense, JacobianKind::kDifferenceQuotient, true, IntegrationMethod::kCvodeBdf},
-      {"cvode band, grouped DQ", LinearSolverKind::kBand, JacobianKind::kDifferenceQuotient, true, IntegrationMethod::kCvodeBdf},
-      {"cvode klu, grouped DQ", LinearSolverKind::kSparseKlu, JacobianKind::kDifferenceQuotient, true, IntegrationMethod::kCvodeBdf},
-      {"dormand-prince (explicit)", LinearSolverKind::kDense, JacobianKind::kAuto, false, IntegrationMethod::kDormandPrince},
-  };
-  std::vector<Row> rows;
-  // Continuous reference without restarts: a single AdvanceTo over constant inputs.
-  {
-    BlockRoverProblem p;
-    Eigen::VectorXd x0 = p.InitialState();
-    p.OnSample(0, 0.0, x0);
-    auto integ = MakeIntegrator(p, io);
-    Row r;
-    r.name = "cvode dense, no restarts (held input)";
-    r.wall_s = 1e300;
-    for (int rep = 0; rep < bo.repeat; ++rep) {
-      integ->Reset(0.0, x0);
-      const auto a = Clock::now();
-      AdvanceResult ar = integ->AdvanceTo(bo.duration_s);
-      const double w = Seconds(a, Clock::now());
-      if (w < r.wall_s) { r.wall_s = w; r.stats = ar.stats; r.status = ar.ok() ? "completed" : ar.message; }
-    }
-    r.sim_s = bo.duration_s;
-    r.samples = 1;
-    rows.push_back(r);
-  }
-  for (const auto& v : variants) {
-    IntegratorOptions o = io;
-    o.linear_solver = v.ls;
-    o.jacobian = v.jk;
-    o.method = v.method;
-    rows.push_back(RunMission(v.name, o, v.pattern, bo));
-  }
-
-  std::printf("%-40s %9s %9s %8s %9s %9s %7s %8s %9s %9s\n", "strategy", "wall ms", "RTF",
-              "steps", "steps/smp", "rhs", "rhs(J)", "jac", "us/step", "status");
-  for (const Row& r : rows) {
-    const double rtf = r.sim_s / r.wall_s;
-    std::printf("%-40s %9.2f %9.0f %8ld %9.2f %9ld %7ld %8ld %9.2f %9s\n", r.name.c_str(),
-                r.wall_s * 1e3, rtf, r.stats.steps,
-                static_cast<double>(r.stats.steps) / std::max(1L, r.samples), r.stats.rhs_evals,
-                r.stats.rhs_evals_jacobian, r.stats.jac_evals,
-                r.wall_s / std::max(1L, r.stats.steps) * 1e6, r.status.c_str());
-  }
-
-  std::string csv = "strategy,wall_s,sim_s,real_time_factor,steps,samples,rhs_evals,rhs_evals_jacobian,"
-                    "jac_evals,linear_setups,error_test_failures,nonlinear_conv_failures,status\n";
-  for (const Row& r : rows) {
-    char line[512];
-    std::snprintf(line, sizeof line, "\"%s\",%.6g,%.6g,%.6g,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%s\n",
-                  r.name.c_str(), r.wall_s, r.sim_s, r.sim_s / r.wall_s, r.stats.steps, r.samples,
-                  r.stats.rhs_evals, r.stats.rhs_evals_jacobian, r.stats.jac_evals,
-                  r.stats.linear_setups, r.stats.error_test_failures,
-                  r.stats.nonlinear_conv_failures, r.status.c_str());
-    csv += line;
-  }
   std::filesystem::create_directories(bo.out_dir);
-  WriteFileAtomically(bo.out_dir + "/bench_integrators.csv", csv);
-  std::printf("\nwrote %s/bench_integrators.csv\n", bo.out_dir.c_str());
 
-  // 4. The rover missions: plant alone and the coupled monitor system.
+  // 1. The rover missions: plant alone and the coupled monitor system.
   const RunConfig run_defaults;
-  std::printf("\nRover missions (straight, %.0f s limit, default tolerances rtol %.0e, atol scale %.0e; "
-              "pos err = max distance to an rtol 1e-8 reference run):\n",
-              bo.duration_s, run_defaults.integrator.rtol, run_defaults.atol_scale);
+  std::printf("roverhm bench: rover missions (straight, %.0f s limit, default tolerances rtol %.0e, "
+              "atol scale %.0e, restart %s; pos err = max distance to an rtol 1e-8 reference run "
+              "restarting at every sample), best of %d\n",
+              bo.duration_s, run_defaults.integrator.rtol, run_defaults.atol_scale,
+              ToString(run_defaults.restart.policy), bo.repeat);
   const auto mission_rows = RunMissionBench(bo.duration_s, bo.repeat);
   std::printf("%s", MissionBenchTable(mission_rows).c_str());
   const RunConfig defaults;
   const double Ts_us = 1e6 * defaults.sample_period_s;
   std::printf("per-sample budgets at T_s = %.0f ms: plant 2000x real time = %.1f us, coupled 1000x = %.1f us; "
-              "'floor' = ideal sensors at rtol 1e-3 (the least a per-sample CVODE restart costs)\n",
+              "'floor' = ideal sensors at rtol 1e-3 and atol scale 1e-3\n",
               Ts_us / 1e3, Ts_us / 2000, Ts_us / 1000);
   WriteFileAtomically(bo.out_dir + "/bench_missions.csv", MissionBenchCsv(mission_rows));
   std::printf("wrote %s/bench_missions.csv\n", bo.out_dir.c_str());
 
-  // 5. Monte Carlo throughput: the same fault-free straight missions (rover + observer +
+  // 2. Monte Carlo throughput: the same fault-free straight missions (rover + observer +
   // monitor, the full --duration, no early stop) on 1 and 2 worker threads, each run committed
   // to an SQLite store as in `roverhm montecarlo`.
   const long mc_runs = bo.quick ? 4 : 16;
@@ -233,7 +96,7 @@ void RunBench(const BenchOptions& bo_in) {
   }
   WriteFileAtomically(bo.out_dir + "/bench_montecarlo.csv", mc_csv);
 
-  // 6. Threshold tuning: scoring one candidate over stored runs (calibration/threshold_scoring.h).
+  // 3. Threshold tuning: scoring one candidate over stored runs (calibration/threshold_scoring.h).
   const int score_runs = bo.quick ? 100 : 1000;
   const double score_s = BenchmarkScoring(score_runs, 3000);
   std::printf("\nScoring one threshold candidate over %d stored runs x 3000 samples: %.3f s (one core)\n",
@@ -251,6 +114,10 @@ void RunToleranceBench(const BenchOptions& bo) {
   o.duration_s = bo.duration_given ? bo.duration_s : (bo.quick ? 20.0 : ToleranceStudyOptions{}.duration_s);
   if (!bo.rtols.empty()) o.rtols = bo.rtols;
   else if (bo.quick) o.rtols = {1e-3, 1e-4};
+  if (!bo.restarts.empty()) {
+    o.restarts.clear();
+    for (const std::string& r : bo.restarts) o.restarts.push_back(ParseRestartCandidate(r));
+  }
   o.threads = bo.threads;
   o.progress = true;
   o.Validate();
@@ -276,16 +143,13 @@ void RunToleranceBench(const BenchOptions& bo) {
 
 void AddBenchCommand(CLI::App& app) {
   auto opts = std::make_shared<BenchOptions>();
-  CLI::App* cmd = app.add_subcommand("bench", "Benchmark the integration layer (cost per RHS, "
-                                              "per step, per restart; dense vs band vs KLU)");
+  CLI::App* cmd = app.add_subcommand("bench", "Benchmark the integration of the rover missions "
+                                              "(solvers, restart policies, the floor), Monte Carlo "
+                                              "throughput and threshold scoring");
   cmd->add_option("--duration", opts->duration_s, "Simulated mission length in seconds")
       ->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--repeat", opts->repeat, "Repetitions per variant; the best wall time is kept")
       ->capture_default_str()->check(CLI::Range(1, 1000));
-  cmd->add_option("--rtol", opts->rtol, "CVODE relative tolerance")->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--atol", opts->atol, "Absolute tolerance of positions/speeds (currents x100)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--out", opts->out_dir, "Directory for bench CSV files")->capture_default_str();
   cmd->add_flag("--quick", opts->quick,
                 "CI size: 5 s mission, one repetition (with --tolerance: 12 runs of 20 s at rtol 1e-3, 1e-4)");
@@ -301,6 +165,10 @@ void AddBenchCommand(CLI::App& app) {
   cmd->add_option("--rtols", opts->rtols,
                   "With --tolerance: candidate rtols (default 1e-3,3e-4,1e-4,3e-5,1e-5,1e-6)")
       ->delimiter(',')->check(CLI::PositiveNumber)->needs(tol);
+  cmd->add_option("--restarts", opts->restarts,
+                  "With --tolerance: restart policies, each run at every candidate rtol: every-sample, "
+                  "on-jump (default bound) or on-jump:BOUND (default every-sample,on-jump)")
+      ->delimiter(',')->needs(tol);
   cmd->callback([opts, cmd]() {
     if (opts->tolerance) {
       opts->duration_given = cmd->count("--duration") > 0;

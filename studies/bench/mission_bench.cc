@@ -51,6 +51,7 @@ struct Variant {
   bool ideal_sensors = false;
   bool reuse_jacobian = false;       // IntegratorOptions::reuse_jacobian_across_resets
   bool raw_navigation = false;  // navigation.mode: raw (the controllers read the noisy samples)
+  RestartPolicy restart = RestartPolicy::kEverySample;  // with the default jump bound
 };
 
 double MaxAbsDifference(const TimeSeries& a, const TimeSeries& b, Signal column) {
@@ -79,7 +80,10 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
       {"klu, ideal sensors", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 0, 0, true},
       {"klu, loose tol", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 1e-3, 1e-3},
       {"floor", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 1e-3, 1e-3, true},
-      {"block-dense, analytic J", LinearSolverKind::kBlockDense, JacobianKind::kAnalytic},
+      {"klu, on-jump", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 0, 0, false, false,
+       false, RestartPolicy::kOnJump},
+      {"floor, on-jump", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 1e-3, 1e-3, true,
+       false, false, RestartPolicy::kOnJump},
       {"klu, J reused across restarts", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 0, 0,
        false, true},
       {"klu, raw navigation", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 0, 0, false,
@@ -108,6 +112,7 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
       c.integrator.linear_solver = v.ls;
       c.integrator.jacobian = v.jk;
       c.integrator.reuse_jacobian_across_resets = v.reuse_jacobian;
+      c.restart.policy = v.restart;
       if (v.rtol > 0) c.integrator.rtol = v.rtol;
       if (v.atol_scale > 0) c.atol_scale = v.atol_scale;
       const auto rx = ref->series.Column(Signal::kX), ry = ref->series.Column(Signal::kY);
@@ -119,6 +124,9 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
         const IntegratorStats& s = r.report.stats;
         best.system = system;
         best.solver = v.name;
+        best.restart = ToString(v.restart);
+        best.nonlinear_conv_failures = s.nonlinear_conv_failures;
+        best.continuations = s.continuations;
         best.wall_s = r.report.wall_s;
         best.simulated_s = r.report.t_end_s;
         best.steps = s.steps;
@@ -152,17 +160,19 @@ std::vector<MissionBenchRow> RunMissionBench(double duration_s, int repeat) {
 std::string MissionBenchTable(const std::vector<MissionBenchRow>& rows) {
   std::string s;
   char line[400];
-  std::snprintf(line, sizeof line, "%-8s %-18s %8s %7s %7s %6s %8s %8s %6s %7s %7s %6s %6s %6s %9s %9s %9s %9s\n",
+  std::snprintf(line, sizeof line, "%-8s %-30s %8s %7s %7s %6s %8s %8s %6s %7s %5s %6s %7s %6s %6s %6s %9s %9s %9s %9s\n",
                 "system", "solver", "wall ms", "RTF", "steps", "st/smp", "rhs", "rhs(J)", "jac",
-                "setups", "us/smp", "%rhs", "%jac", "%cvode", "pos err m", "R_psi err", "R_V err", "H err");
+                "setups", "ncf", "cont", "us/smp", "%rhs", "%jac", "%rest", "pos err m", "R_psi err",
+                "R_V err", "H err");
   s += line;
   for (const auto& r : rows) {
     const double rest = std::max(0.0, r.wall_s - r.rhs_time_s - r.jac_time_s);
     std::snprintf(line, sizeof line,
-                  "%-8s %-18s %8.1f %7.0f %7ld %6.1f %8ld %8ld %6ld %7ld %7.1f %6.0f %6.0f %6.0f %9.2e %9.2e %9.2e %9.2e\n",
+                  "%-8s %-30s %8.1f %7.0f %7ld %6.1f %8ld %8ld %6ld %7ld %5ld %6ld %7.1f %6.0f %6.0f %6.0f %9.2e %9.2e %9.2e %9.2e\n",
                   r.system.c_str(), r.solver.c_str(), r.wall_s * 1e3, r.simulated_s / r.wall_s,
                   r.steps, static_cast<double>(r.steps) / std::max(1L, r.samples), r.rhs, r.rhs_jac,
-                  r.jac, r.setups, r.MicrosecondsPerSample(), 100 * r.rhs_time_s / r.wall_s,
+                  r.jac, r.setups, r.nonlinear_conv_failures, r.continuations,
+                  r.MicrosecondsPerSample(), 100 * r.rhs_time_s / r.wall_s,
                   100 * r.jac_time_s / r.wall_s, 100 * rest / r.wall_s, r.max_position_error_m,
                   r.max_heading_residual_error_rad, r.max_velocity_residual_error_m_s, r.max_health_error);
     s += line;
@@ -172,15 +182,17 @@ std::string MissionBenchTable(const std::vector<MissionBenchRow>& rows) {
 
 std::string MissionBenchCsv(const std::vector<MissionBenchRow>& rows) {
   std::string s =
-      "system,solver,wall_s,simulated_s,real_time_factor,steps,samples,rhs_evals,rhs_evals_jacobian,"
-      "jac_evals,linear_setups,us_per_sample,rhs_time_s_est,jac_time_s_est,max_position_error_m,"
+      "system,solver,restart,wall_s,simulated_s,real_time_factor,steps,samples,rhs_evals,"
+      "rhs_evals_jacobian,jac_evals,linear_setups,nonlinear_conv_failures,continuations,"
+      "us_per_sample,rhs_time_s_est,jac_time_s_est,max_position_error_m,"
       "max_heading_residual_error_rad,max_velocity_residual_error_m_s,max_health_error,status\n";
   char line[512];
   for (const auto& r : rows) {
     std::snprintf(line, sizeof line,
-                  "%s,\"%s\",%.6g,%.6g,%.6g,%ld,%ld,%ld,%ld,%ld,%ld,%.4g,%.6g,%.6g,%.3e,%.3e,%.3e,%.3e,\"%s\"\n",
-                  r.system.c_str(), r.solver.c_str(), r.wall_s, r.simulated_s, r.simulated_s / r.wall_s,
-                  r.steps, r.samples, r.rhs, r.rhs_jac, r.jac, r.setups, r.MicrosecondsPerSample(),
+                  "%s,\"%s\",%s,%.6g,%.6g,%.6g,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.4g,%.6g,%.6g,%.3e,%.3e,%.3e,%.3e,\"%s\"\n",
+                  r.system.c_str(), r.solver.c_str(), r.restart.c_str(), r.wall_s, r.simulated_s,
+                  r.simulated_s / r.wall_s, r.steps, r.samples, r.rhs, r.rhs_jac, r.jac, r.setups,
+                  r.nonlinear_conv_failures, r.continuations, r.MicrosecondsPerSample(),
                   r.rhs_time_s, r.jac_time_s, r.max_position_error_m, r.max_heading_residual_error_rad,
                   r.max_velocity_residual_error_m_s, r.max_health_error, r.status.c_str());
     s += line;

@@ -75,11 +75,13 @@ struct Trace {
   std::vector<std::string> columns;  // alarm columns present
   std::vector<long> first_alarm;     // per column
   std::vector<double> t, R_psi, R_V, H;
-  long steps = 0;
+  long steps = 0, nonlinear_conv_failures = 0, error_test_failures = 0, continuations = 0;
   double wall_s = 0.0, simulated_s = 0.0;
 };
 
-Trace RunTrace(RunConfig c, double rtol, double atol_scale, const TerrainProvider& terrain) {
+Trace RunTrace(RunConfig c, const RestartOptions& restart, double rtol, double atol_scale,
+               const TerrainProvider& terrain) {
+  c.restart = restart;
   c.integrator.rtol = rtol;
   if (atol_scale > 0) c.atol_scale = atol_scale;
   Trace t;
@@ -90,6 +92,9 @@ Trace RunTrace(RunConfig c, double rtol, double atol_scale, const TerrainProvide
     RunResult r = RunMission(c, ro);
     t.status = r.status;
     t.steps = r.report.stats.steps;
+    t.nonlinear_conv_failures = r.report.stats.nonlinear_conv_failures;
+    t.error_test_failures = r.report.stats.error_test_failures;
+    t.continuations = r.report.stats.continuations;
     t.wall_s = r.report.wall_s;
     t.simulated_s = r.report.t_end_s;
     if (r.monitored) {
@@ -138,7 +143,7 @@ struct Comparison {
   bool status_differs = false;
   std::vector<ColumnComparison> same_column;
   double e_psi = 0, e_V = 0, e_H = 0;
-  long steps = 0;
+  long steps = 0, nonlinear_conv_failures = 0, error_test_failures = 0, continuations = 0;
   double wall_s = 0;
 };
 
@@ -161,6 +166,9 @@ Comparison Compare(const Trace& ref, const Trace& c) {
     out.status_differs = true;       // but the run cannot count as identical
   }
   out.steps = c.steps;
+  out.nonlinear_conv_failures = c.nonlinear_conv_failures;
+  out.error_test_failures = c.error_test_failures;
+  out.continuations = c.continuations;
   out.wall_s = c.wall_s;
   return out;
 }
@@ -171,14 +179,58 @@ struct RunOutcome {
   long reference_steps = 0;
   double reference_wall_s = 0;
   std::vector<std::string> reference_columns;
-  std::vector<Comparison> candidates;  // per options.rtols
+  std::vector<Comparison> candidates;  // per options.restarts, then options.rtols
 };
 
 }  // namespace
 
+RestartOptions ParseRestartCandidate(const std::string& text) {
+  const size_t colon = text.find(':');
+  RestartOptions r;
+  r.policy = ParseRestartPolicy(text.substr(0, colon), "bench --tolerance --restarts");
+  if (colon != std::string::npos) {
+    const std::string bound = text.substr(colon + 1);
+    size_t used = 0;
+    double b = NAN;
+    try {
+      b = std::stod(bound, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (r.policy != RestartPolicy::kOnJump || used == 0 || used != bound.size())
+      throw std::invalid_argument("bench --tolerance --restarts: '" + text +
+                                  "' (allowed: every-sample, on-jump, on-jump:BOUND)");
+    r.jump_bound = b;
+  }
+  r.Validate();
+  return r;
+}
+
+std::string RestartCandidateText(const RestartOptions& r) {
+  if (r.policy == RestartPolicy::kEverySample) return ToString(r.policy);
+  return std::string(ToString(r.policy)) + ":" + Number(r.jump_bound);
+}
+
+std::vector<ToleranceRow> ToleranceStudyReport::RowsOf(size_t i) const {
+  const size_t n = options.rtols.size();
+  return std::vector<ToleranceRow>(rows.begin() + static_cast<long>(i * n),
+                                   rows.begin() + static_cast<long>((i + 1) * n));
+}
+
+bool ToleranceStudyReport::Recommended(const ToleranceRow& row) const {
+  for (size_t i = 0; i < options.restarts.size() && i < recommended_rtol.size(); ++i) {
+    const RestartOptions& r = options.restarts[i];
+    if (r.policy == row.restart.policy && r.jump_bound == row.restart.jump_bound)
+      return recommended_rtol[i] && *recommended_rtol[i] == row.rtol;
+  }
+  return false;
+}
+
 void ToleranceStudyOptions::Validate() const {
   auto fail = [](const std::string& m) { throw std::invalid_argument("bench --tolerance: " + m); };
   if (rtols.empty()) fail("rtols is empty (give at least one candidate)");
+  if (restarts.empty()) fail("restarts is empty (give at least one restart policy)");
+  for (const RestartOptions& r : restarts) r.Validate();
   for (double r : rtols)
     if (!(r > 0 && r < 1)) fail("rtols: " + Number(r) + " is not in (0, 1)");
   if (!(reference_rtol > 0 && reference_rtol < 1)) fail("reference_rtol = " + Number(reference_rtol) + " is not in (0, 1)");
@@ -251,17 +303,19 @@ ToleranceStudyReport RunToleranceStudy(const ToleranceStudyOptions& options) {
         run.config.mission.duration_s = options.duration_s;
         RunOutcome& out = outcomes[slot.at(index)];  // one slot per worker call: no sharing
         out.group = run.group;
-        const Trace ref = RunTrace(run.config, options.reference_rtol, options.reference_atol_scale, terrain);
+        const Trace ref = RunTrace(run.config, RestartOptions{}, options.reference_rtol,
+                                   options.reference_atol_scale, terrain);
         out.reference_status = ref.status;
         out.reference_steps = ref.steps;
         out.reference_wall_s = ref.wall_s;
         out.reference_columns = ref.columns;
         double simulated = ref.simulated_s;
-        for (double rtol : options.rtols) {
-          const Trace c = RunTrace(run.config, rtol, 0.0, terrain);
-          simulated += c.simulated_s;
-          out.candidates.push_back(Compare(ref, c));
-        }
+        for (const RestartOptions& restart : options.restarts)
+          for (double rtol : options.rtols) {
+            const Trace c = RunTrace(run.config, restart, rtol, 0.0, terrain);
+            simulated += c.simulated_s;
+            out.candidates.push_back(Compare(ref, c));
+          }
         RunRecord rec;
         rec.run_index = index;
         rec.status = ref.status;
@@ -282,24 +336,28 @@ ToleranceStudyReport RunToleranceStudy(const ToleranceStudyOptions& options) {
     report.reference_steps += static_cast<double>(o.reference_steps);
     report.reference_wall_s += o.reference_wall_s;
   }
-  for (size_t j = 0; j < options.rtols.size(); ++j) {
+  const size_t n_rtols = options.rtols.size();
+  for (size_t j = 0; j < options.restarts.size() * n_rtols; ++j) {
     ToleranceRow row;
-    row.rtol = options.rtols[j];
+    row.restart = options.restarts[j / n_rtols];
+    row.rtol = options.rtols[j % n_rtols];
     row.identical_per_column.assign(report.alarm_columns.size(), 0);
     for (size_t i = 0; i < outcomes.size(); ++i) {
       const RunOutcome& o = outcomes[i];
       const Comparison& c = o.candidates[j];
       ++row.runs;
       bool all_same = !c.status_differs;
-      if (c.status_differs) report.mismatches.push_back({row.rtol, indices[i], o.group, "status", -1, -1, NAN, NAN});
+      if (c.status_differs)
+        report.mismatches.push_back({row.restart, row.rtol, indices[i], o.group, "status", -1, -1, NAN, NAN});
       for (const ColumnComparison& cc : c.same_column) {
         all_same = all_same && cc.same;
         const auto it = std::find(report.alarm_columns.begin(), report.alarm_columns.end(), cc.name);
         if (cc.same && it != report.alarm_columns.end())
           ++row.identical_per_column[static_cast<size_t>(it - report.alarm_columns.begin())];
         if (!cc.same)
-          report.mismatches.push_back({row.rtol, indices[i], o.group, cc.name, cc.reference_sample,
-                                       cc.candidate_sample, cc.reference_time_s, cc.candidate_time_s});
+          report.mismatches.push_back({row.restart, row.rtol, indices[i], o.group, cc.name,
+                                       cc.reference_sample, cc.candidate_sample, cc.reference_time_s,
+                                       cc.candidate_time_s});
       }
       if (all_same) ++row.identical;
       if (c.status_differs) ++row.status_differs;
@@ -307,11 +365,15 @@ ToleranceStudyReport RunToleranceStudy(const ToleranceStudyOptions& options) {
       row.max_error_R_V_m_s = std::max(row.max_error_R_V_m_s, c.e_V);
       row.max_error_H = std::max(row.max_error_H, c.e_H);
       row.steps += c.steps;
+      row.nonlinear_conv_failures += c.nonlinear_conv_failures;
+      row.error_test_failures += c.error_test_failures;
+      row.continuations += c.continuations;
       row.wall_s += c.wall_s;
     }
     report.rows.push_back(row);
   }
-  report.recommended_rtol = RecommendRtol(report.rows, report.rule);
+  for (size_t i = 0; i < options.restarts.size(); ++i)
+    report.recommended_rtol.push_back(RecommendRtol(report.RowsOf(i), report.rule));
   return report;
 }
 
@@ -325,10 +387,18 @@ std::string RuleText(const ToleranceRule& r) {
 }
 
 std::string RecommendationText(const ToleranceStudyReport& rep) {
-  if (!rep.recommended_rtol) return "no candidate meets the rule (keep the current default)";
-  char b[64];
-  std::snprintf(b, sizeof b, "recommended rtol %.0e", *rep.recommended_rtol);
-  return b;
+  std::string s;
+  for (size_t i = 0; i < rep.options.restarts.size(); ++i) {
+    s += (i ? "; " : "") + RestartCandidateText(rep.options.restarts[i]) + ": ";
+    if (!rep.recommended_rtol[i]) {
+      s += "no candidate meets the rule";
+      continue;
+    }
+    char b[64];
+    std::snprintf(b, sizeof b, "recommended rtol %.0e", *rep.recommended_rtol[i]);
+    s += b;
+  }
+  return s;
 }
 
 std::string Setup(const ToleranceStudyReport& rep) {
@@ -336,8 +406,8 @@ std::string Setup(const ToleranceStudyReport& rep) {
   char b[512];
   std::snprintf(b, sizeof b,
                 "%ld runs (%zu missions x %zu fault types x %ld), %.0f s missions, onsets uniform "
-                "[%.0f, %.0f] s, study seed %llu; reference rtol %.0e%s; every candidate with the "
-                "default atol scale",
+                "[%.0f, %.0f] s, study seed %llu; reference rtol %.0e%s, restarting at every "
+                "sample; every candidate with the default atol scale",
                 rep.runs, o.missions.size(), o.faults.size(), o.runs_per_group, o.duration_s,
                 o.onset_min_s, o.onset_max_s, static_cast<unsigned long long>(o.seed), o.reference_rtol,
                 o.reference_atol_scale > 0 ? (", atol scale " + Number(o.reference_atol_scale)).c_str()
@@ -349,7 +419,7 @@ std::string Cost(const ToleranceStudyReport& rep) {
   double integration_s = rep.reference_wall_s;
   for (const ToleranceRow& r : rep.rows) integration_s += r.wall_s;
   char b[320];
-  std::snprintf(b, sizeof b, "cost: %.0f s wall on %d thread(s) for %ld missions at %zu tolerances; "
+  std::snprintf(b, sizeof b, "cost: %.0f s wall on %d thread(s) for %ld missions at %zu settings; "
                 "integration %.0f thread-seconds in all (reference runs %.0f s, %.0f steps per run)",
                 rep.wall_s, rep.options.threads, rep.runs, rep.rows.size() + 1, integration_s,
                 rep.reference_wall_s, rep.runs > 0 ? rep.reference_steps / static_cast<double>(rep.runs) : 0.0);
@@ -363,14 +433,16 @@ std::string MismatchText(const ToleranceStudyReport& rep, const char* bullet) {
   for (const ToleranceMismatch& m : rep.mismatches) {
     if (++shown > 20) break;
     char b[256];
+    const std::string who = RestartCandidateText(m.restart);
     if (m.column == "status")
-      std::snprintf(b, sizeof b, "%srtol %.0e: run %llu (%s) ended differently from the reference\n", bullet,
-                    m.rtol, static_cast<unsigned long long>(m.run_index), m.group.c_str());
+      std::snprintf(b, sizeof b, "%s%s, rtol %.0e: run %llu (%s) ended differently from the reference\n",
+                    bullet, who.c_str(), m.rtol, static_cast<unsigned long long>(m.run_index),
+                    m.group.c_str());
     else
-      std::snprintf(b, sizeof b, "%srtol %.0e: run %llu (%s) %s first alarm at sample %ld (%.2f s), reference %ld (%.2f s)\n",
-                    bullet, m.rtol, static_cast<unsigned long long>(m.run_index), m.group.c_str(),
-                    m.column.c_str(), m.candidate_sample, m.candidate_time_s, m.reference_sample,
-                    m.reference_time_s);
+      std::snprintf(b, sizeof b, "%s%s, rtol %.0e: run %llu (%s) %s first alarm at sample %ld (%.2f s), reference %ld (%.2f s)\n",
+                    bullet, who.c_str(), m.rtol, static_cast<unsigned long long>(m.run_index),
+                    m.group.c_str(), m.column.c_str(), m.candidate_sample, m.candidate_time_s,
+                    m.reference_sample, m.reference_time_s);
     s += b;
   }
   if (rep.mismatches.size() > 20) s += std::string(bullet) + "... " + std::to_string(rep.mismatches.size() - 20) + " more\n";
@@ -384,15 +456,20 @@ std::string ToleranceTable(const ToleranceStudyReport& rep) {
   for (size_t i = 0; i < rep.alarm_columns.size(); ++i) s += (i ? ", " : "") + rep.alarm_columns[i];
   s += "\n";
   char line[256];
-  std::snprintf(line, sizeof line, "%8s %6s %9s %9s %7s %11s %11s %10s %10s %8s\n", "rtol", "runs",
-                "identical", "share %", "status", "R_psi err", "R_V err", "H err", "steps/run", "wall s");
+  std::snprintf(line, sizeof line, "%-14s %8s %6s %9s %9s %7s %11s %11s %10s %10s %9s %9s %8s\n",
+                "restart", "rtol", "runs", "identical", "share %", "status", "R_psi err", "R_V err",
+                "H err", "steps/run", "ncf/run", "cont/run", "wall s");
   s += line;
   for (const ToleranceRow& r : rep.rows) {
-    std::snprintf(line, sizeof line, "%8.0e %6ld %9ld %9.2f %7ld %11.2e %11.2e %10.2e %10.0f %8.1f%s\n",
-                  r.rtol, r.runs, r.identical, 100 * r.IdenticalShare(), r.status_differs,
-                  r.max_error_R_psi_rad, r.max_error_R_V_m_s, r.max_error_H,
-                  r.runs ? static_cast<double>(r.steps) / r.runs : 0.0, r.wall_s,
-                  rep.recommended_rtol && *rep.recommended_rtol == r.rtol ? "  <- recommended" : "");
+    const double runs = r.runs ? static_cast<double>(r.runs) : 1.0;
+    std::snprintf(line, sizeof line,
+                  "%-14s %8.0e %6ld %9ld %9.2f %7ld %11.2e %11.2e %10.2e %10.0f %9.2f %9.0f %8.1f%s\n",
+                  RestartCandidateText(r.restart).c_str(), r.rtol, r.runs, r.identical,
+                  100 * r.IdenticalShare(), r.status_differs, r.max_error_R_psi_rad, r.max_error_R_V_m_s,
+                  r.max_error_H, static_cast<double>(r.steps) / runs,
+                  static_cast<double>(r.nonlinear_conv_failures) / runs,
+                  static_cast<double>(r.continuations) / runs, r.wall_s,
+                  rep.Recommended(r) ? "  <- recommended" : "");
     s += line;
   }
   s += MismatchText(rep, "");
@@ -405,18 +482,21 @@ std::string ToleranceTable(const ToleranceStudyReport& rep) {
 }
 
 std::string ToleranceCsv(const ToleranceStudyReport& rep) {
-  std::string s = "rtol,reference_rtol,runs,identical,identical_share,status_differs,max_error_R_psi_rad,"
-                  "max_error_R_V_m_s,max_error_H,steps,wall_s";
+  std::string s = "restart,rtol,reference_rtol,runs,identical,identical_share,status_differs,"
+                  "max_error_R_psi_rad,max_error_R_V_m_s,max_error_H,steps,nonlinear_conv_failures,"
+                  "error_test_failures,continuations,wall_s";
   for (const std::string& c : rep.alarm_columns) s += ",identical_" + c;
   s += ",recommended\n";
   char b[512];
   for (const ToleranceRow& r : rep.rows) {
-    std::snprintf(b, sizeof b, "%.6g,%.6g,%ld,%ld,%.6f,%ld,%.6e,%.6e,%.6e,%ld,%.6g", r.rtol,
-                  rep.options.reference_rtol, r.runs, r.identical, r.IdenticalShare(), r.status_differs,
-                  r.max_error_R_psi_rad, r.max_error_R_V_m_s, r.max_error_H, r.steps, r.wall_s);
+    std::snprintf(b, sizeof b, "%s,%.6g,%.6g,%ld,%ld,%.6f,%ld,%.6e,%.6e,%.6e,%ld,%ld,%ld,%ld,%.6g",
+                  RestartCandidateText(r.restart).c_str(), r.rtol, rep.options.reference_rtol, r.runs,
+                  r.identical, r.IdenticalShare(), r.status_differs, r.max_error_R_psi_rad,
+                  r.max_error_R_V_m_s, r.max_error_H, r.steps, r.nonlinear_conv_failures,
+                  r.error_test_failures, r.continuations, r.wall_s);
     s += b;
     for (long n : r.identical_per_column) s += "," + std::to_string(n);
-    s += rep.recommended_rtol && *rep.recommended_rtol == r.rtol ? ",1\n" : ",0\n";
+    s += rep.Recommended(r) ? ",1\n" : ",0\n";
   }
   return s;
 }
@@ -425,28 +505,36 @@ std::string ToleranceReadmeSection(const ToleranceStudyReport& rep) {
   std::string s = std::string(kToleranceSectionBegin) + "\n";
   s += "## Tolerance chosen by detection (`tolerance.csv`)\n\n";
   s += "```sh\n./build/roverhm bench --tolerance          # writes tolerance.csv and this section\n```\n\n";
-  s += "Each run of the ensemble is integrated at the reference tolerance and at every candidate "
-       "rtol (same seed, so the same sensor noise). A run counts as identical when every alarm "
+  s += "Each run of the ensemble is integrated at the reference tolerance (restarting at every "
+       "sample) and, with each restart policy (`integrator.restart`; `on-jump:B` is `on-jump` "
+       "with `restart_jump_bound` B), at every candidate rtol (same seed, so the same sensor "
+       "noise). A run counts as identical when every alarm "
        "column (each `alarm_*` and `static_alarm_*` column of the monitor block, scored where "
        "`monitor_active` is 1) has its first alarm at the same sample as the reference, and the "
        "run ends the same way. Errors are the largest differences from the reference over all "
        "samples of all runs.\n\n";
   s += Setup(rep) + ". Alarm columns: ";
   for (size_t i = 0; i < rep.alarm_columns.size(); ++i) s += (i ? ", `" : "`") + rep.alarm_columns[i] + "`";
-  s += ".\n\n| rtol | identical first alarms | share | R_ψ error [rad] | R_V error [m/s] | H error | steps / run |\n"
-       "|---|---|---|---|---|---|---|\n";
-  char b[256];
+  s += ".\n\n| restart | rtol | identical first alarms | share | R_ψ error [rad] | R_V error [m/s] | "
+       "H error | steps / run | Newton failures / run | samples continued / run | wall / run [s] |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  char b[320];
   for (const ToleranceRow& r : rep.rows) {
-    const bool rec = rep.recommended_rtol && *rep.recommended_rtol == r.rtol;
-    std::snprintf(b, sizeof b, "| %s%.0e%s | %ld / %ld | %.2f %% | %.2e | %.2e | %.2e | %.0f |\n",
-                  rec ? "**" : "", r.rtol, rec ? "**" : "", r.identical, r.runs, 100 * r.IdenticalShare(),
-                  r.max_error_R_psi_rad, r.max_error_R_V_m_s, r.max_error_H,
-                  r.runs ? static_cast<double>(r.steps) / r.runs : 0.0);
+    const bool rec = rep.Recommended(r);
+    const double runs = r.runs ? static_cast<double>(r.runs) : 1.0;
+    std::snprintf(b, sizeof b,
+                  "| %s | %s%.0e%s | %ld / %ld | %.2f %% | %.2e | %.2e | %.2e | %.0f | %.2f | %.0f | %.3f |\n",
+                  RestartCandidateText(r.restart).c_str(), rec ? "**" : "", r.rtol, rec ? "**" : "",
+                  r.identical, r.runs, 100 * r.IdenticalShare(), r.max_error_R_psi_rad,
+                  r.max_error_R_V_m_s, r.max_error_H, static_cast<double>(r.steps) / runs,
+                  static_cast<double>(r.nonlinear_conv_failures) / runs,
+                  static_cast<double>(r.continuations) / runs, r.wall_s / runs);
     s += b;
   }
   if (!rep.mismatches.empty()) s += "\nFirst alarms that moved:\n\n" + MismatchText(rep, "- ");
-  s += "\nRule: " + RuleText(rep.rule) + ". Result: **" + RecommendationText(rep) +
-       "**. The study does not change the default (`integrator.rtol`); that is a separate commit.\n\n";
+  s += "\nRule, per restart policy: " + RuleText(rep.rule) + ". Result: **" + RecommendationText(rep) +
+       "**. The study does not change the defaults (`integrator.rtol`, `integrator.restart`); that "
+       "is a separate commit.\n\n";
   s += Cost(rep) + ".\n" + kToleranceSectionEnd + "\n";
   return s;
 }

@@ -1,11 +1,11 @@
-// Tolerance study of `roverhm bench --tolerance`: which CVODE relative tolerance does
-// detection need?
+// Tolerance study of `roverhm bench --tolerance`: which CVODE relative tolerance, and which
+// restart policy of the hybrid driver (integrators/hybrid_driver.h), does detection need?
 //
 // An ensemble of Monte Carlo missions (every fault type × both missions, onsets, magnitudes,
 // wheels, start poses and sensor noise sampled per run through the study machinery of
-// studies/montecarlo) is run once at the reference tolerance rtol_ref = 1e-8 and once at each
-// candidate rtol, everything else equal (same seed, so the same noise realisation). For each
-// candidate:
+// studies/montecarlo) is run once at the reference tolerance rtol_ref = 1e-8, restarting at
+// every sample, and once per candidate: each restart policy at each candidate rtol, everything
+// else equal (same seed, so the same noise realisation). For each candidate:
 //
 //   identical share = #{runs j : k_c(j, a) = k_ref(j, a) for every alarm column a} / #runs
 //
@@ -21,8 +21,9 @@
 //   e_H     = max_j max_k |H_c(j,k) − H_ref(j,k)|                 [–]
 // over every sample k both runs recorded (a NaN against a number counts as an infinite error).
 //
-// The rule (RecommendRtol): the loosest candidate with identical share ≥ 99.5 % and e_H ≤ 1e-3.
-// The study reports it; it never changes the default (RunConfig::DefaultMissionIntegratorOptions).
+// The rule (RecommendRtol), per restart policy: the loosest candidate rtol with identical share
+// ≥ 99.5 % and e_H ≤ 1e-3. The study reports it; it never changes the defaults
+// (RunConfig::DefaultMissionIntegratorOptions, RunConfig::restart).
 #pragma once
 
 #include <cmath>
@@ -34,11 +35,15 @@
 #include "core/faults/fault.h"
 #include "core/sim/mission.h"
 #include "core/sim/time_series.h"
+#include "integrators/hybrid_driver.h"
 
 namespace roverhm {
 
 struct ToleranceStudyOptions {
   std::vector<double> rtols = {1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 1e-6};  // candidates, each > 0
+  // Restart policies, each run at every candidate rtol (the reference restarts at every sample).
+  std::vector<RestartOptions> restarts = {RestartOptions{},
+                                          RestartOptions{RestartPolicy::kOnJump, RestartOptions{}.jump_bound}};
   double reference_rtol = 1e-8;
   // Absolute-tolerance scale of the reference run (RunConfig::atol_scale); 0 = the
   // candidates' (the default configuration's), so that only rtol differs.
@@ -58,8 +63,14 @@ struct ToleranceStudyOptions {
   void Validate() const;      // throws std::invalid_argument naming the field
 };
 
-// One row of the table: a candidate rtol against the reference.
+// "every-sample", "on-jump" (the default bound), "on-jump:B" (bound B): a candidate policy as
+// `bench --tolerance --restarts` spells it, and back. Parse throws std::invalid_argument.
+RestartOptions ParseRestartCandidate(const std::string& text);
+std::string RestartCandidateText(const RestartOptions& r);
+
+// One row of the table: a candidate (restart policy, rtol) against the reference.
 struct ToleranceRow {
+  RestartOptions restart;
   double rtol = 0.0;
   long runs = 0;                 // runs compared
   long identical = 0;            // runs whose every alarm column has the reference's first alarm
@@ -67,6 +78,9 @@ struct ToleranceRow {
   std::vector<long> identical_per_column;  // per ToleranceStudyReport::alarm_columns
   double max_error_R_psi_rad = 0.0, max_error_R_V_m_s = 0.0, max_error_H = 0.0;
   long steps = 0;                // CVODE steps, summed over the runs
+  long nonlinear_conv_failures = 0;  // Newton convergence failures, summed over the runs
+  long error_test_failures = 0;      // summed over the runs
+  long continuations = 0;            // samples integrated across without a restart (on-jump)
   double wall_s = 0.0;           // integration wall time, summed over the runs
   double IdenticalShare() const { return runs > 0 ? static_cast<double>(identical) / runs : 0.0; }
 };
@@ -76,8 +90,9 @@ struct ToleranceRule {
   double max_health_error = 1e-3;
 };
 
-// The loosest (largest) rtol among `rows` with IdenticalShare() ≥ rule.min_identical_share and
-// max_error_H ≤ rule.max_health_error (a NaN error fails); nullopt when none qualifies.
+// The loosest (largest) rtol among `rows` (of one restart policy) with IdenticalShare() ≥
+// rule.min_identical_share and max_error_H ≤ rule.max_health_error (a NaN error fails); nullopt
+// when none qualifies.
 std::optional<double> RecommendRtol(const std::vector<ToleranceRow>& rows,
                                     const ToleranceRule& rule = {});
 
@@ -91,6 +106,7 @@ std::vector<long> FirstAlarmSamples(const TimeSeries& series,
 // A run whose first alarm in one column differs from the reference's (or that ended differently:
 // column "status").
 struct ToleranceMismatch {
+  RestartOptions restart;
   double rtol = 0.0;
   uint64_t run_index = 0;
   std::string group;
@@ -102,22 +118,26 @@ struct ToleranceMismatch {
 struct ToleranceStudyReport {
   ToleranceStudyOptions options;
   std::vector<std::string> alarm_columns;  // union over the reference runs, first-seen order
-  std::vector<ToleranceRow> rows;          // in options.rtols order
+  std::vector<ToleranceRow> rows;          // per options.restarts, then options.rtols
   std::vector<ToleranceMismatch> mismatches;  // by rtol, then run
   long runs = 0;
   long reference_not_to_end = 0;   // reference runs that did not run to their end (still compared)
   double reference_steps = 0, reference_wall_s = 0;  // summed over the runs
   double wall_s = 0.0;             // the whole study (all tolerances, all threads)
   ToleranceRule rule;
-  std::optional<double> recommended_rtol;
+  std::vector<std::optional<double>> recommended_rtol;  // per options.restarts
+  // The rows of restart policy `i` (index into options.restarts), in options.rtols order.
+  std::vector<ToleranceRow> RowsOf(size_t i) const;
+  bool Recommended(const ToleranceRow& row) const;  // the row is its policy's recommendation
 };
 
 ToleranceStudyReport RunToleranceStudy(const ToleranceStudyOptions& options);
 
-// The printed table (one line per candidate) and the recommendation.
+// The printed table (one line per candidate) and the recommendation per policy.
 std::string ToleranceTable(const ToleranceStudyReport& report);
-// One row per candidate: rtol, runs, identical, share, status_differs, the three errors, steps,
-// wall, then identical_<column> per alarm column, then recommended (0/1).
+// One row per candidate: restart, rtol, runs, identical, share, status_differs, the three
+// errors, steps, Newton and error-test failures, continuations, wall, then
+// identical_<column> per alarm column, then recommended (0/1, within the row's policy).
 std::string ToleranceCsv(const ToleranceStudyReport& report);
 // The Markdown section of results/bench/README.md (between the markers below).
 std::string ToleranceReadmeSection(const ToleranceStudyReport& report);

@@ -74,8 +74,8 @@ void RunFlags::Register(CLI::App* cmd) {
   cmd->add_option("--observer", observer, "Observer mode: closed_loop|open_loop|none")
       ->check(CLI::IsMember({"closed_loop", "open_loop", "none"}));
   cmd->add_option("--rtol", rtol, "CVODE relative tolerance")->check(kNonEmpty)->check(CLI::PositiveNumber);
-  cmd->add_option("--linear-solver", linear_solver, "CVODE linear solver: dense|band|klu|block-dense")
-      ->check(CLI::IsMember({"dense", "band", "klu", "block-dense"}));
+  cmd->add_option("--linear-solver", linear_solver, "CVODE linear solver: dense|klu")
+      ->check(CLI::IsMember({"dense", "klu"}));
   cmd->add_option("--out", out_dir, "Output directory")->capture_default_str();
   cmd->add_flag("--force", force, "Overwrite a non-empty output directory");
   cmd->add_flag("--quiet", quiet, "No progress output");

@@ -144,7 +144,7 @@ TEST(TestSetProblem, SevenErrorTestFailuresEndOregoAtTheSpike) {
 }
 
 // The same reference reached through the other Jacobian and linear-solver paths: difference
-// quotients (dense) and the KLU and band solvers with the analytic Jacobian. Robertson and
+// quotients (dense) and the KLU solver with the analytic Jacobian. Robertson and
 // HIRES at 1e-8; bound as above.
 TEST(TestSetProblem, OtherJacobianAndSolverPathsReachTheReference) {
   constexpr double kRtol = 1e-8;
@@ -158,7 +158,6 @@ TEST(TestSetProblem, OtherJacobianAndSolverPathsReachTheReference) {
        {PathCase{"robertson", LinearSolverKind::kDense, JacobianKind::kDifferenceQuotient, 1.5e-6},
         PathCase{"hires", LinearSolverKind::kDense, JacobianKind::kDifferenceQuotient, 2e-6},
         PathCase{"hires", LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic, 2e-6},
-        PathCase{"hires", LinearSolverKind::kBand, JacobianKind::kAnalytic, 2e-6},
         PathCase{"robertson", LinearSolverKind::kSparseKlu, JacobianKind::kDifferenceQuotient,
                  1.5e-6}}) {
     const AccuracyRun run =

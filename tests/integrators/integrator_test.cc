@@ -96,6 +96,24 @@ TEST_P(IntegratorSuite, FindsFallingRootOnly) {
   EXPECT_NEAR(r.t, 5 * M_PI / 4, 1e-6);
 }
 
+// Continuing across an input change that did not happen (the right-hand side is the same)
+// must be invisible to the solution: same accuracy as one long AdvanceTo, counted as a
+// continuation and not a restart; the step size proposed for the next step is positive.
+TEST_P(IntegratorSuite, ContinueAfterInputChangeKeepsTheSolution) {
+  DampedRotation sys;
+  auto integ = MakeIntegrator(sys, Options());
+  integ->Reset(0.0, DampedRotation::Exact(0.0));
+  for (double t : {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7}) {
+    ASSERT_EQ(integ->AdvanceTo(t).status, AdvanceStatus::kReachedStop);
+    EXPECT_GT(integ->NextStepSize(), 0.0);
+    integ->ContinueAfterInputChange();
+  }
+  // 1e-7 as in MatchesClosedFormAndStopsExactly.
+  EXPECT_NEAR((integ->state() - DampedRotation::Exact(0.7)).norm(), 0.0, 1e-7);
+  EXPECT_EQ(integ->cumulative_stats().continuations, 7);
+  EXPECT_EQ(integ->cumulative_stats().restarts, 0);
+}
+
 TEST_P(IntegratorSuite, CumulativeStatsSurviveReset) {
   DampedRotation sys;
   auto integ = MakeIntegrator(sys, Options());
@@ -134,19 +152,19 @@ TEST(IntegratorStats, DifferenceSubtractsEveryCounter) {
   IntegratorStats a, b;
   long* fa[] = {&a.steps, &a.rhs_evals, &a.rhs_evals_jacobian, &a.jac_evals, &a.linear_setups,
                 &a.error_test_failures, &a.nonlinear_iterations, &a.nonlinear_conv_failures,
-                &a.root_evals, &a.restarts};
+                &a.root_evals, &a.restarts, &a.continuations};
   long* fb[] = {&b.steps, &b.rhs_evals, &b.rhs_evals_jacobian, &b.jac_evals, &b.linear_setups,
                 &b.error_test_failures, &b.nonlinear_iterations, &b.nonlinear_conv_failures,
-                &b.root_evals, &b.restarts};
-  for (int i = 0; i < 10; ++i) {
+                &b.root_evals, &b.restarts, &b.continuations};
+  for (int i = 0; i < 11; ++i) {
     *fa[i] = 100 + 7 * i;
     *fb[i] = 3 + i;
   }
   const IntegratorStats d = a - b;
   const long* fd[] = {&d.steps, &d.rhs_evals, &d.rhs_evals_jacobian, &d.jac_evals, &d.linear_setups,
                       &d.error_test_failures, &d.nonlinear_iterations, &d.nonlinear_conv_failures,
-                      &d.root_evals, &d.restarts};
-  for (int i = 0; i < 10; ++i) EXPECT_EQ(*fd[i], 97 + 6 * i) << "counter " << i;
+                      &d.root_evals, &d.restarts, &d.continuations};
+  for (int i = 0; i < 11; ++i) EXPECT_EQ(*fd[i], 97 + 6 * i) << "counter " << i;
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -154,11 +172,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         Config{"cvode_dense_analytic", IntegrationMethod::kCvodeBdf, LinearSolverKind::kDense, JacobianKind::kAnalytic},
         Config{"cvode_dense_dq", IntegrationMethod::kCvodeBdf, LinearSolverKind::kDense, JacobianKind::kDifferenceQuotient},
-        Config{"cvode_band_analytic", IntegrationMethod::kCvodeBdf, LinearSolverKind::kBand, JacobianKind::kAnalytic},
-        Config{"cvode_band_dq", IntegrationMethod::kCvodeBdf, LinearSolverKind::kBand, JacobianKind::kDifferenceQuotient},
         Config{"cvode_klu_analytic", IntegrationMethod::kCvodeBdf, LinearSolverKind::kSparseKlu, JacobianKind::kAnalytic},
         Config{"cvode_klu_dq", IntegrationMethod::kCvodeBdf, LinearSolverKind::kSparseKlu, JacobianKind::kDifferenceQuotient},
-        Config{"cvode_block_dense_analytic", IntegrationMethod::kCvodeBdf, LinearSolverKind::kBlockDense, JacobianKind::kAnalytic},
         Config{"dormand_prince", IntegrationMethod::kDormandPrince, LinearSolverKind::kDense, JacobianKind::kAuto},
         Config{"rk4", IntegrationMethod::kRk4, LinearSolverKind::kDense, JacobianKind::kAuto}),
     [](const ::testing::TestParamInfo<Config>& tpi) { return std::string(tpi.param.name); });
@@ -285,7 +300,7 @@ TEST(IntegratorOptions, ParsersListAllowedValues) {
   } catch (const std::invalid_argument& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("--linear-solver"), std::string::npos);
-    EXPECT_NE(m.find("dense|band|klu|block-dense"), std::string::npos) << m;
+    EXPECT_NE(m.find("dense|klu"), std::string::npos) << m;
   }
 }
 

@@ -52,7 +52,7 @@ TEST(RunConfigFile, OutOfRangeValueNamesTheFieldAndRange) {
   EXPECT_NE(e.find("cfg.yaml:3"), std::string::npos) << e;
   EXPECT_NE(e.find("sigma_accel"), std::string::npos) << e;
   const std::string e2 = ConfigError("integrator:\n  linear_solver: lapack\n");
-  EXPECT_NE(e2.find("dense|band|klu|block-dense"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("dense|klu"), std::string::npos) << e2;
   const std::string e3 = ConfigError("faults:\n  - {type: gyro-ofset, onset_s: 5}\n");
   EXPECT_NE(e3.find("faults[0]"), std::string::npos) << e3;
   EXPECT_NE(e3.find("gyro-offset"), std::string::npos) << e3;

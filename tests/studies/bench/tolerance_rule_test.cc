@@ -4,7 +4,8 @@
 //     health-error bounds, at and around the bounds, whatever the row order;
 //   * AlarmColumns finds every alarm_* / static_alarm_* column of the monitor block from the
 //     schema (no list of names here), and FirstAlarmSamples scores only active samples;
-//   * the README section is replaced in place, or appended.
+//   * the README section is replaced in place, or appended;
+//   * restart-policy candidates ("on-jump:10") parse, print back and refuse bad spellings.
 #include "studies/bench/tolerance_study.h"
 
 #include <algorithm>
@@ -133,6 +134,19 @@ TEST(BenchToleranceReadme, SectionReplacedInPlaceOrAppended) {
   EXPECT_EQ(ReplaceToleranceSection(once, b), once);
 }
 
+TEST(BenchToleranceRestarts, CandidatesParseAndPrintBack) {
+  EXPECT_EQ(ParseRestartCandidate("every-sample").policy, RestartPolicy::kEverySample);
+  const RestartOptions d = ParseRestartCandidate("on-jump");
+  EXPECT_EQ(d.policy, RestartPolicy::kOnJump);
+  EXPECT_EQ(d.jump_bound, RestartOptions{}.jump_bound);
+  const RestartOptions b = ParseRestartCandidate("on-jump:10");
+  EXPECT_EQ(b.jump_bound, 10.0);
+  EXPECT_EQ(RestartCandidateText(b), "on-jump:10");
+  EXPECT_EQ(RestartCandidateText(RestartOptions{}), "every-sample");
+  for (const char* bad : {"never", "on-jump:", "on-jump:x", "on-jump:-1", "every-sample:3", "on-jump:1e9x"})
+    EXPECT_THROW(ParseRestartCandidate(bad), std::invalid_argument) << bad;
+}
+
 TEST(BenchToleranceOptions, ValidateNamesTheField) {
   ToleranceStudyOptions o;
   EXPECT_NO_THROW(o.Validate());
@@ -146,6 +160,9 @@ TEST(BenchToleranceOptions, ValidateNamesTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("rtols"), std::string::npos) << e.what();
   }
+  o = ToleranceStudyOptions{};
+  o.restarts.clear();
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
 }
 
 }  // namespace

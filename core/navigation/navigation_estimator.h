@@ -39,8 +39,8 @@ NavigationMode ParseNavigationMode(const std::string& text, const std::string& c
 const char* ToString(NavigationMode mode);
 
 struct NavigationParams {
-  // filtered (default): the estimator above (docs/model.md §3.1) — half the CVODE steps of raw,
-  // and 8× less effort noise (the heading PID no longer amplifies raw heading noise); raw: the
+  // filtered (default): the estimator above (docs/model.md §3.1) — fewer CVODE steps than raw
+  // (results/bench/README.md), and 8× less effort noise (the heading PID no longer amplifies raw heading noise); raw: the
   // controllers read the samples, as the paper wires them.
   NavigationMode mode = NavigationMode::kFiltered;
   // Crossover of the heading filter, rad/s, > 0. Default: the minimiser of the stationary

@@ -1,5 +1,6 @@
-// RoverModel: analytic Jacobian vs finite differences, static load sharing of the rocker-bogie,
-// instantaneous power balance, output flags and root functions.
+// RoverModel: analytic Jacobian vs finite differences, the input jump vs the right-hand side,
+// static load sharing of the rocker-bogie, instantaneous power balance, output flags and root
+// functions.
 #include "core/plant/rover_model.h"
 
 #include <gtest/gtest.h>
@@ -133,6 +134,44 @@ TEST(RoverModelJacobian, MatchesCentralDifferencesOnFlatSlopedAndCurvedTerrain) 
       model->CalcDerivatives(in, c.faults, x, f1, ws);
       model->CalcDerivativesAndJacobian(in, c.faults, x, f2, J2, ws);
       EXPECT_LE((f1 - f2).cwiseAbs().maxCoeff(), 1e-12 * std::max(1.0, f1.cwiseAbs().maxCoeff()));
+    }
+  }
+}
+
+// CalcInputJump is f(x; to) − f(x; from) at random driving states, nominal and with a failed
+// (locked) and a degraded motor: the voltages enter only the currents' rows, linearly. The
+// difference of two evaluations carries the rounding of the rows' other terms (R i, s Ke ω):
+// 1e-12 relative to |f| is a few thousand ulps; every other row must agree exactly.
+TEST(RoverModelInputJump, IsTheRightHandSideDifference) {
+  const auto model = MakeModel(Flat());
+  Uniform rnd(7);
+  PlantFaultState faulty = PlantFaultState::FailedMotor(Wheel::kMiddleLeft);
+  faulty.motor_torque_scale[Index(Wheel::kRearRight)] = 0.4;
+  for (const PlantFaultState& faults : {PlantFaultState{}, faulty}) {
+    for (int trial = 0; trial < 5; ++trial) {
+      const Vec x = RandomState(*model, rnd, rnd(-1, 1), rnd(-1, 1), rnd(-3, 3), false);
+      RoverInputs from, to;
+      for (int i = 0; i < kWheelCount; ++i) {
+        from.motor_voltage_V[i] = rnd(-12, 12);
+        to.motor_voltage_V[i] = from.motor_voltage_V[i] + rnd(-0.5, 0.5);
+      }
+      RoverWorkspace ws;
+      Vec f_from(24), f_to(24), jump = Vec::Constant(24, 1e300);
+      model->CalcDerivatives(from, faults, x, f_from, ws);
+      model->CalcDerivatives(to, faults, x, f_to, ws);
+      model->CalcInputJump(from, to, jump);
+      for (int k = 0; k < 24; ++k) {
+        bool current = false;
+        for (int i = 0; i < kWheelCount; ++i) current = current || k == RoverState::MotorCurrent(i);
+        if (current) {
+          EXPECT_NEAR(jump(k), f_to(k) - f_from(k), 1e-12 * (1 + std::abs(f_to(k)) + std::abs(f_from(k))))
+              << "state " << k << ", trial " << trial;
+        } else {
+          EXPECT_EQ(f_to(k), f_from(k)) << "state " << k << " sees the voltages";
+          EXPECT_EQ(jump(k), 0.0) << "state " << k;
+        }
+      }
+      EXPECT_GT(jump.cwiseAbs().maxCoeff(), 0.0);
     }
   }
 }

@@ -1,6 +1,7 @@
 // MissionSystem as a recorder and a stopper: its series has exactly the schema's columns for
 // the blocks present, every schema signal is written, and each root witness stops the run
-// with its RunStatus. One sample on flat ground, no integration.
+// with its RunStatus; and the held-input jump it reports is its right-hand side's. A few
+// samples on flat ground, no integration.
 #include "core/sim/mission_system.h"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <cmath>
 
 #include "terrain/analytic_terrain.h"
+#include "tests/core/sim/held_input_jump_check.h"
 
 namespace roverhm {
 namespace {
@@ -98,6 +100,22 @@ TEST(MissionSystemRoots, EachRootStopsWithItsStatus) {
     ASSERT_TRUE(sys->outcome().stop_status.has_value()) << c.root;
     EXPECT_EQ(*sys->outcome().stop_status, c.status) << c.root;
     EXPECT_EQ(sys->outcome().stop_reason.rfind(c.who, 0), 0u) << sys->outcome().stop_reason;
+  }
+}
+
+// The controllers move the held voltages from the first samples on (their integrators start at
+// rest), so both rovers' current rows and the monitor filters' rows jump.
+TEST(MissionSystemHeldInputs, JumpIsTheRightHandSideDifference) {
+  const Fixture f;
+  for (const auto& [mode, monitor] :
+       {std::pair{ObserverMode::kClosedLoop, true}, std::pair{ObserverMode::kNone, false}}) {
+    auto sys = f.Make(mode, monitor);
+    Eigen::VectorXd x = sys->InitialState();
+    sys->OnSample(0, 0.0, x);
+    double largest = 0.0;
+    for (long k = 1; k <= 3; ++k)
+      largest = std::max(largest, ExpectHeldInputJumpIsTheRhsDifference(*sys, k, k * 0.02, x));
+    EXPECT_GT(largest, 0.0) << ToString(mode) << ": the held inputs never moved";
   }
 }
 

@@ -16,21 +16,24 @@
 // Δf = f(x; u_k) − f(x; u_{k−1}) (HybridSystem::CalcHeldInputJump) while x stays continuous:
 // the solution has a kink, x(t_k + s) = p(t_k + s) + s·Δf + O(s²), where p continues the
 // smooth solution the integrator's history describes.
-//   * every-sample: Reset at every sample, event and root (CVodeReInit: BDF order 1, a fresh
-//     step estimate and Jacobian). Always correct; the restart is most of the cost (docs/
-//     numerics.md §2).
+//   * every-sample: Reset at every sample (CVodeReInit: BDF order 1, a fresh step estimate
+//     and Jacobian). Always correct; what it costs is docs/numerics.md §2.
 //   * on-jump: keep the history when the kink is small against the tolerance. The BDF formula
 //     of order q, x_n = Σ_{j≥1} a_j x_{n−j} + h β_q f_n (Σ a_j = 1, exact for polynomials of
 //     degree ≤ q), applied to the kink s·Δf on a history that lies before it, leaves the
-//     residual  (1 − β_q)·h·Δf  in its first step (β_q = 1, 2/3, 6/11, 12/25, 60/137 for
+//     residual (1 − β_q)·h·Δf in its first step (β_q = 1, 2/3, 6/11, 12/25, 60/137 for
 //     q = 1..5, so 1 − β_q ≤ 0.56; steps whose history straddles the kink leave less, and
-//     none from step q on). Measured in CVODE's error norm, ‖v‖_W = sqrt(mean_i (v_i w_i)²)
-//     with w_i = 1/(rtol |x_i| + atol_i), that is at most 0.56·J with
-//         J = h·‖Δf‖_W,        h = min(next step size, T_s),
-//     so for J ≤ jump_bound (default 1) the kink costs at most about half of the local error
-//     CVODE accepts in any one step, CVODE's error test sees it, and its step control takes
-//     care of the rest. A larger J would make the error test fail (and CVODE drop to order 1
-//     after three failures): a restart is the cheaper way there, and the one taken.
+//     none from step q on). For a stiff component (h|λ| > 1) the whole response to the jump
+//     is at most |Δf|/|λ| < h|Δf|. In CVODE's error norm, ‖v‖_W = sqrt(mean_i (v_i w_i)²)
+//     with w_i = 1/(rtol |x_i| + atol_i), both are bounded by
+//         J = h·‖Δf‖_W,        h = min(the integrator's next step, T_s),
+//     so for J ≤ jump_bound (default 1) the kink's error is at most the size of the local
+//     error the integrator accepts in any one step (about half of it for the non-stiff
+//     components), whether or not its error estimate sees it. Above the bound the driver
+//     restarts: accuracy there would rest on CVODE's error estimate, which is built for
+//     smooth solutions (measured on the missions, the errors grow with the bound;
+//     docs/numerics.md §2), and a large J makes the error test fail, and CVODE drop to order
+//     1 after three failures, anyway.
 //     Whatever J is, the driver restarts after an event (fault onsets jump the parameters), a
 //     root, a sample that changed x in place, and when the system cannot report Δf.
 #pragma once

@@ -1,7 +1,7 @@
 // The GDAL half of the DTM loader (terrain/dtm_loader.h) as a module loaded on first use.
 //
 // GDAL links about 110 shared libraries. Linked into the executable, the dynamic loader maps
-// and relocates all of them at every start, 60-90 ms on the development machine, while most
+// and relocates all of them at every start (docs/numerics.md §7.3 has the cost), while most
 // commands never read a DTM. So the GDAL code is built as its own module,
 // libroverhm_gdal.so (terrain/dtm_gdal_module.cc, terrain/CMakeLists.txt), and LoadDtm and
 // ExportGeoTiff dlopen it the first time they are called. The module is looked for in the

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -61,10 +62,13 @@ size_t PlottablePoints(const Series& s, const Panel& p) {
   return n;
 }
 
+// The shortest text that reads back as exactly v (std::to_chars without a precision), as
+// %.17g did with more digits and snprintf's format parsing, which dominated the cost of a
+// plot with a terrain raster (docs/numerics.md §7.3).
 std::string FormatDouble(double v) {
   char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", v);
-  return buffer;
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, r.ptr);
 }
 
 bool HasRaster(const Panel& p) {

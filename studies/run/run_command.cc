@@ -97,9 +97,9 @@ void Report(const RunResult& r, const RunConfig& config, const std::string& out)
   }
   const IntegratorStats& s = r.report.stats;
   std::printf("solver: %ld steps, %ld RHS (+%ld for Jacobians), %ld Jacobians, %ld restarts, "
-              "%.3f s wall (%.0fx real time)\n",
-              s.steps, s.rhs_evals, s.rhs_evals_jacobian, s.jac_evals, s.restarts, r.report.wall_s,
-              r.report.wall_s > 0 ? r.report.t_end_s / r.report.wall_s : 0.0);
+              "%ld samples continued, %.3f s wall (%.0fx real time)\n",
+              s.steps, s.rhs_evals, s.rhs_evals_jacobian, s.jac_evals, s.restarts, s.continuations,
+              r.report.wall_s, r.report.wall_s > 0 ? r.report.t_end_s / r.report.wall_s : 0.0);
   std::printf("wrote %s/timeseries.csv and %s/summary.json\n", out.c_str(), out.c_str());
 }
 

@@ -66,6 +66,7 @@ nlohmann::json SummaryJson(const RunResult& r, const RunConfig& c) {
   j["solver"]["error_test_failures"] = s.error_test_failures;
   j["solver"]["nonlinear_conv_failures"] = s.nonlinear_conv_failures;
   j["solver"]["restarts"] = s.restarts;
+  j["solver"]["continuations"] = s.continuations;
   j["solver"]["samples"] = r.report.samples;
   j["solver"]["wall_s"] = r.report.wall_s;
   j["solver"]["simulated_s"] = r.report.t_end_s;

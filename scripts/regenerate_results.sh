@@ -3,7 +3,7 @@
 # dependency order, with the commands each results/*/README.md gives. Run it after a change that
 # alters the simulations, the reports or the figures, then read each README against the new
 # numbers. It needs the Release build (bash scripts/main.sh builds it). On the 2-core
-# development machine it takes about 45 minutes (plus 10-25 for bench --tolerance and ~10-20
+# development machine it takes about 45 minutes (plus 20-45 for bench --tolerance and ~10-20
 # for detectability); `--only NAME[,NAME...]` runs a subset: paper, accuracy, calibration,
 # tuning, identification, monitor, montecarlo, detectability, bench.
 set -euo pipefail
@@ -65,6 +65,6 @@ fi
 if want bench; then
   step bench
   "$R" bench --repeat 5
-  "$R" bench --tolerance   # tolerance.csv and its README section (10-25 min)
+  "$R" bench --tolerance   # tolerance.csv and its README section, both restart policies (20-45 min)
 fi
 step done

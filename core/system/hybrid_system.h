@@ -48,7 +48,9 @@ class HybridSystem : public OdeSystem {
   //     jump = f(t_k, x_k; u_k) − f(t_k, x_k; u_{k−1})      (dim StateSize(), units of ẋ),
   // the derivative the integrator's history does not know about. The driver weighs it with
   // the integrator's tolerances to decide whether to restart (hybrid_driver.h). Returns false
-  // when the system cannot say (the default): the driver then restarts at every sample.
+  // when the system cannot say (the default): the driver then restarts at every sample. A
+  // system that returns true must keep its root functions independent of the held inputs
+  // (the integrator keeps their last values across a sample it does not restart at).
   virtual bool CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> /*jump*/) const { return false; }
 
   // Scheduled event `index` (into EventTimes()) at time t.

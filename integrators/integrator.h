@@ -2,7 +2,7 @@
 //
 // Two families sit behind this one interface:
 //   * kCvodeBdf — SUNDIALS CVODE, variable-order BDF (1..5) with Newton iteration and a
-//     dense, band or KLU-sparse direct linear solver; the stiff workhorse.
+//     dense or KLU-sparse direct linear solver; the stiff workhorse.
 //   * kDormandPrince — adaptive explicit Runge–Kutta 5(4) with the Hairer–Wanner error norm,
 //     and kRk4 — classical fixed-step RK4; non-stiff references for cross-checks and benchmarks.
 //
@@ -24,7 +24,7 @@
 namespace roverhm {
 
 enum class IntegrationMethod { kCvodeBdf, kDormandPrince, kRk4 };
-enum class LinearSolverKind { kDense, kBand, kSparseKlu, kBlockDense };
+enum class LinearSolverKind { kDense, kSparseKlu };
 // kAuto: the system's analytic Jacobian when it has one for the chosen solver, else
 // difference quotients. kAnalytic: required (error if the system has none).
 enum class JacobianKind { kAuto, kAnalytic, kDifferenceQuotient };
@@ -32,9 +32,7 @@ enum class JacobianKind { kAuto, kAnalytic, kDifferenceQuotient };
 const char* ToString(IntegrationMethod m);
 const char* ToString(LinearSolverKind k);
 const char* ToString(JacobianKind k);
-// kBlockDense: dense storage, LU of each diagonal block of the Jacobian pattern
-// (integrators/block_dense_solver.h).
-// Parse "cvode-bdf|dormand-prince|rk4", "dense|band|klu|block-dense", "auto|analytic|dq"; throw
+// Parse "cvode-bdf|dormand-prince|rk4", "dense|klu", "auto|analytic|dq"; throw
 // std::invalid_argument naming `option` and the allowed values otherwise.
 IntegrationMethod ParseIntegrationMethod(const std::string& s, const std::string& option);
 LinearSolverKind ParseLinearSolverKind(const std::string& s, const std::string& option);
@@ -64,7 +62,6 @@ struct IntegratorOptions {
   bool reuse_jacobian_across_resets = false;
   LinearSolverKind linear_solver = LinearSolverKind::kDense;
   JacobianKind jacobian = JacobianKind::kAuto;
-  int band_upper = -1, band_lower = -1;  // band widths; -1 = derived from JacobianPattern()
   double fixed_step_s = 1e-3;         // kRk4 only: step, > 0 (shortened to land on t_stop)
 
   // Throws std::invalid_argument naming the offending option, its value and what is allowed.
@@ -84,6 +81,7 @@ struct IntegratorStats {
   long nonlinear_conv_failures = 0;
   long root_evals = 0;
   long restarts = 0;             // Reset() calls after the first initialisation
+  long continuations = 0;        // ContinueAfterInputChange() calls (history kept across a sample)
   IntegratorStats& operator+=(const IntegratorStats& o);
   // Counters accumulated between two readings: later - earlier, field by field.
   friend IntegratorStats operator-(IntegratorStats later, const IntegratorStats& earlier);
@@ -108,8 +106,17 @@ class Integrator {
   virtual ~Integrator() = default;
   // (Re)start at (t0, x0): order 1, fresh step-size estimate, new Jacobian.
   virtual void Reset(double t0, const Eigen::Ref<const Eigen::VectorXd>& x0) = 0;
+  // Continue from (time(), state()) after the right-hand side changed there through held
+  // inputs, the state itself untouched, keeping what the method has learnt: CVODE keeps its
+  // BDF history (order, step size, Nordsieck array, Jacobian) and lets its error control
+  // absorb the change (integrators/hybrid_driver.h says when that is accurate); the explicit
+  // methods keep their step size and re-evaluate the derivative at the current point.
+  virtual void ContinueAfterInputChange() = 0;
   // Integrate from time() to exactly t_stop (> time()), or to a root, or until failure.
   virtual AdvanceResult AdvanceTo(double t_stop) = 0;
+  // The step size the method will attempt next (0 before the first AdvanceTo after a Reset;
+  // the fixed step for rk4).
+  virtual double NextStepSize() const = 0;
   virtual double time() const = 0;
   virtual const Eigen::VectorXd& state() const = 0;
   virtual const IntegratorStats& cumulative_stats() const = 0;

@@ -20,6 +20,7 @@ ObserverMonitorBlock::ObserverMonitorBlock(std::shared_ptr<const RoverModel> mod
     size_ += m;
     monitor_jacobian_ = Eigen::MatrixXd::Zero(m, m);
     monitor_->CalcJacobian(monitor_jacobian_);
+    monitor_rate_before_ = monitor_jump_ = Eigen::VectorXd::Zero(m);
   }
 }
 
@@ -90,9 +91,17 @@ void ObserverMonitorBlock::SampleMonitor(long k, double t, Eigen::Ref<Eigen::Vec
                                          const MonitoredSignals& real) {
   if (!monitor_) return;
   const MonitorInputs in = MakeMonitorInputs(real, ObserverSignals());
-  monitor_sample_ =
-      monitor_->Step(monitor_data_, k, t, x_full.segment(monitor_offset(), monitor_->StateSize()), in);
+  auto xm = x_full.segment(monitor_offset(), monitor_->StateSize());
+  monitor_->CalcDerivatives(monitor_data_, xm, monitor_rate_before_);
+  monitor_sample_ = monitor_->Step(monitor_data_, k, t, xm, in);
   monitor_inputs_ = in;
+  monitor_->CalcDerivatives(monitor_data_, xm, monitor_jump_);
+  monitor_jump_ -= monitor_rate_before_;
+}
+
+void ObserverMonitorBlock::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump_full) const {
+  observer_.CalcHeldInputJump(jump_full);
+  if (monitor_) jump_full.segment(monitor_offset(), monitor_->StateSize()) = monitor_jump_;
 }
 
 double ObserverMonitorBlock::SignalValue(Signal signal, int wheel, bool real_complete) const {

@@ -62,6 +62,8 @@ class TelemetrySystem final : public HybridSystem {
 
   double SamplePeriod() const override { return log_.period_s; }
   DiscreteOutcome OnSample(long k, double t, Eigen::Ref<Eigen::VectorXd> x) override;
+  // As MissionSystem's: the observer's voltage jump and the monitor filters'.
+  bool CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump) const override;
   DiscreteOutcome OnRoot(const std::vector<int>& roots, double t,
                          Eigen::Ref<Eigen::VectorXd> x) override;
 

@@ -12,6 +12,20 @@
 # range, 15 of each small range. --quick runs 2 per group (CI size).
 seed: 90417
 quick_runs: 2
+# The detection targets (issue 21's, judged in summary.md's Targets table on the 95 % bound: a
+# "≥ p" target on the Wilson lower bound, a "≤ p" one on the Wilson / Garwood upper bound).
+# They hold on the evaluation set; on the development set they show the generalisation gap.
+targets:
+  - {fault: none, metric: false_alarm, at_most: 0.01}
+  - {metric: false_alarms_per_hour, at_most: 0.5}
+  - {fault: gyro-offset, metric: within_1s, at_least: 0.99, magnitude_deg_at_least: 5}
+  - {fault: gyro-drift, metric: within_5s, at_least: 0.95, magnitude_deg_at_least: 0.5}
+  - {fault: motor-failure, metric: within_1s, at_least: 0.99}
+  - {fault: motor-failure, metric: wheel_isolated, at_least: 0.97}
+  - {fault: motor-degradation, metric: within_5s, at_least: 0.95, magnitude_at_least: 0.3}
+  - {fault: motor-degradation, metric: wheel_isolated, at_least: 0.90, magnitude_at_least: 0.3}
+  - {fault: friction, metric: within_5s, at_least: 0.90, magnitude_at_least: 1.0}
+  - {fault: friction, metric: wheel_isolated, at_least: 0.80, magnitude_at_least: 1.0}
 vary:
   terrain.synthetic.seed: {uniform_int: [1001, 1300]}
   terrain.synthetic.fbm_rms_m: {choice: [0.4, 0.7]}

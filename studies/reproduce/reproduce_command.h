@@ -1,7 +1,7 @@
 // `roverhm reproduce`: the paper's six runs (Swinton, McGookin & Thomson, ISPARO 2024, §VI).
 //
 // Question: on the embedded default terrain, does the health monitor reproduce the paper's
-// Figs. 3 and 4 — health drops at the onset of a 10° gyro offset (B) and of a front-left
+// Figs. 4 and 5 — health drops at the onset of a 10° gyro offset (B) and of a front-left
 // motor failure (C), B recovers and its adaptive threshold tracks the residual, C does not
 // recover, planned heading changes on the serpentine lower health?
 //

@@ -25,12 +25,12 @@ if want accuracy; then
 fi
 if want calibration; then
   step calibration
-  "$R" calibrate studies/montecarlo/paper.yaml --runs 30 --quiet --force \
+  "$R" calibrate studies/evaluation/development.yaml --runs 30 --quiet --force \
       --out results/calibration/calibration.yaml --report results/calibration
 fi
 if want tuning; then
   step tuning
-  "$R" tune studies/montecarlo/paper.yaml --runs 30 --config results/calibration/calibration.yaml \
+  "$R" tune studies/evaluation/development.yaml --runs 30 --config results/calibration/calibration.yaml \
       --max-evals 150 --quiet --force --out results/tuning/tuned.yaml --report results/tuning
 fi
 if want identification; then
@@ -54,8 +54,14 @@ if want monitor; then
 fi
 if want montecarlo; then
   step montecarlo
-  "$R" montecarlo studies/montecarlo/paper.yaml --force --quiet
-  rm -f results/montecarlo/paper/study.sqlite*
+  # The evaluation (docs/evaluation.md): the held-out set is the headline, the development set
+  # the generalisation gap beside it, each with the realistic observer and the oracle ablation.
+  for set in development evaluation; do
+    "$R" montecarlo "studies/evaluation/$set.yaml" --force --quiet --out "results/montecarlo/$set"
+    "$R" montecarlo "studies/evaluation/$set.yaml" --force --quiet --config studies/evaluation/oracle.yaml \
+        --out "results/montecarlo/$set-oracle"
+  done
+  rm -f results/montecarlo/*/study.sqlite*
 fi
 if want detectability; then
   step detectability

@@ -285,7 +285,7 @@ void Tune(TuneOptions o) {
                              {"detection_rate", JsonNumber(e.detection_rate)}, {"mean_delay_s", JsonNumber(e.mean_delay_s)},
                              {"mean_detected_delay_s", JsonNumber(e.mean_detected_delay_s)}});
   }
-  md << "\nbuilt-in defaults: the toolkit's HealthMonitorParams (the paper's values) with the study's detection "
+  md << "\nbuilt-in defaults: the toolkit's HealthMonitorParams (the toolkit's defaults, not the paper's: docs/model.md §10) with the study's detection "
         "window; start: the parameters the tuning started from (" << old_source << ").\n"
         "Both scorings count alarms on the tuned residuals only (heading or velocity; the actuator residuals "
         "are not tuned). Replay and simulation of the tuned point then differ only where CVODE's integration "

@@ -8,7 +8,7 @@
 //   3. the point at --alpha is written to tuned.yaml (a run-config overlay with `monitor:`)
 //   4. held-out confirmation: the study re-simulated with another seed (--holdout-seed, default
 //      s + 1: new noise, terrain, poses, faults) and the tuned parameters, scored from the
-//      simulated runs; the built-in defaults (the paper's values), the start parameters
+//      simulated runs; the built-in defaults (the toolkit's defaults, not the paper's: docs/model.md §10), the start parameters
 //      (--config, e.g. a calibration.yaml, or the study file's) and the tuned ones are also
 //      scored by replay of the same held-out traces, and replay and simulation of the tuned
 //      point are compared.

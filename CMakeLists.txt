@@ -16,6 +16,8 @@ option(ROVERHM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ROVERHM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(ROVERHM_WERROR "Treat compiler warnings as errors" ON)
 option(ROVERHM_FUZZ "Build the libFuzzer targets tests/fuzz/*_fuzzer.cc (clang only)" OFF)
+option(ROVERHM_ROSBAG "Read ROS 1 bags in monitor and identify (Debian librosbag-storage-dev and the message packages; without them the build configures and the reader is unavailable)" ON)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
 if(ROVERHM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -84,6 +86,9 @@ endif()
 # tests/consumer/check.sh builds a consumer against both.
 include(CMakePackageConfigHelpers)
 set(ROVERHM_LAYERS roverhm_terrain roverhm_core roverhm_integrators roverhm_mission roverhm_calibration roverhm_studies)
+if(TARGET roverhm_rosbag)  # linked by roverhm_studies (static), so it is exported with it
+  list(APPEND ROVERHM_LAYERS roverhm_rosbag)
+endif()
 install(TARGETS ${ROVERHM_LAYERS} roverhm EXPORT roverhmTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -1,6 +1,8 @@
 # Library of studies (one per subcommand) + the `roverhm` executable (main.cc).
 file(GLOB_RECURSE _study_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/studies/*.cc)
 list(FILTER _study_srcs EXCLUDE REGEX ".*/studies/main\\.cc$")
+# The ROS bag reader is its own library (below): nothing else compiles against a ROS header.
+list(FILTER _study_srcs EXCLUDE REGEX ".*/studies/rosbag/.*")
 add_library(roverhm_studies ${_study_srcs})
 add_library(roverhm::roverhm_studies ALIAS roverhm_studies)
 target_include_directories(roverhm_studies PUBLIC
@@ -26,3 +28,36 @@ if(ROVERHM_WITH_MPI)
     message(STATUS "roverhm: MPI not found; montecarlo runs on threads only")
   endif()
 endif()
+
+# ROS 1 bag reader of `monitor` and `identify` (studies/rosbag/bag_telemetry.h): librosbag_storage
+# and the message headers, isolated in roverhm_rosbag (ROS headers as private SYSTEM includes,
+# the libraries by absolute path so that the exported targets need no ROS package config).
+# Without the Debian packages the build configures all the same and the reader is reported
+# unavailable here and by the commands.
+set(ROVERHM_ROSBAG_STATUS "off (-DROVERHM_ROSBAG=OFF)")
+if(ROVERHM_ROSBAG)
+  find_package(RosbagStorage MODULE)
+  if(RosbagStorage_FOUND)
+    file(GLOB _bag_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/studies/rosbag/*.cc)
+    add_library(roverhm_rosbag ${_bag_srcs})
+    add_library(roverhm::roverhm_rosbag ALIAS roverhm_rosbag)
+    target_include_directories(roverhm_rosbag PUBLIC
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/roverhm>)
+    target_include_directories(roverhm_rosbag SYSTEM PRIVATE ${RosbagStorage_INCLUDE_DIRS})
+    target_compile_options(roverhm_rosbag PRIVATE ${ROVERHM_WARNINGS})
+    target_link_libraries(roverhm_rosbag PUBLIC roverhm_core PRIVATE ${RosbagStorage_LIBRARIES})
+    target_link_libraries(roverhm_studies PRIVATE roverhm_rosbag)
+    target_compile_definitions(roverhm_studies PRIVATE ROVERHM_WITH_ROSBAG)
+    # For the tests, which write bags with rosbag::Bag (tests/CMakeLists.txt).
+    set_target_properties(roverhm_rosbag PROPERTIES ROVERHM_ROS_INCLUDE_DIRS "${RosbagStorage_INCLUDE_DIRS}"
+                                                    ROVERHM_ROS_LIBRARIES "${RosbagStorage_LIBRARIES}")
+    set(ROVERHM_ROSBAG_STATUS "available")
+  else()
+    string(REPLACE ";" ", " _missing "${RosbagStorage_MISSING}")
+    set(ROVERHM_ROSBAG_STATUS "UNAVAILABLE: not found: ${_missing}")
+    message(WARNING "roverhm: the ROS bag reader is unavailable (monitor and identify read CSV logs only): "
+                    "not found: ${_missing}. scripts/install_deps.sh installs the Debian packages.")
+  endif()
+endif()
+message(STATUS "roverhm: ROS bag reader ${ROVERHM_ROSBAG_STATUS}")

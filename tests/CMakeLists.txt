@@ -33,7 +33,23 @@ roverhm_test(core core LABELS core LIBS roverhm_core roverhm_integrators)
 roverhm_test(integrators integrators LABELS integrators LIBS roverhm_integrators)
 roverhm_test(mission mission LABELS mission EXCLUDE runs LIBS roverhm_mission)
 roverhm_test(calibration calibration LABELS calibration LIBS roverhm_calibration)
-roverhm_test(studies studies LABELS studies EXCLUDE runs LIBS roverhm_studies)
+roverhm_test(studies studies LABELS studies EXCLUDE runs rosbag LIBS roverhm_studies)
+# The ROS bag reader (studies/rosbag), where it is built: its tests write bags with rosbag::Bag,
+# so they see the ROS headers as the reader does. Unit tests of the reader (label studies), and
+# bag-vs-CSV runs of monitor and identify with the executable (label cli, release build only).
+function(roverhm_ros_test_deps target)
+  if(NOT TARGET ${target})
+    return()
+  endif()
+  get_target_property(_ros_includes roverhm_rosbag ROVERHM_ROS_INCLUDE_DIRS)
+  get_target_property(_ros_libraries roverhm_rosbag ROVERHM_ROS_LIBRARIES)
+  target_include_directories(${target} SYSTEM PRIVATE ${_ros_includes})
+  target_link_libraries(${target} PRIVATE ${_ros_libraries})
+endfunction()
+if(TARGET roverhm_rosbag)
+  roverhm_test(rosbag studies/rosbag LABELS studies LIBS roverhm_rosbag roverhm_studies)
+  roverhm_ros_test_deps(roverhm_rosbag_test)
+endif()
 # The seeded mutation loop over the YAML and DTM readers (tests/fuzz/*_test.cc).
 roverhm_test(fuzz fuzz LABELS fuzz LIBS roverhm_studies)
 # Whole missions and the command line as a process (kill/resume, mpirun: needs the roverhm
@@ -43,8 +59,15 @@ if(NOT ROVERHM_SANITIZE)
   roverhm_test(simulation mission/runs LABELS simulation LIBS roverhm_mission)
   # Whole-mission ensembles of the studies layer (bench --tolerance), same label.
   roverhm_test(studies_simulation studies/runs LABELS simulation LIBS roverhm_studies)
-  roverhm_test(cli cli LABELS cli LIBS roverhm_studies)
+  roverhm_test(cli cli LABELS cli EXCLUDE rosbag LIBS roverhm_studies)
   add_dependencies(roverhm_cli_test roverhm)
+  if(TARGET roverhm_rosbag)
+    roverhm_test(rosbag_cli cli/rosbag LABELS cli LIBS roverhm_rosbag roverhm_studies)
+    roverhm_ros_test_deps(roverhm_rosbag_cli_test)
+    if(TARGET roverhm_rosbag_cli_test)
+      add_dependencies(roverhm_rosbag_cli_test roverhm)
+    endif()
+  endif()
 endif()
 # roverhm as a library: tests/consumer builds a separate CMake project against the build tree
 # (find_package(roverhm) with CMAKE_PREFIX_PATH=build) and against an install tree

@@ -125,19 +125,23 @@ PeriodFit FitPeriod(const std::vector<double>& t, const std::vector<long>& k) {
 
 }  // namespace
 
-TimeSeries LoadTelemetryCsv(const std::string& path) {
+void CheckTelemetryFile(const std::string& path, const std::string& expected, uintmax_t max_bytes) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) throw std::invalid_argument(path + ": no such file");
-  if (fs::is_directory(st)) throw std::invalid_argument(path + ": is a directory, expected a CSV log");
+  if (fs::is_directory(st)) throw std::invalid_argument(path + ": is a directory, expected " + expected);
   if (!fs::is_regular_file(st))
-    throw std::invalid_argument(path + ": is not a regular file (a device, FIFO or socket), expected a CSV log");
+    throw std::invalid_argument(path + ": is not a regular file (a device, FIFO or socket), expected " + expected);
   const uintmax_t size = fs::file_size(path, ec);
   if (ec) throw std::invalid_argument(path + ": cannot read the file size: " + ec.message());
-  if (size > kMaxLogFileBytes)
+  if (size > max_bytes)
     throw std::invalid_argument(path + ": " + std::to_string(size) + " bytes is larger than the limit of " +
-                                std::to_string(kMaxLogFileBytes) + " bytes for a telemetry log");
+                                std::to_string(max_bytes) + " bytes for " + expected);
+}
+
+TimeSeries LoadTelemetryCsv(const std::string& path) {
+  CheckTelemetryFile(path, "a CSV log", kMaxLogFileBytes);
   return TimeSeries::LoadCsv(path);
 }
 

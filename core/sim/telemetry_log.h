@@ -81,6 +81,10 @@ constexpr long kMaxLogSamples = 1000000;
 // at the configured period (100 ppm, a crystal clock's tolerance).
 constexpr double kClockTolerance = 1e-4;
 
+// The file guard of a log: `path` names a regular file of at most `max_bytes` bytes. Throws
+// std::invalid_argument "<path>: ..." naming what was found and `expected` ("a CSV log").
+void CheckTelemetryFile(const std::string& path, const std::string& expected, uintmax_t max_bytes);
+
 // The log at `path` as a TimeSeries, after the file guard above. Throws std::invalid_argument
 // "<path>: ..." (not a regular file, too large, or the CSV errors of TimeSeries::LoadCsv).
 TimeSeries LoadTelemetryCsv(const std::string& path);

@@ -16,6 +16,7 @@
 #include "studies/io/atomic_file.h"
 #include "studies/io/exit_codes.h"
 #include "studies/io/number_format.h"
+#include "studies/io/telemetry_input.h"
 #include "studies/monitor/monitor_command.h"
 
 namespace roverhm {
@@ -53,8 +54,9 @@ void Identify(IdentifyOptions o) {
   }
   o.id.speed_noise_m_s = config.sensors.speed_noise_m_s;
   o.id.yaw_rate_noise_rad_s = config.sensors.yaw_rate_noise_rad_s;
-  const DriveLog log =
-      DriveLogFromSeries(LoadTelemetryCsv(o.log_path), section.map, section.options, o.duration_s, o.log_path);
+  const TelemetryInput input = LoadTelemetryInput(o.log_path, section);
+  for (const std::string& w : input.warnings) std::fprintf(stderr, "identify: warning: %s\n", w.c_str());
+  const DriveLog log = DriveLogFromSeries(input.series, input.map, section.options, o.duration_s, o.log_path);
   long held = 0;
   for (size_t k = 0; k < log.t_s.size(); ++k) held += !log.Measured(k);
   std::fprintf(stderr, "identify: %zu samples (%.1f s, period %g s, %ld held) from %s\n", log.t_s.size(),
@@ -139,7 +141,8 @@ void AddIdentifyCommand(CLI::App& app) {
   for (Signal c : kDriveLogSignals) columns += (columns.empty() ? "" : ", ") + ColumnName(c);
   cmd->add_option("log", o->log_path, "Telemetry CSV (timeseries.csv layout: " + columns + "; " +
                   ColumnName(Signal::kX) + ", " + ColumnName(Signal::kY) + ", " +
-                  ColumnName(Signal::kYaw) + " of the first row give the start pose)")
+                  ColumnName(Signal::kYaw) + " of the first row give the start pose) or a ROS 1 bag "
+                  "(mapped by the config's log.topics)")
       ->required()->check(CLI::ExistingFile);
   cmd->add_option("config", o->config_path, "Run config of the logged rover: terrain, rover, the observer's current mismatch")
       ->check(CLI::ExistingFile);

@@ -10,6 +10,7 @@
 #include "core/config/yaml_reader.h"
 #include "mission/telemetry_runner.h"
 #include "studies/io/finite_output.h"
+#include "studies/io/telemetry_input.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/directory_lock.h"
 #include "studies/io/exit_codes.h"
@@ -31,26 +32,6 @@ struct MonitorFlags {
   bool force = false;
   bool quiet = false;
 };
-
-void ReadLogSection(YamlMap& root, LogSection& out) {
-  if (!root.Has("log")) return;
-  TelemetryColumnMap& map = out.map;
-  YamlMap log = root.Child("log");
-  log.Read("gap_s", out.options.gap_s, 0.0, 3600.0);
-  log.Read("max_gap_s", out.options.max_gap_s, 0.0, 86400.0);
-  for (const char* section : {"columns", "units"}) {
-    if (!log.Has(section)) continue;
-    const YAML::Node node = log.Raw(section);
-    if (!node.IsMap()) log.Fail(section, "must be a mapping of schema column name to text");
-    auto& target = std::string(section) == "columns" ? map.columns : map.units;
-    for (const auto& kv : node) {
-      if (!kv.second.IsScalar()) log.Fail(section, "values must be text");
-      target[kv.first.as<std::string>()] = kv.second.as<std::string>();
-    }
-  }
-  log.Finish();
-  root.Accept("log");
-}
 
 plot::Series Line(const std::string& label, const std::vector<double>& x, std::vector<double> y,
                   const std::string& color, bool dashed = false) {
@@ -167,11 +148,13 @@ void RenderMonitorFigure(const RunResult& r, const std::string& stem, const std:
   if (!rr.ok) std::fprintf(stderr, "monitor: figure not rendered: %s\n", rr.message.c_str());
 }
 
-nlohmann::json LogJson(const TelemetryLog& log, const TelemetryRunResult& tr, const RunConfig& c,
-                       const LogSection& section) {
+nlohmann::json LogJson(const TelemetryLog& log, const TelemetryInput& input, const TelemetryRunResult& tr,
+                       const RunConfig& c, const LogSection& section) {
   const LogGrid& g = log.grid;
   nlohmann::json j;
   j["source"] = log.source;
+  j["format"] = ToString(input.format);
+  j["bag"] = BagInputJson(input, section);
   j["rows"] = log.t_s.size();
   j["t0_s"] = log.t0_s;
   j["t_end_s"] = log.t_s.back();
@@ -202,8 +185,9 @@ void Execute(const MonitorFlags& flags) {
   if (flags.observer) config.observer = ParseObserverMode(*flags.observer, "--observer");
   if (config.observer == ObserverMode::kNone)
     throw std::invalid_argument("--observer none: the monitor needs an observer (closed_loop|open_loop)");
-  const TelemetryLog log =
-      ReadTelemetryLog(LoadTelemetryCsv(flags.log_path), section.map, section.options, flags.log_path);
+  const TelemetryInput input = LoadTelemetryInput(flags.log_path, section);
+  TelemetryLog log = ReadTelemetryLog(input.series, input.map, section.options, flags.log_path);
+  log.warnings.insert(log.warnings.begin(), input.warnings.begin(), input.warnings.end());
   CheckOnsetInLog(config, log);
   for (const std::string& w : log.warnings) std::fprintf(stderr, "monitor: warning: %s\n", w.c_str());
   DirectoryLock lock("--out", flags.out_dir);
@@ -222,13 +206,23 @@ void Execute(const MonitorFlags& flags) {
   // Checked before anything is written (the rover block keeps its NaN for unlogged columns).
   RequireFiniteComputedColumns(r.series, "monitor");
   nlohmann::json summary = SummaryJson(r, config);
-  summary["log"] = LogJson(log, tr, config, section);
+  summary["log"] = LogJson(log, input, tr, config, section);
   RequireFiniteJson(summary, flags.out_dir + "/summary.json");
   WriteFileAtomically(flags.out_dir + "/timeseries.csv", r.series.ToCsv());
   WriteJsonAtomically(flags.out_dir + "/summary.json", summary);
   RenderMonitorFigure(r, flags.out_dir + "/monitor",
                       "roverhm monitor " + flags.log_path + " (" + ToString(config.observer) + " observer)");
 
+  if (input.format == LogFormat::kRosBag) {
+    const MergedTelemetry& b = input.bag;
+    std::printf("bag: rows = the messages of the %s topic (%s times, %s frame); %ld leading and %ld trailing "
+                "rows left out, %zu gaps of other topics\n",
+                ToString(section.topics.clock), ToString(section.topics.stamp), ToString(section.topics.frame),
+                b.skipped_leading_rows, b.removed_trailing_rows, b.stream_gaps.size());
+    for (const StreamGap& g : b.stream_gaps)
+      std::printf("  %s: no message from %.3f s to %.3f s (%ld rows left out)\n", g.stream.c_str(), g.t_before_s,
+                  g.t_after_s, g.rows_removed);
+  }
   std::printf("log: %zu rows, %.3f s to %.3f s, period %.4f s; %ld dropped samples (bridged by holding "
               "the last row), %zu gaps longer than %g s (%ld samples)\n",
               log.t_s.size(), log.t0_s, log.t_s.back(), log.period_s, log.grid.dropped_samples,
@@ -281,13 +275,14 @@ void CheckOnsetInLog(const RunConfig& config, const TelemetryLog& log) {
 void AddMonitorCommand(CLI::App& app) {
   auto flags = std::make_shared<MonitorFlags>();
   CLI::App* cmd = app.add_subcommand(
-      "monitor", "The health monitor on recorded telemetry: LOG.csv [CONFIG...] (README \"Monitoring recorded telemetry\")");
-  cmd->add_option("log", flags->log_path, "Telemetry log (CSV; the timeseries.csv of `run` is one)")
+      "monitor", "The health monitor on recorded telemetry: LOG.csv|BAG.bag [CONFIG...] (README \"Monitoring recorded telemetry\")");
+  cmd->add_option("log", flags->log_path,
+                  "Telemetry log: CSV (the timeseries.csv of `run` is one) or a ROS 1 bag (mapped by log.topics)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("config", flags->config_paths,
                   "YAML run configurations (observer rover, mission, monitor) applied in order; a "
-                  "`log:` section maps column names and units")
+                  "`log:` section maps column names and units (CSV) or topics (bag)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--observer", flags->observer, "Observer mode: closed_loop|open_loop (default: the config's)")
       ->check(CLI::IsMember({"closed_loop", "open_loop"}));

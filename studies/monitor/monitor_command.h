@@ -2,9 +2,10 @@
 //
 // Question: given a log of a real rover (not a simulation), when does the monitor alarm, and
 // which fault does it isolate? Reads LOG.csv (the column contract of core/sim/telemetry_log.h;
-// the timeseries.csv of `run` is one valid log) and the run configuration layers (the
-// observer's rover, mission, terrain, monitor; an optional `log:` section maps the log's own
-// column names and units: log: {columns: {heading_meas: my_heading}, units: {heading_meas: deg}});
+// the timeseries.csv of `run` is one valid log) or a ROS 1 bag (studies/io/telemetry_input.h)
+// and the run configuration layers (the observer's rover, mission, terrain, monitor; an optional
+// `log:` section maps the log's own column names and units, log: {columns: {heading_meas:
+// my_heading}, units: {heading_meas: deg}}, or a bag's topics, log: {topics: {...}});
 // runs the observer (closed or open loop) and the monitor over the log with CVODE
 // (mission/telemetry_runner.h); writes DIR/timeseries.csv, DIR/summary.json (detection,
 // isolation, the log's statistics) and DIR/monitor.{png,svg} (residuals against thresholds,
@@ -18,17 +19,11 @@
 
 #include "core/sim/telemetry_log.h"
 #include "mission/run_config.h"
+#include "studies/io/telemetry_input.h"
 
 namespace roverhm {
 
 void AddMonitorCommand(CLI::App& app);
-
-// The `log:` section of a config: column names and units, and the grid's gap limits
-// (log.gap_s, log.max_gap_s; core/sim/telemetry_log.h).
-struct LogSection {
-  TelemetryColumnMap map;
-  TelemetryLogOptions options;  // nominal_period_s and waypoint_count: set from the run config
-};
 
 // Applies the config layers in order and collects their `log:` sections. The result's log
 // options take the configured sample period and the mission's waypoint count. Throws

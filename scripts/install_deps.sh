@@ -18,6 +18,10 @@ PACKAGES=(
   librandom123-dev         # counter-based RNG (Philox)
   libsqlite3-dev           # Monte Carlo result store
   libopenmpi-dev openmpi-bin # Monte Carlo scale-out (mpirun)
+  # ROS 1 bags in monitor/identify (studies/rosbag): the rosbag::Bag API and the messages it
+  # decodes. librosbag-storage-dev, not librosbag-dev: the bag file API without the recorder and
+  # player, which would add roscpp and about 25 more packages.
+  librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libstd-msgs-dev libgeometry-msgs-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

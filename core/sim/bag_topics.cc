@@ -67,6 +67,13 @@ void CheckScale(const std::string& key, double v) {
   }
 }
 
+// A section whose only key is `topic`.
+void ReadTopicSection(YamlMap& topics, const std::string& section, std::string& topic) {
+  YamlMap m = topics.Child(section);
+  m.Read("topic", topic);
+  m.Finish();
+}
+
 }  // namespace
 
 const char* ToString(BagStamp s) { return NameOf(kStamps, s); }
@@ -120,16 +127,8 @@ void ReadBagTopics(YamlMap& t, BagTopicMap& m) {
   ReadEnum(t, "frame", kFrames, m.frame);
   ReadEnum(t, "clock", kClocks, m.clock);
   ReadEnum(t, "heading", kHeadings, m.heading);
-  {
-    YamlMap imu = t.Child("imu");
-    imu.Read("topic", m.imu_topic);
-    imu.Finish();
-  }
-  {
-    YamlMap odom = t.Child("odometry");
-    odom.Read("topic", m.odometry_topic);
-    odom.Finish();
-  }
+  ReadTopicSection(t, "imu", m.imu_topic);
+  ReadTopicSection(t, "odometry", m.odometry_topic);
   {
     YamlMap js = t.Child("joint_states");
     js.Read("topic", m.joint_states_topic);
@@ -163,16 +162,8 @@ void ReadBagTopics(YamlMap& t, BagTopicMap& m) {
     cmd.Read("voltage_scale_V", m.voltage_scale_V);
     cmd.Finish();
   }
-  {
-    YamlMap vc = t.Child("velocity_command");
-    vc.Read("topic", m.velocity_command_topic);
-    vc.Finish();
-  }
-  {
-    YamlMap target = t.Child("target");
-    target.Read("topic", m.target_topic);
-    target.Finish();
-  }
+  ReadTopicSection(t, "velocity_command", m.velocity_command_topic);
+  ReadTopicSection(t, "target", m.target_topic);
   t.Finish();
   try {
     m.Validate();

@@ -1,6 +1,7 @@
 #include "studies/io/telemetry_input.h"
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #ifdef ROVERHM_WITH_ROSBAG
@@ -44,6 +45,11 @@ void ReadLogSection(YamlMap& root, LogSection& out) {
 const char* ToString(LogFormat f) { return f == LogFormat::kRosBag ? "rosbag" : "csv"; }
 
 LogFormat DetectLogFormat(const std::string& path) {
+  const LogFormat by_name = EndsWith(path, ".bag") ? LogFormat::kRosBag : LogFormat::kCsv;
+  // Only a regular file is opened (a FIFO would block the open); the reader's file guard then
+  // refuses anything else with its message.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return by_name;
   char head[16] = {};
   std::ifstream in(path, std::ios::binary);
   in.read(head, sizeof head);
@@ -51,7 +57,7 @@ LogFormat DetectLogFormat(const std::string& path) {
   if (in.gcount() >= static_cast<std::streamsize>(sizeof kMagic - 1) &&
       std::memcmp(head, kMagic, sizeof kMagic - 1) == 0)
     return LogFormat::kRosBag;
-  return EndsWith(path, ".bag") ? LogFormat::kRosBag : LogFormat::kCsv;
+  return by_name;
 }
 
 bool RosBagReaderAvailable() {

@@ -43,7 +43,8 @@ void ReadLogSection(YamlMap& root, LogSection& out);
 
 enum class LogFormat { kCsv, kRosBag };
 const char* ToString(LogFormat f);  // "csv" | "rosbag"
-// The reader for `path` (header comment). Reads at most the first 16 bytes.
+// The reader for `path` (header comment). Reads at most the first 16 bytes, of a regular file
+// only (anything else goes by its name, and its reader's file guard refuses it).
 LogFormat DetectLogFormat(const std::string& path);
 // Whether this build has the ROS bag reader.
 bool RosBagReaderAvailable();

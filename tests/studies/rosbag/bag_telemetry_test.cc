@@ -4,6 +4,9 @@
 // values; and every malformed bag an error naming the topic and the message.
 #include "studies/rosbag/bag_telemetry.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -308,6 +311,8 @@ TEST_F(MalformedBag, AFileThatIsNoBagIsNamed) {
   std::ofstream(Path("text.bag")) << "t,x\n0,1\n";
   EXPECT_THAT(Error(Path("text.bag")), HasSubstr("not a readable ROS 1 bag"));
   EXPECT_THAT(Error("/dev/null"), HasSubstr("not a regular file"));
+  ASSERT_EQ(::mkfifo(Path("fifo.bag").c_str(), 0600), 0);  // would block an open
+  EXPECT_THAT(Error(Path("fifo.bag")), HasSubstr("not a regular file"));
   // A bag cut off before its index was written (the end of a crashed recording).
   const std::string whole = Written("whole.bag", [](BagWriteOptions&) {});
   const auto size = fs::file_size(whole);
@@ -363,6 +368,9 @@ TEST_F(BagTelemetryTest, ABagIsRecognisedByItsContentOrItsName) {
   EXPECT_EQ(DetectLogFormat(bag), LogFormat::kRosBag);
   EXPECT_EQ(DetectLogFormat(Path("renamed.csv")), LogFormat::kRosBag);
   EXPECT_EQ(DetectLogFormat(Path("log.csv")), LogFormat::kCsv);
+  ASSERT_EQ(::mkfifo(Path("fifo.csv").c_str(), 0600), 0);
+  EXPECT_EQ(DetectLogFormat(Path("fifo.csv")), LogFormat::kCsv);  // by its name: not opened
+  EXPECT_THROW(LoadTelemetryInput(Path("fifo.csv"), LogSection()), std::invalid_argument);
   EXPECT_TRUE(RosBagReaderAvailable());
   LogSection section;
   section.options = Grid();

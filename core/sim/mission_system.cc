@@ -160,6 +160,13 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
   return DiscreteOutcome::Continue();
 }
 
+bool MissionSystem::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump) const {
+  jump.setZero();
+  real_.CalcHeldInputJump(jump);
+  if (block_) block_->CalcHeldInputJump(jump);
+  return true;
+}
+
 void MissionSystem::DeclareColumns() {
   columns_ = SignalColumns(block_ != nullptr, monitor() != nullptr);
   for (const SignalColumn& c : columns_) series_.AddColumn(c.name, c.unit);

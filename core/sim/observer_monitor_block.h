@@ -88,6 +88,10 @@ class ObserverMonitorBlock {
   // observer, its discrete update and, at k = 0, its initial state in x_full. No-op without a
   // monitor.
   void SampleMonitor(long k, double t, Eigen::Ref<Eigen::VectorXd> x_full, const MonitoredSignals& real);
+  // The held-input jump f(x; inputs after the last sample) − f(x; inputs before) on the block's
+  // segment of jump_full: the observer's voltage jump (RoverAgent::CalcHeldInputJump) and the
+  // monitor filters' rate difference at the same state (recorded by SampleMonitor).
+  void CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump_full) const;
   // Value of an observer- or monitor-block signal at the last sample (ObserverOrMonitorSignalValue).
   double SignalValue(Signal signal, int wheel, bool real_complete) const;
 
@@ -99,6 +103,7 @@ class ObserverMonitorBlock {
   MonitorSample monitor_sample_;
   MonitorInputs monitor_inputs_;  // inputs of the last sample (logged: commands)
   Eigen::MatrixXd monitor_jacobian_;  // constant
+  Eigen::VectorXd monitor_rate_before_, monitor_jump_;  // the monitor's held-input jump
   int size_ = 0;
 };
 

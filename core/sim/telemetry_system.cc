@@ -117,6 +117,12 @@ DiscreteOutcome TelemetrySystem::OnSample(long k, double t, Eigen::Ref<Eigen::Ve
   return DiscreteOutcome::Continue();
 }
 
+bool TelemetrySystem::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump) const {
+  jump.setZero();
+  block_.CalcHeldInputJump(jump);
+  return true;
+}
+
 void TelemetrySystem::Record(double t, const MonitoredSignals& real, size_t row) {
   double* out = series_.AppendRow();
   for (size_t i = 0; i < columns_.size(); ++i) {

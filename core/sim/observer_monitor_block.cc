@@ -88,15 +88,23 @@ MonitoredSignals ObserverMonitorBlock::ObserverSignals() const {
 }
 
 void ObserverMonitorBlock::SampleMonitor(long k, double t, Eigen::Ref<Eigen::VectorXd> x_full,
-                                         const MonitoredSignals& real) {
+                                         const MonitoredSignals& real, bool restart) {
   if (!monitor_) return;
   const MonitorInputs in = MakeMonitorInputs(real, ObserverSignals());
   auto xm = x_full.segment(monitor_offset(), monitor_->StateSize());
   monitor_->CalcDerivatives(monitor_data_, xm, monitor_rate_before_);
+  if (restart) {  // as Step at k = 0 (the driver restarts the integrator: x changed)
+    monitor_->Reset(monitor_data_);
+    monitor_->CalcInitialState(in, xm);
+  }
   monitor_sample_ = monitor_->Step(monitor_data_, k, t, xm, in);
   monitor_inputs_ = in;
   monitor_->CalcDerivatives(monitor_data_, xm, monitor_jump_);
   monitor_jump_ -= monitor_rate_before_;
+}
+
+void ObserverMonitorBlock::HoldMonitor() {
+  if (monitor_) monitor_jump_.setZero();
 }
 
 void ObserverMonitorBlock::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump_full) const {

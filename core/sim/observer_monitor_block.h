@@ -85,9 +85,14 @@ class ObserverMonitorBlock {
   // The observer's monitored signals at its last sample.
   MonitoredSignals ObserverSignals() const;
   // Sample k of the monitor (after SampleObserver at the same k): inputs from `real` and the
-  // observer, its discrete update and, at k = 0, its initial state in x_full. No-op without a
-  // monitor.
-  void SampleMonitor(long k, double t, Eigen::Ref<Eigen::VectorXd> x_full, const MonitoredSignals& real);
+  // observer, its discrete update and, at k = 0 or with `restart`, its initial state in x_full
+  // (a run's start: HealthMonitor::Reset and CalcInitialState for these inputs; a telemetry log
+  // restarts it after a gap). No-op without a monitor.
+  void SampleMonitor(long k, double t, Eigen::Ref<Eigen::VectorXd> x_full, const MonitoredSignals& real,
+                     bool restart = false);
+  // Sample k without a monitor update (a telemetry log's gap: no row to feed it): its held
+  // inputs, and so its filters' right-hand side, stay those of its last update.
+  void HoldMonitor();
   // The held-input jump f(x; inputs after the last sample) − f(x; inputs before) on the block's
   // segment of jump_full: the observer's voltage jump (RoverAgent::CalcHeldInputJump) and the
   // monitor filters' rate difference at the same state (recorded by SampleMonitor).

@@ -155,11 +155,18 @@ void TelemetryLogOptions::Validate() const {
     fail("sensors.sample_period_s", nominal_period_s, "finite > 0");
   if (!(gap_s >= 0) || !std::isfinite(gap_s)) fail("log.gap_s", gap_s, "finite >= 0");
   if (!(max_gap_s >= gap_s) || !std::isfinite(max_gap_s)) fail("log.max_gap_s", max_gap_s, "finite >= log.gap_s");
+  if (!(reconverge_s > 0 && reconverge_s <= 3600)) fail("log.reconverge_s", reconverge_s, "0 < value <= 3600");
 }
 
 long LogGrid::GapSamples() const {
   long n = 0;
   for (const LogGap& g : gaps) n += g.samples;
+  return n;
+}
+
+long LogGrid::BlankedSamples() const {
+  long n = 0;
+  for (const LogBlank& b : blanks) n += b.Samples();
   return n;
 }
 
@@ -261,7 +268,10 @@ LogGrid MakeLogGrid(const std::vector<double>& t, const TelemetryLogOptions& o, 
   for (size_t r = 0; r < n; ++r)
     g.max_offset_s = std::max(g.max_offset_s, std::abs(t[r] - (t[0] + static_cast<double>(g.k[r]) * g.log_period_s)));
   // Dropped samples and gaps.
-  g.valid.assign(static_cast<size_t>(g.Samples()), 1);
+  const long samples = g.Samples();
+  g.instants.assign(static_cast<size_t>(samples), LogInstant::kMonitored);
+  // N = ceil(reconverge_s / T) ≥ 1 (the 1e-9 keeps a whole number of periods from rounding up).
+  const long reconverge = std::max(1L, static_cast<long>(std::ceil(o.reconverge_s / g.period_s - 1e-9)));
   for (size_t r = 1; r < n; ++r) {
     const long missing = g.k[r] - g.k[r - 1] - 1;
     if (missing <= 0) continue;
@@ -275,8 +285,26 @@ LogGrid MakeLogGrid(const std::vector<double>& t, const TelemetryLogOptions& o, 
     gap.row_before = static_cast<long>(r);
     gap.t_before_s = t[r - 1];
     gap.t_after_s = t[r];
-    std::fill(g.valid.begin() + gap.first_sample, g.valid.begin() + gap.first_sample + missing, 0);
     g.gaps.push_back(gap);
+    // In order of the gaps, so that a later gap overwrites the re-convergence of an earlier one.
+    const auto at = [&](long k) { return g.instants.begin() + k; };
+    std::fill(at(gap.first_sample), at(g.k[r]), LogInstant::kGap);
+    g.instants[static_cast<size_t>(g.k[r])] = LogInstant::kRestart;
+    std::fill(at(g.k[r] + 1), at(std::min(samples, g.k[r] + reconverge)), LogInstant::kReconverging);
+  }
+  for (long k = 0; k < samples;) {
+    if (!g.Blanked(k)) {
+      ++k;
+      continue;
+    }
+    LogBlank b;
+    b.first_sample = k;
+    for (; k < samples && g.Blanked(k); ++k) b.gaps += g.instants[static_cast<size_t>(k)] == LogInstant::kRestart;
+    b.resume_sample = k;
+    b.resumed = k < samples;
+    b.t_start_s = g.TimeOf(b.first_sample);
+    b.t_resume_s = g.TimeOf(b.resume_sample);
+    g.blanks.push_back(b);
   }
   return g;
 }

@@ -48,12 +48,36 @@
 // Dropped rows and gaps. An interval of (m+1)·T between two rows is m missing instants:
 //   * (m+1)·T ≤ gap_s (log.gap_s, default 0.1 s): dropped samples, bridged by the hold (the
 //     monitor and the observer still update on the held row; the integrator runs through);
-//   * (m+1)·T > gap_s: a gap, listed in LogGrid::gaps (where, how long) and marked invalid
-//     sample by sample in LogGrid::valid (for the monitor to blank over it); it is bridged by
-//     the same hold until then;
+//   * (m+1)·T > gap_s: a gap, listed in LogGrid::gaps (where, how long); the monitor is
+//     blanked over it (below);
 //   * (m+1)·T > max_gap_s (log.max_gap_s, default 60 s): an error naming the rows (a log that
 //     stops for minutes is two logs);
 // and the whole grid is at most kMaxLogSamples instants, checked before it is allocated.
+//
+// Blanking over a gap (LogGrid::instants, LogGrid::blanks). Held across a gap, the last row
+// before it is a rover that stopped turning and accelerating while the observer drove on: a
+// 0.2 s gap across a waypoint switch alone raised a false alarm (isolated as a gyro fault)
+// when gaps were bridged by the hold. So for a gap of missing instants k_a … k_b − 1 (k_b the
+// instant of the row after it) and N = ceil(reconverge_s / T) (log.reconverge_s, default 2 s):
+//   kGap          k_a ≤ k < k_b: no row; the observer runs on (closed loop: its own guidance
+//                 on the last logged target_index; open loop: the last voltages); the monitor
+//                 is not updated (no held row enters it: no alarm, no health update);
+//   kRestart      k = k_b: the monitor restarts on this row, as at k = 0 (its filters at rest
+//                 for these inputs, the vital signals' history forgotten), so that nothing of
+//                 the stale rows or of the jump from them to this row stays in its filters;
+//   kReconverging k_b < k < k_b + N: the monitor runs on the log's rows but its outputs are
+//                 not used yet (the observer, which followed the stale target_index, catches up
+//                 with the logged waypoint; the restarted filters converge);
+//   kMonitored    every other instant; the monitor resumes at k_b + N, t = t_{k_b} + N·T.
+// Blanked instants (all but kMonitored) are inactive for scoring (monitor_active = 0: no alarm
+// counts, no time at risk, no isolation), the recorded alarms are 0 and the recorded health
+// (H, H_raw, P) holds its last monitored value. Overlapping blanks merge; LogGrid::blanks lists
+// each merged interval [first_sample, resume_sample). Why 2 s: the slowest of the default
+// monitor's filters is the health low-pass (critically damped, ω_n = π rad/s), whose step error
+// (1 + ω_n t)·e^{−ω_n t} is 1.4 % at 2 s; the threshold filters (τ ≤ 0.32 s) and the vital-signal
+// smoothing (τ ≤ 0.5 s) are within 2 %; and on the development log of the tests (the serpentine
+// mission, fault-free, seed 1; in-sample) the 0.22 s gap across the waypoint switch needs
+// 0.4 s and a 3 s gap across it 1.3 s without a false alarm (the observer's catch-up).
 //
 // Other untidy logs (each an error naming the source, the row and the column):
 //   * time not strictly increasing;
@@ -99,6 +123,8 @@ struct TelemetryLogOptions {
   double nominal_period_s = 0.02;  // the configured T_s (sensors.sample_period_s), > 0
   double gap_s = 0.1;              // log.gap_s: longer intervals are gaps, ≥ 0
   double max_gap_s = 60.0;         // log.max_gap_s: longer intervals are an error, ≥ gap_s
+  double reconverge_s = 2.0;       // log.reconverge_s: the monitor stays blanked this long
+                                   // after the first row after a gap, in (0, 3600]
   int waypoint_count = -1;         // target_index ≤ this; < 0: not checked
   // Throws std::invalid_argument naming the field (log.gap_s, …).
   void Validate() const;
@@ -114,19 +140,36 @@ struct LogGap {
   double DurationS() const { return t_after_s - t_before_s; }
 };
 
+// What the monitor does at a grid instant (header comment, "Blanking over a gap").
+enum class LogInstant : uint8_t { kMonitored, kGap, kRestart, kReconverging };
+
+// A merged interval of blanked instants [first_sample, resume_sample) (times in the log's clock).
+struct LogBlank {
+  long first_sample = 0;   // the first missing instant of its first gap
+  long resume_sample = 0;  // the first monitored instant again (= Samples(): to the log's end)
+  long gaps = 0;           // gaps it covers
+  double t_start_s = 0;    // TimeOf(first_sample)
+  double t_resume_s = 0;   // TimeOf(resume_sample)
+  bool resumed = true;     // false: the log ends inside it
+  long Samples() const { return resume_sample - first_sample; }
+};
+
 struct LogGrid {
   double t0_s = 0.0;              // the first row's time
   double period_s = 0.0;          // T of the grid
   double log_period_s = 0.0;      // T_log, the log's own period (least-squares fit)
   std::vector<long> k;            // per row: its instant, strictly increasing, k[0] = 0
-  std::vector<uint8_t> valid;     // per instant: 0 inside a gap
+  std::vector<LogInstant> instants;  // per instant (header comment)
   std::vector<LogGap> gaps;
+  std::vector<LogBlank> blanks;   // the blanked intervals, merged, in order
   long dropped_samples = 0;       // instants without a row, bridged (outside gaps)
   double max_offset_s = 0.0;      // max |t_r − t_{k_r}|: the jitter the snapping absorbed
   std::vector<std::string> warnings;
   long Samples() const { return k.empty() ? 0 : k.back() + 1; }
   double TimeOf(long sample) const { return t0_s + static_cast<double>(sample) * period_s; }
   long GapSamples() const;        // instants inside gaps
+  long BlankedSamples() const;    // instants inside blanks
+  bool Blanked(long sample) const { return instants[static_cast<size_t>(sample)] != LogInstant::kMonitored; }
 };
 
 // The grid of the header comment for the times `t_s` (finite, per row). `t_label` names the

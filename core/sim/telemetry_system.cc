@@ -32,9 +32,23 @@ TelemetrySystem::TelemetrySystem(std::shared_ptr<const RoverModel> observer_mode
       throw std::invalid_argument(log_.source + ": row " + std::to_string(r + 1) + ", column 'target_index': " +
                                   std::to_string(log_.real[r].target_index) + " is not in 0 .. " +
                                   std::to_string(n_wp) + " (the mission's waypoint count)");
+  if (log_.grid.instants.size() != static_cast<size_t>(log_.LastSample() + 1))
+    throw std::invalid_argument(log_.source + ": the log's grid has " + std::to_string(log_.grid.instants.size()) +
+                                " instants, not the " + std::to_string(log_.LastSample() + 1) + " its rows span");
   n_ = block_.StateSize();
   columns_ = SignalColumns(true, true);
   for (const SignalColumn& c : columns_) series_.AddColumn(c.name, c.unit);
+  std::vector<Signal> alarms = {Signal::kMonitorActive};
+  for (int c = 0; c < kResidualChannelCount; ++c) {
+    alarms.push_back(ResidualSignalsOf(c).alarm);
+    alarms.push_back(ResidualSignalsOf(c).static_alarm);
+  }
+  for (const SignalColumn& c : columns_) {
+    const bool zero = std::find(alarms.begin(), alarms.end(), c.signal) != alarms.end();
+    const bool hold = c.signal == Signal::kHealth || c.signal == Signal::kHealthRaw || c.signal == Signal::kProbability;
+    blanking_.push_back(zero ? Blanking::kZero : hold ? Blanking::kHold : Blanking::kValue);
+  }
+  held_.assign(columns_.size(), 0.0);
   series_.ReserveRows(log_.LastSample() + 1);  // one row per sample instant of the log
 }
 
@@ -103,8 +117,10 @@ DiscreteOutcome TelemetrySystem::OnSample(long k, double t, Eigen::Ref<Eigen::Ve
     real.heading_command_rad = open ? os.guidance.heading_ref_rad : obs.heading_command_rad;
   if (!log_.has_velocity_command) real.velocity_command_m_s = obs.velocity_command_m_s;
 
-  block_.SampleMonitor(k, t, x, real);
-  Record(t, real, row_);
+  const LogInstant instant = log_.grid.instants[static_cast<size_t>(k)];
+  if (instant == LogInstant::kGap) block_.HoldMonitor();  // no row: nothing enters the monitor
+  else block_.SampleMonitor(k, t, x, real, /*restart=*/instant == LogInstant::kRestart);
+  Record(t, real, row_, instant != LogInstant::kMonitored);
   if (real.complete && !outcome_.completed) {
     outcome_.completed = true;
     outcome_.completion_time_s = t;
@@ -123,12 +139,15 @@ bool TelemetrySystem::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump) const 
   return true;
 }
 
-void TelemetrySystem::Record(double t, const MonitoredSignals& real, size_t row) {
+void TelemetrySystem::Record(double t, const MonitoredSignals& real, size_t row, bool blanked) {
   double* out = series_.AppendRow();
   for (size_t i = 0; i < columns_.size(); ++i) {
     const SignalColumn& c = columns_[i];
     if (Spec(c.signal).block != SignalBlock::kRover) {
       out[i] = block_.SignalValue(c.signal, c.wheel, real.complete);
+      if (!blanked) held_[i] = out[i];
+      else if (blanking_[i] == Blanking::kZero) out[i] = 0.0;
+      else if (blanking_[i] == Blanking::kHold) out[i] = held_[i];
     } else if (c.signal == Signal::kTime) {
       out[i] = t;
     } else {

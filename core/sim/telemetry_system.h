@@ -15,6 +15,12 @@
 // block from the log (columns the log lacks are NaN), the observer and monitor blocks as in a
 // simulated mission. The run ends at the log's last row, or when the observer tips over or
 // leaves the terrain (its roots, as in MissionSystem).
+//
+// Gaps (core/sim/telemetry_log.h, "Blanking over a gap"; log.grid.instants): at a kGap instant
+// the observer samples on and the monitor is not updated (ObserverMonitorBlock::HoldMonitor); at
+// kRestart it restarts on the row after the gap; over the whole blank (kGap, kRestart,
+// kReconverging) the recorded row has monitor_active = 0, every alarm 0, and H, H_raw and P
+// held at their last monitored values.
 #pragma once
 
 #include <memory>
@@ -76,7 +82,7 @@ class TelemetrySystem final : public HybridSystem {
 
  private:
   DiscreteOutcome Stop(RunStatus status, std::string reason);
-  void Record(double t, const MonitoredSignals& real, size_t row);
+  void Record(double t, const MonitoredSignals& real, size_t row, bool blanked);
 
   MissionSpec mission_;
   const TelemetryLog& log_;
@@ -90,6 +96,11 @@ class TelemetrySystem final : public HybridSystem {
   long held_samples_ = 0;
   TimeSeries series_;
   std::vector<SignalColumn> columns_;
+  // Per column, what a blanked row records (header comment): the value, 0, or the last
+  // monitored row's value (held_).
+  enum class Blanking : uint8_t { kValue, kZero, kHold };
+  std::vector<Blanking> blanking_;
+  std::vector<double> held_;
   MissionOutcome outcome_;
 };
 

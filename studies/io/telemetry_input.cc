@@ -24,6 +24,7 @@ void ReadLogSection(YamlMap& root, LogSection& out) {
   YamlMap log = root.Child("log");
   log.Read("gap_s", out.options.gap_s, 0.0, 3600.0);
   log.Read("max_gap_s", out.options.max_gap_s, 0.0, 86400.0);
+  log.Read("reconverge_s", out.options.reconverge_s, 0.0, 3600.0);
   for (const char* section : {"columns", "units"}) {
     if (!log.Has(section)) continue;
     const YAML::Node node = log.Raw(section);

@@ -171,6 +171,16 @@ nlohmann::json LogJson(const TelemetryLog& log, const TelemetryInput& input, con
     gaps.push_back({{"t_start_s", gap.t_before_s}, {"t_end_s", gap.t_after_s}, {"duration_s", gap.DurationS()},
                     {"row_before", gap.row_before}, {"first_sample", gap.first_sample}, {"samples", gap.samples}});
   j["gaps"] = gaps;
+  j["reconverge_s"] = section.options.reconverge_s;
+  j["blanked_samples"] = g.BlankedSamples();
+  j["blanked_s"] = static_cast<double>(g.BlankedSamples()) * g.period_s;
+  nlohmann::json blanks = nlohmann::json::array();
+  for (const LogBlank& b : g.blanks)
+    blanks.push_back({{"t_start_s", b.t_start_s}, {"t_resume_s", b.t_resume_s},
+                      {"duration_s", static_cast<double>(b.Samples()) * g.period_s}, {"first_sample", b.first_sample},
+                      {"resume_sample", b.resume_sample}, {"samples", b.Samples()}, {"gaps", b.gaps},
+                      {"resumed", b.resumed}});
+  j["blanked"] = blanks;
   j["held_samples"] = tr.held_samples;
   j["heading_command_logged"] = log.has_heading_command;
   j["velocity_command_logged"] = log.has_velocity_command;
@@ -230,6 +240,12 @@ void Execute(const MonitorFlags& flags) {
   for (const LogGap& g : log.grid.gaps)
     std::printf("  gap: %.3f s to %.3f s (%.3f s, %ld samples) after row %ld\n", g.t_before_s, g.t_after_s,
                 g.DurationS(), g.samples, g.row_before);
+  for (const LogBlank& b : log.grid.blanks) {
+    std::printf("  monitor blanked: %.3f s to %.3f s (%ld samples, %ld gap%s)", b.t_start_s, b.t_resume_s,
+                b.Samples(), b.gaps, b.gaps == 1 ? "" : "s");
+    if (b.resumed) std::printf(", resumed %g s after the row after the gap (log.reconverge_s)\n", section.options.reconverge_s);
+    else std::printf(", to the end of the log\n");
+  }
   std::printf("observer: %s; outcome: %s\n", ToString(config.observer), r.BriefReport().c_str());
   std::printf("%s", FormatMonitorVerdict(r, config).c_str());
   std::printf("health: min %.3f at t = %.2f s\n", r.health_min, r.health_min_time_s);

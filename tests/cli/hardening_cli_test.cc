@@ -27,6 +27,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/sim/time_series.h"
 #include "tests/scratch_dir.h"
 #include "studies/io/directory_lock.h"
 #include "studies/io/exit_codes.h"
@@ -345,7 +346,7 @@ class UntidyLogCli : public HardeningCli {
  protected:
   void SetUp() override {
     HardeningCli::SetUp();
-    cfg_ = Write("rover.yaml", kLogRun);
+    cfg_ = Write("rover.yaml", RunYaml());
     ASSERT_EQ(Roverhm("run " + cfg_ + " --out " + Path("run") + " --quiet").code, kExitDone);
     lines_ = Lines(Path("run") + "/timeseries.csv");
     ASSERT_GT(lines_.size(), 150u);
@@ -363,6 +364,7 @@ class UntidyLogCli : public HardeningCli {
     }
     return Write(name, text);
   }
+  virtual const char* RunYaml() const { return kLogRun; }
   size_t Col(const std::string& name) const { return column_.at(name); }
   Outcome Monitor(const std::string& log, const std::string& config, const std::string& out) const {
     return Roverhm("monitor " + log + " " + config + " --out " + Path(out) + " --force --quiet");
@@ -432,6 +434,98 @@ TEST_F(UntidyLogCli, JitterDropsGapsAndAnEpochClockAreAccepted) {
   const Outcome outside = Monitor(log, cfg_, "m2");
   EXPECT_EQ(outside.code, kExitBadInput);
   EXPECT_THAT(outside.err, HasSubstr("faults[0].onset_s = 2 is outside the log's time span"));
+}
+
+// A fault-free 40 s serpentine run: its one waypoint switch (target_index 0 → 1) is where a
+// gap hurts, the rover turning while the log is silent.
+class GapLogCli : public UntidyLogCli {
+ protected:
+  const char* RunYaml() const override { return "mission: {kind: serpentine, duration_s: 40}\n"; }
+  void SetUp() override {
+    UntidyLogCli::SetUp();
+    for (size_t i = 2; i < lines_.size() && switch_t_ < 0; ++i)
+      if (Fields(lines_[i])[Col("target_index")] != Fields(lines_[i - 1])[Col("target_index")])
+        switch_t_ = std::stod(Fields(lines_[i])[Col("t")]);
+    ASSERT_GT(switch_t_, 5.0) << "no waypoint switch in the run";
+  }
+  // The run's log without its rows in (from, to).
+  std::string WithGap(const std::string& name, double from, double to) const {
+    return Edited(name, [&](size_t, auto& f) {
+      const double t = std::stod(f[Col("t")]);
+      return !(t > from && t < to);
+    });
+  }
+  nlohmann::json MonitorJson(const std::string& log, const std::string& log_keys, const std::string& out) const {
+    const std::string cfg = Write(out + ".yaml", "mission: {kind: serpentine}\n" + log_keys);
+    const Outcome o = Monitor(log, cfg, out);
+    EXPECT_EQ(o.code, kExitDone) << o.err;
+    last_out_ = o.out;
+    return nlohmann::json::parse(Slurp(Path(out) + "/summary.json"));
+  }
+  double switch_t_ = -1;
+  mutable std::string last_out_;
+};
+
+TEST_F(GapLogCli, AShortGapAcrossAWaypointSwitchRaisesNoFalseAlarm) {
+  // The rows from 0.08 s before the switch to 0.1 s after it removed: a 0.22 s gap (the rows
+  // 0.1 s before and 0.12 s after it remain), 10 missing samples. Bridged by holding the row before it (log.gap_s raised above it, the behaviour before
+  // blanking) it raises a false alarm, as issue 23 reported — the check that this log can fail;
+  // blanked (the default gap_s 0.1 s) it raises none.
+  const std::string log = WithGap("short_gap.csv", switch_t_ - 0.09, switch_t_ + 0.11);
+  const nlohmann::json held = MonitorJson(log, "log: {gap_s: 0.5}\n", "held");
+  EXPECT_TRUE(held["detection"]["any"]["adaptive"]["false_alarm"].get<bool>());
+  EXPECT_TRUE(held["log"]["blanked"].empty());
+  const nlohmann::json j = MonitorJson(log, "", "blanked");
+  for (const char* kind : {"adaptive", "static"})
+    EXPECT_FALSE(j["detection"]["any"][kind]["false_alarm"].get<bool>()) << kind << ": " << last_out_;
+  EXPECT_EQ(j["isolation"]["fault"], "none") << j["isolation"];
+  ASSERT_EQ(j["log"]["gaps"].size(), 1u);
+  ASSERT_EQ(j["log"]["blanked"].size(), 1u);
+  // Blanked from the gap's first missing instant to 2 s (log.reconverge_s) after the row after it.
+  const nlohmann::json& b = j["log"]["blanked"][0];
+  EXPECT_NEAR(b["t_start_s"].get<double>(), j["log"]["gaps"][0]["t_start_s"].get<double>() + 0.02, 1e-9);
+  EXPECT_NEAR(b["t_resume_s"].get<double>(), j["log"]["gaps"][0]["t_end_s"].get<double>() + 2.0, 1e-9);
+  EXPECT_THAT(last_out_, HasSubstr("monitor blanked: "));
+}
+
+TEST_F(GapLogCli, ALongGapBlanksTheMonitorAndItResumesAtTheStatedTime) {
+  // A 3 s gap across the switch (rows at t_s - 1 and t_s + 2 around it); log.reconverge_s 1.5 s.
+  const double before = std::round((switch_t_ - 1.0) / 0.02) * 0.02, after = before + 3.0;
+  const std::string log = WithGap("long_gap.csv", before + 0.01, after - 0.01);
+  const nlohmann::json j = MonitorJson(log, "log: {reconverge_s: 1.5}\n", "long");
+  ASSERT_EQ(j["log"]["blanked"].size(), 1u);
+  const nlohmann::json& b = j["log"]["blanked"][0];
+  EXPECT_NEAR(b["t_start_s"].get<double>(), before + 0.02, 1e-9);
+  EXPECT_NEAR(b["t_resume_s"].get<double>(), after + 1.5, 1e-9);  // stated: row after + reconverge_s
+  EXPECT_EQ(b["samples"].get<long>(), 149 + 75);                   // 149 missing, 1 + 74 re-converging
+  EXPECT_TRUE(b["resumed"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["log"]["reconverge_s"].get<double>(), 1.5);
+  EXPECT_NEAR(j["log"]["blanked_s"].get<double>(), 224 * 0.02, 1e-9);
+  for (const char* kind : {"adaptive", "static"}) {
+    EXPECT_FALSE(j["detection"]["any"][kind]["false_alarm"].get<bool>()) << kind << ": " << last_out_;
+    // Blanked time is not at risk: the 40 s of the log less the blank.
+    EXPECT_NEAR(j["detection"]["any"][kind]["at_risk_s"].get<double>(), 40.0 - 224 * 0.02, 1e-9) << kind;
+  }
+  char line[128];
+  std::snprintf(line, sizeof line, "monitor blanked: %.3f s to %.3f s (224 samples, 1 gap)", before + 0.02, after + 1.5);
+  EXPECT_THAT(last_out_, HasSubstr(line));
+  // The series: inactive exactly over the blank, no alarm and the health held there.
+  const TimeSeries s = TimeSeries::LoadCsv(Path("long") + "/timeseries.csv");
+  const auto t = s.Column("t"), active = s.Column("monitor_active"), h = s.Column("H");
+  long blanked = 0;
+  double h_before = NAN;
+  for (size_t k = 0; k < t.size(); ++k) {
+    const bool in_blank = t[k] > before + 0.01 && t[k] < after + 1.5 - 0.01;
+    EXPECT_EQ(active[k], in_blank ? 0.0 : 1.0) << "t = " << t[k];
+    if (!in_blank && t[k] < before + 0.01) h_before = h[k];
+    if (in_blank) {
+      ++blanked;
+      EXPECT_EQ(h[k], h_before) << "t = " << t[k];
+      for (const std::string& name : s.names())
+        if (name.rfind("alarm_", 0) == 0 || name.rfind("static_alarm_", 0) == 0) EXPECT_EQ(s.At(static_cast<long>(k), s.Find(name)), 0.0) << name;
+    }
+  }
+  EXPECT_EQ(blanked, 224);
 }
 
 TEST_F(UntidyLogCli, ForceReplacesOnlyRegularFiles) {

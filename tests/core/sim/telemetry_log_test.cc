@@ -126,7 +126,9 @@ TEST(TelemetryLog, DroppedSamplesAreBridged) {
   EXPECT_TRUE(log.grid.gaps.empty());
   EXPECT_EQ(log.k[10], 13);
   EXPECT_EQ(log.k.back(), 29);
-  EXPECT_EQ(std::count(log.grid.valid.begin(), log.grid.valid.end(), 1), 30);
+  // Dropped samples do not blank the monitor.
+  EXPECT_EQ(std::count(log.grid.instants.begin(), log.grid.instants.end(), LogInstant::kMonitored), 30);
+  EXPECT_TRUE(log.grid.blanks.empty());
 }
 
 TEST(TelemetryLog, OtherPeriodWarnsAndIsUsed) {
@@ -205,7 +207,7 @@ TEST(TelemetryLog, EpochClockIsTheReference) {
   EXPECT_EQ(log.LastSample(), 49);
 }
 
-TEST(TelemetryLog, LongGapsAreListedAndMarkedInvalid) {
+TEST(TelemetryLog, LongGapsAreListedAndBlankTheMonitor) {
   // Rows 20..29 missing: a 0.22 s interval, longer than log.gap_s = 0.1 s.
   std::vector<int> drop;
   for (int r = 20; r < 30; ++r) drop.push_back(r);
@@ -217,11 +219,70 @@ TEST(TelemetryLog, LongGapsAreListedAndMarkedInvalid) {
   EXPECT_EQ(g.row_before, 20);
   EXPECT_NEAR(g.DurationS(), 11 * kTs, 1e-12);
   EXPECT_EQ(log.grid.dropped_samples, 0);
-  for (long k = 0; k < log.grid.Samples(); ++k) EXPECT_EQ(log.grid.valid[k], k < 20 || k >= 30) << k;
+  // Instants 20..29 the gap, 30 (the row after it) the restart, then N = ceil(2 s / 0.02 s) = 100
+  // samples from the restart the monitor is blanked: it resumes at instant 130, t = 2.6 s.
+  for (long k = 0; k < log.grid.Samples(); ++k) {
+    const LogInstant expected = k < 20    ? LogInstant::kMonitored
+                                : k < 30  ? LogInstant::kGap
+                                : k == 30 ? LogInstant::kRestart
+                                : k < 130 ? LogInstant::kReconverging
+                                          : LogInstant::kMonitored;
+    ASSERT_EQ(log.grid.instants[k], expected) << k;
+  }
+  ASSERT_EQ(log.grid.blanks.size(), 1u);
+  const LogBlank& b = log.grid.blanks[0];
+  EXPECT_EQ(b.first_sample, 20);
+  EXPECT_EQ(b.resume_sample, 130);
+  EXPECT_EQ(b.gaps, 1);
+  EXPECT_TRUE(b.resumed);
+  EXPECT_NEAR(b.t_start_s, 20 * kTs, 1e-12);
+  EXPECT_NEAR(b.t_resume_s, 130 * kTs, 1e-12);
+  EXPECT_EQ(log.grid.BlankedSamples(), 110);
   // With log.gap_s raised, the same rows are dropped samples, bridged.
   TelemetryLogOptions wide = Options();
   wide.gap_s = 0.5;
   EXPECT_TRUE(ReadTelemetryLog(Retimed(60, [](int) { return 0.0; }, drop), {}, wide, "g.csv").grid.gaps.empty());
+}
+
+TEST(TelemetryLog, BlanksMergeAndMayRunToTheEnd) {
+  // Gaps at rows 20..29 and 60..69 of 150 with log.reconverge_s = 0.5 s (N = 25): the first
+  // blank would end at instant 55, so the second gap (from instant 60) is a blank of its own,
+  // 60 .. 70 + 25 = 95. With reconverge_s = 1 s (N = 50) the first reaches instant 80, past the
+  // second gap's start: one merged blank 20 .. 120 over two gaps. A gap 10 rows before the end
+  // blanks to the end of the log (resumed false).
+  std::vector<int> drop;
+  for (int r = 20; r < 30; ++r) drop.push_back(r);
+  for (int r = 60; r < 70; ++r) drop.push_back(r);
+  TelemetryLogOptions o = Options();
+  o.reconverge_s = 0.5;
+  LogGrid g = ReadTelemetryLog(Retimed(150, [](int) { return 0.0; }, drop), {}, o, "g.csv").grid;
+  ASSERT_EQ(g.blanks.size(), 2u);
+  EXPECT_EQ(g.blanks[0].first_sample, 20);
+  EXPECT_EQ(g.blanks[0].resume_sample, 55);
+  EXPECT_EQ(g.blanks[1].first_sample, 60);
+  EXPECT_EQ(g.blanks[1].resume_sample, 95);
+  o.reconverge_s = 1.0;
+  g = ReadTelemetryLog(Retimed(150, [](int) { return 0.0; }, drop), {}, o, "g.csv").grid;
+  ASSERT_EQ(g.blanks.size(), 1u);
+  EXPECT_EQ(g.blanks[0].first_sample, 20);
+  EXPECT_EQ(g.blanks[0].resume_sample, 120);
+  EXPECT_EQ(g.blanks[0].gaps, 2);
+  EXPECT_EQ(g.instants[70], LogInstant::kRestart);  // the second gap restarts the monitor again
+  EXPECT_EQ(g.instants[69], LogInstant::kGap);      // its gap overwrote the first re-convergence
+  std::vector<int> late;
+  for (int r = 130; r < 140; ++r) late.push_back(r);
+  g = ReadTelemetryLog(Retimed(150, [](int) { return 0.0; }, late), {}, Options(), "g.csv").grid;
+  ASSERT_EQ(g.blanks.size(), 1u);
+  EXPECT_EQ(g.blanks[0].resume_sample, g.Samples());
+  EXPECT_FALSE(g.blanks[0].resumed);
+  // The re-convergence time is a positive time.
+  o.reconverge_s = 0.0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+  try {
+    o.Validate();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("log.reconverge_s"));
+  }
 }
 
 TEST(TelemetryLog, AGapCannotExpandIntoMillionsOfSamples) {

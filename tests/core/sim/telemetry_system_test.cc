@@ -32,6 +32,7 @@ TEST(TelemetrySystemHeldInputs, JumpIsTheRightHandSideDifference) {
     row.measurement.speed_m_s = 0.01 * static_cast<double>(k);
     log.real.push_back(row);
   }
+  log.grid.instants.assign(log.k.size(), LogInstant::kMonitored);
   for (const ObserverMode mode : {ObserverMode::kClosedLoop, ObserverMode::kOpenLoop}) {
     TelemetrySystemOptions o;
     o.observer = mode;

@@ -75,10 +75,9 @@
 // each merged interval [first_sample, resume_sample). Why 2 s: the slowest of the default
 // monitor's filters is the health low-pass (critically damped, ω_n = π rad/s), whose step error
 // (1 + ω_n t)·e^{−ω_n t} is 1.4 % at 2 s; the threshold filters (τ ≤ 0.32 s) and the vital-signal
-// smoothing (τ ≤ 0.5 s) are within 2 %. The observer, which followed the stale target_index
-// over the gap, has to catch up too: tests/cli/hardening_cli_test.cc checks on a development
-// log (the serpentine mission, fault-free, default seed; in-sample) that the default raises no
-// false alarm after a 0.22 s gap across the waypoint switch, and 1.5 s none after a 3 s gap.
+// smoothing (τ ≤ 0.5 s) are within 2 %; the observer catches up with the logged waypoint too
+// (tests/cli/hardening_cli_test.cc, a fault-free serpentine development log, in-sample: no
+// false alarm after a 0.22 s gap across the waypoint switch, nor with 1.5 s after a 3 s gap).
 //
 // Other untidy logs (each an error naming the source, the row and the column):
 //   * time not strictly increasing;

@@ -77,7 +77,7 @@
 // (1 + ω_n t)·e^{−ω_n t} is 1.4 % at 2 s; the threshold filters (τ ≤ 0.32 s) and the vital-signal
 // smoothing (τ ≤ 0.5 s) are within 2 %; the observer catches up with the logged waypoint too
 // (tests/cli/hardening_cli_test.cc, a fault-free serpentine development log, in-sample: no
-// false alarm after a 0.22 s gap across the waypoint switch, nor with 1.5 s after a 3 s gap).
+// false alarm after a 0.22 s gap across the waypoint switch, nor 1.5 s after a 3 s straight one).
 //
 // Other untidy logs (each an error naming the source, the row and the column):
 //   * time not strictly increasing;

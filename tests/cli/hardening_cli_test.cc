@@ -525,7 +525,9 @@ TEST_F(GapLogCli, ALongGapBlanksTheMonitorAndItResumesAtTheStatedTime) {
       ++blanked;
       EXPECT_EQ(h[k], h_before) << "t = " << t[k];
       for (const std::string& name : s.names())
-        if (name.rfind("alarm_", 0) == 0 || name.rfind("static_alarm_", 0) == 0) EXPECT_EQ(s.At(static_cast<long>(k), s.Find(name)), 0.0) << name;
+        if (name.rfind("alarm_", 0) == 0 || name.rfind("static_alarm_", 0) == 0) {
+          EXPECT_EQ(s.At(static_cast<long>(k), s.Find(name)), 0.0) << name;
+        }
     }
   }
   EXPECT_EQ(blanked, 224);

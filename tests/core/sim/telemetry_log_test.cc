@@ -211,7 +211,7 @@ TEST(TelemetryLog, LongGapsAreListedAndBlankTheMonitor) {
   // Rows 20..29 missing: a 0.22 s interval, longer than log.gap_s = 0.1 s.
   std::vector<int> drop;
   for (int r = 20; r < 30; ++r) drop.push_back(r);
-  const TelemetryLog log = ReadTelemetryLog(Retimed(60, [](int) { return 0.0; }, drop), {}, Options(), "g.csv");
+  const TelemetryLog log = ReadTelemetryLog(Retimed(200, [](int) { return 0.0; }, drop), {}, Options(), "g.csv");
   ASSERT_EQ(log.grid.gaps.size(), 1u);
   const LogGap& g = log.grid.gaps[0];
   EXPECT_EQ(g.first_sample, 20);

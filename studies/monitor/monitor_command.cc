@@ -10,6 +10,7 @@
 #include "core/config/yaml_reader.h"
 #include "mission/telemetry_runner.h"
 #include "studies/io/finite_output.h"
+#include "studies/io/telemetry_input.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/directory_lock.h"
 #include "studies/io/exit_codes.h"
@@ -31,26 +32,6 @@ struct MonitorFlags {
   bool force = false;
   bool quiet = false;
 };
-
-void ReadLogSection(YamlMap& root, LogSection& out) {
-  if (!root.Has("log")) return;
-  TelemetryColumnMap& map = out.map;
-  YamlMap log = root.Child("log");
-  log.Read("gap_s", out.options.gap_s, 0.0, 3600.0);
-  log.Read("max_gap_s", out.options.max_gap_s, 0.0, 86400.0);
-  for (const char* section : {"columns", "units"}) {
-    if (!log.Has(section)) continue;
-    const YAML::Node node = log.Raw(section);
-    if (!node.IsMap()) log.Fail(section, "must be a mapping of schema column name to text");
-    auto& target = std::string(section) == "columns" ? map.columns : map.units;
-    for (const auto& kv : node) {
-      if (!kv.second.IsScalar()) log.Fail(section, "values must be text");
-      target[kv.first.as<std::string>()] = kv.second.as<std::string>();
-    }
-  }
-  log.Finish();
-  root.Accept("log");
-}
 
 plot::Series Line(const std::string& label, const std::vector<double>& x, std::vector<double> y,
                   const std::string& color, bool dashed = false) {
@@ -167,11 +148,13 @@ void RenderMonitorFigure(const RunResult& r, const std::string& stem, const std:
   if (!rr.ok) std::fprintf(stderr, "monitor: figure not rendered: %s\n", rr.message.c_str());
 }
 
-nlohmann::json LogJson(const TelemetryLog& log, const TelemetryRunResult& tr, const RunConfig& c,
-                       const LogSection& section) {
+nlohmann::json LogJson(const TelemetryLog& log, const TelemetryInput& input, const TelemetryRunResult& tr,
+                       const RunConfig& c, const LogSection& section) {
   const LogGrid& g = log.grid;
   nlohmann::json j;
   j["source"] = log.source;
+  j["format"] = ToString(input.format);
+  j["bag"] = BagInputJson(input, section);
   j["rows"] = log.t_s.size();
   j["t0_s"] = log.t0_s;
   j["t_end_s"] = log.t_s.back();
@@ -188,6 +171,16 @@ nlohmann::json LogJson(const TelemetryLog& log, const TelemetryRunResult& tr, co
     gaps.push_back({{"t_start_s", gap.t_before_s}, {"t_end_s", gap.t_after_s}, {"duration_s", gap.DurationS()},
                     {"row_before", gap.row_before}, {"first_sample", gap.first_sample}, {"samples", gap.samples}});
   j["gaps"] = gaps;
+  j["reconverge_s"] = section.options.reconverge_s;
+  j["blanked_samples"] = g.BlankedSamples();
+  j["blanked_s"] = static_cast<double>(g.BlankedSamples()) * g.period_s;
+  nlohmann::json blanks = nlohmann::json::array();
+  for (const LogBlank& b : g.blanks)
+    blanks.push_back({{"t_start_s", b.t_start_s}, {"t_resume_s", b.t_resume_s},
+                      {"duration_s", static_cast<double>(b.Samples()) * g.period_s}, {"first_sample", b.first_sample},
+                      {"resume_sample", b.resume_sample}, {"samples", b.Samples()}, {"gaps", b.gaps},
+                      {"resumed", b.resumed}});
+  j["blanked"] = blanks;
   j["held_samples"] = tr.held_samples;
   j["heading_command_logged"] = log.has_heading_command;
   j["velocity_command_logged"] = log.has_velocity_command;
@@ -202,8 +195,9 @@ void Execute(const MonitorFlags& flags) {
   if (flags.observer) config.observer = ParseObserverMode(*flags.observer, "--observer");
   if (config.observer == ObserverMode::kNone)
     throw std::invalid_argument("--observer none: the monitor needs an observer (closed_loop|open_loop)");
-  const TelemetryLog log =
-      ReadTelemetryLog(LoadTelemetryCsv(flags.log_path), section.map, section.options, flags.log_path);
+  const TelemetryInput input = LoadTelemetryInput(flags.log_path, section);
+  TelemetryLog log = ReadTelemetryLog(input.series, input.map, section.options, flags.log_path);
+  log.warnings.insert(log.warnings.begin(), input.warnings.begin(), input.warnings.end());
   CheckOnsetInLog(config, log);
   for (const std::string& w : log.warnings) std::fprintf(stderr, "monitor: warning: %s\n", w.c_str());
   DirectoryLock lock("--out", flags.out_dir);
@@ -222,13 +216,23 @@ void Execute(const MonitorFlags& flags) {
   // Checked before anything is written (the rover block keeps its NaN for unlogged columns).
   RequireFiniteComputedColumns(r.series, "monitor");
   nlohmann::json summary = SummaryJson(r, config);
-  summary["log"] = LogJson(log, tr, config, section);
+  summary["log"] = LogJson(log, input, tr, config, section);
   RequireFiniteJson(summary, flags.out_dir + "/summary.json");
   WriteFileAtomically(flags.out_dir + "/timeseries.csv", r.series.ToCsv());
   WriteJsonAtomically(flags.out_dir + "/summary.json", summary);
   RenderMonitorFigure(r, flags.out_dir + "/monitor",
                       "roverhm monitor " + flags.log_path + " (" + ToString(config.observer) + " observer)");
 
+  if (input.format == LogFormat::kRosBag) {
+    const MergedTelemetry& b = input.bag;
+    std::printf("bag: rows = the messages of the %s topic (%s times, %s frame); %ld leading and %ld trailing "
+                "rows left out, %zu gaps of other topics\n",
+                ToString(section.topics.clock), ToString(section.topics.stamp), ToString(section.topics.frame),
+                b.skipped_leading_rows, b.removed_trailing_rows, b.stream_gaps.size());
+    for (const StreamGap& g : b.stream_gaps)
+      std::printf("  %s: no message from %.3f s to %.3f s (%ld rows left out)\n", g.stream.c_str(), g.t_before_s,
+                  g.t_after_s, g.rows_removed);
+  }
   std::printf("log: %zu rows, %.3f s to %.3f s, period %.4f s; %ld dropped samples (bridged by holding "
               "the last row), %zu gaps longer than %g s (%ld samples)\n",
               log.t_s.size(), log.t0_s, log.t_s.back(), log.period_s, log.grid.dropped_samples,
@@ -236,6 +240,12 @@ void Execute(const MonitorFlags& flags) {
   for (const LogGap& g : log.grid.gaps)
     std::printf("  gap: %.3f s to %.3f s (%.3f s, %ld samples) after row %ld\n", g.t_before_s, g.t_after_s,
                 g.DurationS(), g.samples, g.row_before);
+  for (const LogBlank& b : log.grid.blanks) {
+    std::printf("  monitor blanked: %.3f s to %.3f s (%ld samples, %ld gap%s)", b.t_start_s, b.t_resume_s,
+                b.Samples(), b.gaps, b.gaps == 1 ? "" : "s");
+    if (b.resumed) std::printf(", resumed %g s after the row after the gap (log.reconverge_s)\n", section.options.reconverge_s);
+    else std::printf(", to the end of the log\n");
+  }
   std::printf("observer: %s; outcome: %s\n", ToString(config.observer), r.BriefReport().c_str());
   std::printf("%s", FormatMonitorVerdict(r, config).c_str());
   std::printf("health: min %.3f at t = %.2f s\n", r.health_min, r.health_min_time_s);
@@ -281,13 +291,14 @@ void CheckOnsetInLog(const RunConfig& config, const TelemetryLog& log) {
 void AddMonitorCommand(CLI::App& app) {
   auto flags = std::make_shared<MonitorFlags>();
   CLI::App* cmd = app.add_subcommand(
-      "monitor", "The health monitor on recorded telemetry: LOG.csv [CONFIG...] (README \"Monitoring recorded telemetry\")");
-  cmd->add_option("log", flags->log_path, "Telemetry log (CSV; the timeseries.csv of `run` is one)")
+      "monitor", "The health monitor on recorded telemetry: LOG.csv|BAG.bag [CONFIG...] (README \"Monitoring recorded telemetry\")");
+  cmd->add_option("log", flags->log_path,
+                  "Telemetry log: CSV (the timeseries.csv of `run` is one) or a ROS 1 bag (mapped by log.topics)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("config", flags->config_paths,
                   "YAML run configurations (observer rover, mission, monitor) applied in order; a "
-                  "`log:` section maps column names and units")
+                  "`log:` section maps column names and units (CSV) or topics (bag)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--observer", flags->observer, "Observer mode: closed_loop|open_loop (default: the config's)")
       ->check(CLI::IsMember({"closed_loop", "open_loop"}));

@@ -1,19 +1,37 @@
 #!/usr/bin/env bash
 # Command 2 of the README: install missing Debian packages, build in Release and run the
-# whole test suite with ctest; then build the unit tests with AddressSanitizer +
-# UndefinedBehaviorSanitizer and run them again (the simulation and cli tests are not built there).
+# whole test suite with ctest and the CLI's smoke runs; then build the unit tests of the layers
+# below studies/ with AddressSanitizer + UndefinedBehaviorSanitizer and run them again.
+#
+# What the sanitizer half covers (tests/CMakeLists.txt): the unit tests of terrain/, core/,
+# integrators/, mission/ (with the run-config reader) and calibration/, and the seeded
+# reader-mutation loop over the run-config, study-file and DTM readers (label fuzz): the
+# numerical kernels and the code that reads untrusted input. The studies layer, whole missions
+# and the command line as a process run in the Release half only.
+#
+# Every phase prints its wall time ("== phase NAME: N s"), so a CI log shows where the time goes.
+# CI runs this on a fresh clone of a 2-core machine without ccache.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install_deps.sh
 jobs="$(nproc)"
-cmake --preset release
-cmake --build --preset release -j "$jobs"
-ctest --preset release
+start=$SECONDS
+phase() {
+  local name=$1 t0=$SECONDS
+  shift
+  "$@"
+  echo "== phase $name: $((SECONDS - t0)) s" >&2  # stderr: a phase may redirect its stdout
+}
+phase deps bash scripts/install_deps.sh
+phase configure cmake --preset release
+phase build cmake --build --preset release -j "$jobs"
+phase ctest ctest --preset release -j "$jobs"
 # The CLI's own smoke checks (fast sizes).
-./build/roverhm bench --quick --out build/bench-smoke > /dev/null
-./build/roverhm bench --tolerance --quick --out build/bench-smoke > /dev/null
-./build/roverhm montecarlo studies/montecarlo/paper.yaml --quick --out build/mc-smoke --force --quiet
+phase smoke-bench ./build/roverhm bench --quick --out build/bench-smoke > /dev/null
+phase smoke-tolerance ./build/roverhm bench --tolerance --quick --out build/bench-smoke > /dev/null
+phase smoke-montecarlo ./build/roverhm montecarlo studies/montecarlo/paper.yaml --quick \
+  --out build/mc-smoke --force --quiet
 echo "== sanitizers (ASan + UBSan) =="
-cmake --preset asan
-cmake --build --preset asan -j "$jobs" --target roverhm_tests
-ctest --preset asan
+phase asan-configure cmake --preset asan
+phase asan-build cmake --build --preset asan -j "$jobs" --target roverhm_tests
+phase asan-ctest ctest --preset asan -j "$jobs"
+echo "== scripts/test.sh: all passed in $((SECONDS - start)) s"

@@ -1,7 +1,21 @@
 # Library of studies (one per subcommand) + the `roverhm` executable (main.cc).
+#
+# The study-file reader (ParseStudySpec and the study targets: YAML in, StudySpec out) needs only
+# the mission layer, so it is compiled once as the object library roverhm_study_spec and its
+# objects go into roverhm_studies. Tests of the reader alone (the reader-mutation loop, also
+# under the sanitizers) link it without building the rest of the studies layer.
+set(_study_spec_srcs
+  ${PROJECT_SOURCE_DIR}/studies/montecarlo/study_spec.cc
+  ${PROJECT_SOURCE_DIR}/studies/montecarlo/study_targets.cc)
+add_library(roverhm_study_spec OBJECT ${_study_spec_srcs})
+target_include_directories(roverhm_study_spec PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_compile_options(roverhm_study_spec PRIVATE ${ROVERHM_WARNINGS})
+target_link_libraries(roverhm_study_spec PUBLIC roverhm_mission)
+
 file(GLOB_RECURSE _study_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/studies/*.cc)
 list(FILTER _study_srcs EXCLUDE REGEX ".*/studies/main\\.cc$")
-add_library(roverhm_studies ${_study_srcs})
+list(REMOVE_ITEM _study_srcs ${_study_spec_srcs})
+add_library(roverhm_studies ${_study_srcs} $<TARGET_OBJECTS:roverhm_study_spec>)
 add_library(roverhm::roverhm_studies ALIAS roverhm_studies)
 target_include_directories(roverhm_studies PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

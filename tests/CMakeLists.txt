@@ -1,8 +1,9 @@
 # One GoogleTest executable per component; tests mirror the source tree
 # (tests/terrain/**/*_test.cc -> roverhm_terrain_test, ...). Each TEST is registered with
 # ctest through gtest_discover_tests and labelled with its component (one label: a list would be
-# split by gtest_discover_tests' PROPERTIES). The sanitizer run (CMakePresets.json, preset asan)
-# skips the labels simulation (whole missions) and cli (the roverhm executable as a process).
+# split by gtest_discover_tests' PROPERTIES). The sanitizer build (CMakePresets.json, preset asan,
+# ROVERHM_SANITIZE) defines only the unit tests of the layers below studies/ and the reader
+# loop: labels terrain, core, integrators, mission, calibration and fuzz (see below).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -34,13 +35,18 @@ roverhm_test(core core LABELS core LIBS roverhm_core roverhm_integrators)
 roverhm_test(integrators integrators LABELS integrators LIBS roverhm_integrators)
 roverhm_test(mission mission LABELS mission EXCLUDE runs LIBS roverhm_mission)
 roverhm_test(calibration calibration LABELS calibration LIBS roverhm_calibration)
-roverhm_test(studies studies LABELS studies EXCLUDE runs LIBS roverhm_studies)
-# The seeded mutation loop over the YAML and DTM readers (tests/fuzz/*_test.cc).
-roverhm_test(fuzz fuzz LABELS fuzz LIBS roverhm_studies)
-# Whole missions and the command line as a process (kill/resume, mpirun: needs the roverhm
-# executable) run in the release build only: under the sanitizers they take minutes and the
-# mpirun test cannot run, so the asan build does not define them at all.
+# The seeded mutation loop over the readers (tests/fuzz/*_test.cc): run config and study file
+# (YAML) and DTM (PDS3 through GDAL). It needs the study-file reader only, not the studies layer.
+roverhm_test(fuzz fuzz LABELS fuzz LIBS roverhm_study_spec)
+# What the sanitizers are for is memory and undefined behaviour in the numerical layers and in
+# the code that reads untrusted input; that is the set above (terrain, core, integrators,
+# mission with the run-config reader, calibration, the reader loop). The studies layer (the
+# commands that orchestrate those layers, result store, reports), whole missions and the
+# command line as a process (kill/resume, mpirun: needs the roverhm executable) run in the
+# release build only: the asan build does not define them, so building roverhm_tests there
+# compiles no source of the studies layer except the study-file reader.
 if(NOT ROVERHM_SANITIZE)
+  roverhm_test(studies studies LABELS studies EXCLUDE runs LIBS roverhm_studies)
   roverhm_test(simulation mission/runs LABELS simulation LIBS roverhm_mission)
   # Whole-mission ensembles of the studies layer (bench --tolerance), same label.
   roverhm_test(studies_simulation studies/runs LABELS simulation LIBS roverhm_studies)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <thread>
 
+#include <CLI/CLI.hpp>
+
 namespace roverhm {
 
 StudySpec StudySelection::Load() const {

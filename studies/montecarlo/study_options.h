@@ -5,8 +5,7 @@
 
 #include <string>
 
-#include <CLI/CLI.hpp>
-
+#include "studies/io/cli_fwd.h"
 #include "studies/montecarlo/study_spec.h"
 
 namespace roverhm {

@@ -2,6 +2,8 @@
 
 #include <iostream>
 
+#include <CLI/CLI.hpp>
+
 #include "core/config/number_text.h"
 #include "core/guidance/angles.h"
 

@@ -14,9 +14,8 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "mission/run_config.h"
+#include "studies/io/cli_fwd.h"
 
 namespace roverhm {
 

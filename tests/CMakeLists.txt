@@ -21,7 +21,13 @@ function(roverhm_test name dir)
   endif()
   set(_exe roverhm_${name}_test)
   add_executable(${_exe} ${_srcs})
-  target_compile_options(${_exe} PRIVATE ${ROVERHM_WARNINGS})
+  # A test's own translation units are compiled at -O1 in Release too: the code under test is
+  # the layer libraries, built at the build type's level (-O3); what a test file adds is setting
+  # up inputs and comparing, where -O3 only costs compile time (test_problems_test.cc: 20.5
+  # CPU-s at -O3, 12.4 at -O1). Templates instantiated in a test file run at -O1 there, as they
+  # do in the sanitizer build; without -ffast-math the level changes speed, not the arithmetic
+  # (and the x86-64 baseline has no FMA to contract into).
+  target_compile_options(${_exe} PRIVATE ${ROVERHM_WARNINGS} $<$<CONFIG:Release>:-O1>)
   target_link_libraries(${_exe} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
   target_compile_definitions(${_exe} PRIVATE
     ROVERHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ROVERHM_BINARY_DIR="${PROJECT_BINARY_DIR}")

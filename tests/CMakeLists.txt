@@ -65,7 +65,9 @@ endif()
 if(NOT ROVERHM_SANITIZE)
   add_test(NAME roverhm_consumer
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR})
-  set_tests_properties(roverhm_consumer PROPERTIES LABELS cli TIMEOUT 600)
+  # The longest single test (two CMake projects built, ~20 s) and the last one registered: a
+  # high COST makes ctest -j start it first instead of leaving it as the tail of the run.
+  set_tests_properties(roverhm_consumer PROPERTIES LABELS cli TIMEOUT 600 COST 1000)
 endif()
 
 # libFuzzer targets (README "Fuzzing"): -DROVERHM_FUZZ=ON with clang, which instruments every

@@ -1,8 +1,9 @@
 # One GoogleTest executable per component; tests mirror the source tree
 # (tests/terrain/**/*_test.cc -> roverhm_terrain_test, ...). Each TEST is registered with
 # ctest through gtest_discover_tests and labelled with its component (one label: a list would be
-# split by gtest_discover_tests' PROPERTIES). The sanitizer run (CMakePresets.json, preset asan)
-# skips the labels simulation (whole missions) and cli (the roverhm executable as a process).
+# split by gtest_discover_tests' PROPERTIES). The sanitizer build (CMakePresets.json, preset asan,
+# ROVERHM_SANITIZE) defines only the unit tests of the layers below studies/ and the reader
+# loop: labels terrain, core, integrators, mission, calibration and fuzz (see below).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -20,7 +21,13 @@ function(roverhm_test name dir)
   endif()
   set(_exe roverhm_${name}_test)
   add_executable(${_exe} ${_srcs})
-  target_compile_options(${_exe} PRIVATE ${ROVERHM_WARNINGS})
+  # A test's own translation units are compiled at -O1 in Release too: the code under test is
+  # the layer libraries, built at the build type's level (-O3); what a test file adds is setting
+  # up inputs and comparing, where -O3 only costs compile time (test_problems_test.cc: 20.5
+  # CPU-s at -O3, 12.4 at -O1). Templates instantiated in a test file run at -O1 there, as they
+  # do in the sanitizer build; without -ffast-math the level changes speed, not the arithmetic
+  # (and the x86-64 baseline has no FMA to contract into).
+  target_compile_options(${_exe} PRIVATE ${ROVERHM_WARNINGS} $<$<CONFIG:Release>:-O1>)
   target_link_libraries(${_exe} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
   target_compile_definitions(${_exe} PRIVATE
     ROVERHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ROVERHM_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -34,29 +41,34 @@ roverhm_test(core core LABELS core LIBS roverhm_core roverhm_integrators)
 roverhm_test(integrators integrators LABELS integrators LIBS roverhm_integrators)
 roverhm_test(mission mission LABELS mission EXCLUDE runs LIBS roverhm_mission)
 roverhm_test(calibration calibration LABELS calibration LIBS roverhm_calibration)
-roverhm_test(studies studies LABELS studies EXCLUDE runs rosbag LIBS roverhm_studies)
-# The ROS bag reader (studies/rosbag), where it is built: its tests write bags with rosbag::Bag,
-# so they see the ROS headers as the reader does. Unit tests of the reader (label studies), and
-# bag-vs-CSV runs of monitor and identify with the executable (label cli, release build only).
-function(roverhm_ros_test_deps target)
-  if(NOT TARGET ${target})
-    return()
-  endif()
-  get_target_property(_ros_includes roverhm_rosbag ROVERHM_ROS_INCLUDE_DIRS)
-  get_target_property(_ros_libraries roverhm_rosbag ROVERHM_ROS_LIBRARIES)
-  target_include_directories(${target} SYSTEM PRIVATE ${_ros_includes})
-  target_link_libraries(${target} PRIVATE ${_ros_libraries})
-endfunction()
-if(TARGET roverhm_rosbag)
-  roverhm_test(rosbag studies/rosbag LABELS studies LIBS roverhm_rosbag roverhm_studies)
-  roverhm_ros_test_deps(roverhm_rosbag_test)
-endif()
-# The seeded mutation loop over the YAML and DTM readers (tests/fuzz/*_test.cc).
-roverhm_test(fuzz fuzz LABELS fuzz LIBS roverhm_studies)
-# Whole missions and the command line as a process (kill/resume, mpirun: needs the roverhm
-# executable) run in the release build only: under the sanitizers they take minutes and the
-# mpirun test cannot run, so the asan build does not define them at all.
+# The seeded mutation loop over the readers (tests/fuzz/*_test.cc): run config and study file
+# (YAML) and DTM (PDS3 through GDAL). It needs the study-file reader only, not the studies layer.
+roverhm_test(fuzz fuzz LABELS fuzz LIBS roverhm_study_spec)
+# What the sanitizers are for is memory and undefined behaviour in the numerical layers and in
+# the code that reads untrusted input; that is the set above (terrain, core, integrators,
+# mission with the run-config reader, calibration, the reader loop). The studies layer (the
+# commands that orchestrate those layers, result store, reports), whole missions and the
+# command line as a process (kill/resume, mpirun: needs the roverhm executable) run in the
+# release build only: the asan build does not define them, so building roverhm_tests there
+# compiles no source of the studies layer except the study-file reader.
 if(NOT ROVERHM_SANITIZE)
+  roverhm_test(studies studies LABELS studies EXCLUDE runs rosbag LIBS roverhm_studies)
+  # The ROS bag reader (studies/rosbag), where it is built: its tests write bags with rosbag::Bag,
+  # so they see the ROS headers as the reader does. Unit tests of the reader (label studies), and
+  # bag-vs-CSV runs of monitor and identify with the executable (label cli, release build only).
+  function(roverhm_ros_test_deps target)
+    if(NOT TARGET ${target})
+      return()
+    endif()
+    get_target_property(_ros_includes roverhm_rosbag ROVERHM_ROS_INCLUDE_DIRS)
+    get_target_property(_ros_libraries roverhm_rosbag ROVERHM_ROS_LIBRARIES)
+    target_include_directories(${target} SYSTEM PRIVATE ${_ros_includes})
+    target_link_libraries(${target} PRIVATE ${_ros_libraries})
+  endfunction()
+  if(TARGET roverhm_rosbag)
+    roverhm_test(rosbag studies/rosbag LABELS studies LIBS roverhm_rosbag roverhm_studies)
+    roverhm_ros_test_deps(roverhm_rosbag_test)
+  endif()
   roverhm_test(simulation mission/runs LABELS simulation LIBS roverhm_mission)
   # Whole-mission ensembles of the studies layer (bench --tolerance), same label.
   roverhm_test(studies_simulation studies/runs LABELS simulation LIBS roverhm_studies)
@@ -76,7 +88,9 @@ endif()
 if(NOT ROVERHM_SANITIZE)
   add_test(NAME roverhm_consumer
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR})
-  set_tests_properties(roverhm_consumer PROPERTIES LABELS cli TIMEOUT 600)
+  # The longest single test (two CMake projects built, ~20 s) and the last one registered: a
+  # high COST makes ctest -j start it first instead of leaving it as the tail of the run.
+  set_tests_properties(roverhm_consumer PROPERTIES LABELS cli TIMEOUT 600 COST 1000)
 endif()
 
 # libFuzzer targets (README "Fuzzing"): -DROVERHM_FUZZ=ON with clang, which instruments every

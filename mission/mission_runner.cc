@@ -37,6 +37,11 @@ RoverParameters ObserverParameters(const RunConfig& c) {
   return p;
 }
 
+std::optional<SoilEstimatorParams> ObserverSoilEstimator(const RunConfig& c) {
+  if (!c.observer_knowledge.soil_estimate) return std::nullopt;
+  return c.observer_knowledge.soil_estimator;
+}
+
 std::string RunResult::BriefReport() const {
   std::ostringstream os;
   os << ToString(status);
@@ -200,6 +205,7 @@ RunResult RunMission(const RunConfig& config, const RunOptions& options) {
   mo.observer_follows_waypoints = config.observer_follows_waypoints;
   mo.monitor = config.observer != ObserverMode::kNone;
   mo.monitor_params = config.monitor;
+  mo.soil_estimator = ObserverSoilEstimator(config);
   MissionSystem system(real_model, observer_model, config.mission, RealAgentConfig(config),
                        ObserverAgentConfig(config), mo);
   HybridDriverOptions ho;

@@ -102,6 +102,9 @@ RunStatus RunStatusOf(const HybridReport& report, const MissionOutcome& outcome)
 // The observer's rover parameters: the plant's, with the nominal soil friction when
 // config.observer_knowledge says so, and config.mismatch applied.
 RoverParameters ObserverParameters(const RunConfig& config);
+// The observer's online soil estimator, or nullopt when config.observer_knowledge keeps its
+// soil fixed (observer.soil.estimate: false).
+std::optional<SoilEstimatorParams> ObserverSoilEstimator(const RunConfig& config);
 // The observer's terrain: the onboard map of `truth` (terrain/onboard_map.h, a new height field
 // of ~30 ms for the default terrain) or `truth` itself, as config.observer_knowledge says.
 // Throws std::invalid_argument when an onboard map is asked of a terrain that is not a

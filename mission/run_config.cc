@@ -50,7 +50,7 @@ void ScoringParams::Validate() const {
 }
 
 void ObserverKnowledge::SetAll(bool realistic) {
-  onboard_map = nominal_soil = start_from_navigation = realistic;
+  onboard_map = nominal_soil = soil_estimate = start_from_navigation = realistic;
 }
 
 void ObserverKnowledge::Validate() const {
@@ -58,6 +58,7 @@ void ObserverKnowledge::Validate() const {
     ThrowInvalidField("observer.map", "spacing_m", map_spacing_m, "finite > 0");
   if (!(soil_peak_friction_coefficient > 0) || !std::isfinite(soil_peak_friction_coefficient))
     ThrowInvalidField("observer.soil", "peak_friction_coefficient", soil_peak_friction_coefficient, "finite > 0");
+  soil_estimator.Validate("observer.soil");
 }
 
 void RunConfig::ValidateFields() const {
@@ -489,6 +490,12 @@ const FieldTable<RunConfig>& RunConfigFields() {
     t.push_back(Number<C>("observer.soil.peak_friction_coefficient",
                           [](auto& c) -> auto& { return c.observer_knowledge.soil_peak_friction_coefficient; }, "1",
                           Between(0, 10, true), "nominal peak wheel-soil friction (default: the rover preset's)"));
+    t.push_back(Flag<C>("observer.soil.estimate", [](auto& c) -> auto& { return c.observer_knowledge.soil_estimate; },
+                        "observer learns its soil as it drives: online estimate of the peak friction and rolling "
+                        "resistance from the real rover's wheel speeds, currents, speed and acceleration, started at "
+                        "the soil above (docs/model.md 2.12)"));
+    NestFields(t, "observer.soil", [](auto& c) -> auto& { return c.observer_knowledge.soil_estimator; },
+               SoilEstimatorFields());
     t.push_back(BoolChoice<C>("observer.start.source",
                               [](auto& c) -> auto& { return c.observer_knowledge.start_from_navigation; }, "navigation",
                               "truth",

@@ -40,6 +40,7 @@ TelemetryRunResult MonitorTelemetry(const RunConfig& config, const TelemetryLog&
   to.observer = config.observer;
   to.observer_follows_waypoints = config.observer_follows_waypoints;
   to.monitor_params = config.monitor;
+  to.soil_estimator = ObserverSoilEstimator(config);
   // The system takes the observer's sample period from the log.
   const MissionSpec mission =
       config.observer_knowledge.start_from_navigation ? StartFromNavigation(config.mission, log) : config.mission;

@@ -16,6 +16,7 @@
 
 #include "core/plant/rover_kernel.h"
 #include "core/plant/scalar_math.h"
+#include "core/plant/wheel_laws.h"
 
 namespace roverhm {
 
@@ -30,8 +31,8 @@ using scalar::Chain2;
 using scalar::Value;
 
 template <class S>
-void RoverModel::EvalKernel(const RoverInputs& inputs, const PlantFaultState& faults, const S* x,
-                            S* xdot, RoverWorkspace& ws, KernelRecord* rec) const {
+void RoverModel::EvalKernel(const RoverInputs& inputs, const PlantFaultState& faults, const SoilContact& soil,
+                            const S* x, S* xdot, RoverWorkspace& ws, KernelRecord* rec) const {
   const RoverParameters& P = parameters_;
   const double m = P.body.mass_kg;
   const double Ix = P.body.inertia_xx_kgm2, Iy = P.body.inertia_yy_kgm2,
@@ -153,9 +154,6 @@ void RoverModel::EvalKernel(const RoverInputs& inputs, const PlantFaultState& fa
   // ---- contact forces, traction, wheels and motors ----
   S F[3] = {S(0.0), S(0.0), S(0.0)};
   S Mo[3] = {S(0.0), S(0.0), S(0.0)};
-  const double veps2 = T.slip_regularisation_m_s * T.slip_regularisation_m_s;
-  const double ie = M.efficiency_current_smoothing_A;
-  const double eta_span = M.gear_efficiency - M.efficiency_floor;
   for (int i = 0; i < kWheelCount; ++i) {
     const Eigen::Vector3d& r = probes_B_[i];
     S delta_rate = delta0_rate[i];
@@ -186,9 +184,8 @@ void RoverModel::EvalKernel(const RoverInputs& inputs, const PlantFaultState& fa
     const bool locked = faults.wheel_locked[i];
     const S omega = locked ? S(0.0) : x[RoverState::WheelSpeed(i)];
     const S rim = rw * omega;
-    const S slip_den = scalar::Sqrt(S(0.5 * (rim * rim + vt * vt) + veps2));
-    const S slip = (rim - vt) / slip_den;
-    const S Ft = T.peak_friction_coefficient * normal * scalar::Tanh(S(slip / T.slip_scale));
+    const S slip = WheelSlip(T, rim, vt);
+    const S Ft = soil.peak_friction_coefficient * normal * TractionShape(T, slip);
     const S Fl =
         -T.lateral_friction_coefficient * normal * scalar::Tanh(S(vl / T.lateral_smoothing_m_s));
 
@@ -208,22 +205,12 @@ void RoverModel::EvalKernel(const RoverInputs& inputs, const PlantFaultState& fa
     // Wheel spin and motor.
     const double fric = faults.friction_scale[i];
     const double sm = faults.motor_torque_scale[i];
-    const S tau_rr = (fric * T.rolling_resistance_coefficient * rw) * normal *
-                     scalar::Tanh(S(rim / T.rolling_resistance_smoothing_m_s));
+    const S tau_rr = (fric * soil.rolling_resistance_coefficient * rw) * normal * RollingShape(T, rim);
     const S viscous = (fric * M.viscous_friction_Nms_per_rad) * omega;
     const S& cur = x[RoverState::MotorCurrent(i)];
-    const double kt = sm * M.torque_constant_Nm_per_A;
     const double ke = sm * M.back_emf_constant_Vs_per_rad;
-    const double cv = Value(cur), root = std::sqrt(cv * cv + ie * ie);
-    // |i|_e = i^2 / sqrt(i^2 + i_e^2), d/di = i (i^2 + 2 i_e^2) / (i^2 + i_e^2)^(3/2)
-    const S abs_i =
-        Chain(cur, cv * cv / root, cv * (cv * cv + 2.0 * ie * ie) / (root * root * root));
-    const S eta = M.efficiency_floor +
-                  M.efficiency_smoothing *
-                      scalar::Softplus(S((eta_span - M.efficiency_current_slope_per_A * abs_i) /
-                                         M.efficiency_smoothing));
-    const S gate = scalar::Tanh(S((kt / M.efficiency_power_smoothing_W) * cur * omega));
-    const S tau = kt * cur * (1.0 - (1.0 - eta) * gate);
+    S eta;
+    const S tau = MotorWheelTorque(M, sm, cur, omega, &eta);
     xdot[RoverState::WheelSpeed(i)] =
         locked ? S(0.0) : S((tau - rw * Ft - viscous - tau_rr) / M.wheel_inertia_kgm2);
     xdot[RoverState::MotorCurrent(i)] =
@@ -292,26 +279,29 @@ void RoverModel::EvalKernel(const RoverInputs& inputs, const PlantFaultState& fa
   }
 }
 
-template void RoverModel::EvalKernel<double>(const RoverInputs&, const PlantFaultState&,
-                                             const double*, double*, RoverWorkspace&,
-                                             KernelRecord*) const;
-template void RoverModel::EvalKernel<Jet>(const RoverInputs&, const PlantFaultState&,
+template void RoverModel::EvalKernel<double>(const RoverInputs&, const PlantFaultState&, const SoilContact&,
+                                             const double*, double*, RoverWorkspace&, KernelRecord*) const;
+template void RoverModel::EvalKernel<Jet>(const RoverInputs&, const PlantFaultState&, const SoilContact&,
                                           const Jet*, Jet*, RoverWorkspace&, KernelRecord*) const;
 
+SoilContact RoverModel::NominalSoil() const {
+  return {parameters_.traction.peak_friction_coefficient, parameters_.traction.rolling_resistance_coefficient};
+}
+
 void RoverModel::CalcDerivatives(const RoverInputs& inputs, const PlantFaultState& faults,
-                                 const Eigen::Ref<const Eigen::VectorXd>& x,
+                                 const SoilContact& soil, const Eigen::Ref<const Eigen::VectorXd>& x,
                                  Eigen::Ref<Eigen::VectorXd> xdot,
                                  RoverWorkspace& workspace) const {
   assert(x.size() == kStateSize && xdot.size() == kStateSize);
   double xs[kStateSize], xd[kStateSize];
   for (int k = 0; k < kStateSize; ++k) xs[k] = x(k);
-  EvalKernel<double>(inputs, faults, xs, xd, workspace, nullptr);
+  EvalKernel<double>(inputs, faults, soil, xs, xd, workspace, nullptr);
   for (int k = 0; k < kStateSize; ++k) xdot(k) = xd[k];
   ++workspace.rhs_evaluations;
 }
 
 void RoverModel::CalcDerivativesAndJacobian(const RoverInputs& inputs,
-                                            const PlantFaultState& faults,
+                                            const PlantFaultState& faults, const SoilContact& soil,
                                             const Eigen::Ref<const Eigen::VectorXd>& x,
                                             Eigen::Ref<Eigen::VectorXd> xdot,
                                             Eigen::Ref<Eigen::MatrixXd> J,
@@ -323,7 +313,7 @@ void RoverModel::CalcDerivativesAndJacobian(const RoverInputs& inputs,
     xs[k].derivatives().setZero();
     xs[k].derivatives()(k) = 1.0;
   }
-  EvalKernel<Jet>(inputs, faults, xs, xd, workspace, nullptr);
+  EvalKernel<Jet>(inputs, faults, soil, xs, xd, workspace, nullptr);
   for (int r = 0; r < kStateSize; ++r) {
     if (xdot.size() == kStateSize) xdot(r) = xd[r].value();
     J.row(r) = xd[r].derivatives().transpose();
@@ -331,11 +321,11 @@ void RoverModel::CalcDerivativesAndJacobian(const RoverInputs& inputs,
   ++workspace.jacobian_evaluations;
 }
 
-void RoverModel::CalcJacobian(const RoverInputs& inputs, const PlantFaultState& faults,
+void RoverModel::CalcJacobian(const RoverInputs& inputs, const PlantFaultState& faults, const SoilContact& soil,
                               const Eigen::Ref<const Eigen::VectorXd>& x,
                               Eigen::Ref<Eigen::MatrixXd> J, RoverWorkspace& workspace) const {
   Eigen::Matrix<double, kStateSize, 1> xdot;
-  CalcDerivativesAndJacobian(inputs, faults, x, xdot, J, workspace);
+  CalcDerivativesAndJacobian(inputs, faults, soil, x, xdot, J, workspace);
 }
 
 }  // namespace roverhm

@@ -59,6 +59,9 @@
 //   with sliding friction mu_max N opposing its contact velocity; friction_scale multiplies b
 //   and C_rr of that wheel.
 //
+// Soil (SoilContact): mu_max and C_rr are per-evaluation data, by default the parameters'
+//   (an observer evaluates its model on its online soil estimate).
+//
 // Every law is C-infinity in the state (softplus, tanh, logistic, sqrt of positive arguments;
 // only the optional quadratic surge damping |u| u is C^1), so CVODE's error control never meets
 // a kink. Terrain enters through TerrainSample's height,
@@ -117,6 +120,20 @@ struct PlantFaultState {
   bool IsNominal() const;
   // motor_torque_scale in [0, 1], friction_scale >= 0, all finite; throws std::invalid_argument.
   void Validate(const std::string& context = "faults") const;
+};
+
+// The wheel-soil constants a RoverModel is evaluated on: per-run data beside the immutable
+// model. By default they are the model's own (RoverModel::NominalSoil(), from
+// TractionParameters); the observer that estimates its soil online
+// (core/estimation/soil_estimator.h) evaluates its model on its current estimate, held over
+// each sample interval like the voltages.
+struct SoilContact {
+  double peak_friction_coefficient = TractionParameters{}.peak_friction_coefficient;            // mu_max, > 0
+  double rolling_resistance_coefficient = TractionParameters{}.rolling_resistance_coefficient;  // C_rr, >= 0
+  bool operator==(const SoilContact& o) const {
+    return peak_friction_coefficient == o.peak_friction_coefficient &&
+           rolling_resistance_coefficient == o.rolling_resistance_coefficient;
+  }
 };
 
 // Per-simulation scratch and counters (MuJoCo's mjData in spirit: numerical trouble is counted
@@ -223,26 +240,50 @@ class RoverModel {
   const Terrain& terrain() const { return *terrain_; }
   const std::shared_ptr<const Terrain>& terrain_ptr() const { return terrain_; }
 
-  // xdot = f(x; inputs, faults).  x, xdot: (dim 24) — may be segments of a larger vector.
-  void CalcDerivatives(const RoverInputs& inputs, const PlantFaultState& faults,
+  // mu_max and C_rr of the model's TractionParameters.
+  SoilContact NominalSoil() const;
+
+  // xdot = f(x; inputs, faults, soil).  x, xdot: (dim 24) — may be segments of a larger vector.
+  // Without `soil`: on NominalSoil().
+  void CalcDerivatives(const RoverInputs& inputs, const PlantFaultState& faults, const SoilContact& soil,
                        const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot,
                        RoverWorkspace& workspace) const;
+  void CalcDerivatives(const RoverInputs& inputs, const PlantFaultState& faults,
+                       const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot,
+                       RoverWorkspace& workspace) const {
+    CalcDerivatives(inputs, faults, NominalSoil(), x, xdot, workspace);
+  }
 
   // Dense analytic Jacobian J = d xdot / d x (24 x 24; may be a block of a larger matrix,
   // every entry of the block is written). Forward-mode autodiff through the same kernel.
-  void CalcJacobian(const RoverInputs& inputs, const PlantFaultState& faults,
+  void CalcJacobian(const RoverInputs& inputs, const PlantFaultState& faults, const SoilContact& soil,
                     const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> J,
                     RoverWorkspace& workspace) const;
+  void CalcJacobian(const RoverInputs& inputs, const PlantFaultState& faults,
+                    const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> J,
+                    RoverWorkspace& workspace) const {
+    CalcJacobian(inputs, faults, NominalSoil(), x, J, workspace);
+  }
   // Both at once (xdot from the same evaluation).
+  void CalcDerivativesAndJacobian(const RoverInputs& inputs, const PlantFaultState& faults, const SoilContact& soil,
+                                  const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot,
+                                  Eigen::Ref<Eigen::MatrixXd> J, RoverWorkspace& workspace) const;
   void CalcDerivativesAndJacobian(const RoverInputs& inputs, const PlantFaultState& faults,
                                   const Eigen::Ref<const Eigen::VectorXd>& x,
                                   Eigen::Ref<Eigen::VectorXd> xdot, Eigen::Ref<Eigen::MatrixXd> J,
-                                  RoverWorkspace& workspace) const;
+                                  RoverWorkspace& workspace) const {
+    CalcDerivativesAndJacobian(inputs, faults, NominalSoil(), x, xdot, J, workspace);
+  }
 
   // Sensor and diagnostic outputs at x (dim 24).
-  void CalcOutputs(const RoverInputs& inputs, const PlantFaultState& faults,
+  void CalcOutputs(const RoverInputs& inputs, const PlantFaultState& faults, const SoilContact& soil,
                    const Eigen::Ref<const Eigen::VectorXd>& x, RoverWorkspace& workspace,
                    RoverOutputs* outputs) const;
+  void CalcOutputs(const RoverInputs& inputs, const PlantFaultState& faults,
+                   const Eigen::Ref<const Eigen::VectorXd>& x, RoverWorkspace& workspace,
+                   RoverOutputs* outputs) const {
+    CalcOutputs(inputs, faults, NominalSoil(), x, workspace, outputs);
+  }
 
   // Root functions g (dim kRootCount) at x; see kRootCount.
   void CalcRoots(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> g) const;
@@ -280,8 +321,8 @@ class RoverModel {
   // The scalar-templated right-hand side (S = double or forward-mode autodiff); fills
   // `record` (double only, may be null) with the intermediate quantities for CalcOutputs.
   template <class S>
-  void EvalKernel(const RoverInputs& inputs, const PlantFaultState& faults, const S* x, S* xdot,
-                  RoverWorkspace& workspace, KernelRecord* record) const;
+  void EvalKernel(const RoverInputs& inputs, const PlantFaultState& faults, const SoilContact& soil, const S* x,
+                  S* xdot, RoverWorkspace& workspace, KernelRecord* record) const;
   // Link equilibrium E^T f(delta0 + E q) + tau_j(q) = 0 (double). Returns q, the Hessian
   // H = E^T F' E + d tau_j/dq at q, and f, f', f'' of every wheel at q (dims 6).
   void SolveSuspension(const double* delta0, Eigen::Vector3d* q, Eigen::Matrix3d* H, double* f,

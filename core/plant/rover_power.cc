@@ -19,7 +19,7 @@
 
 namespace roverhm {
 
-void RoverModel::CalcOutputs(const RoverInputs& inputs, const PlantFaultState& faults,
+void RoverModel::CalcOutputs(const RoverInputs& inputs, const PlantFaultState& faults, const SoilContact& soil,
                              const Eigen::Ref<const Eigen::VectorXd>& x, RoverWorkspace& workspace,
                              RoverOutputs* out) const {
   assert(out != nullptr && x.size() == kStateSize);
@@ -27,7 +27,7 @@ void RoverModel::CalcOutputs(const RoverInputs& inputs, const PlantFaultState& f
   double xs[kStateSize], xd[kStateSize];
   for (int k = 0; k < kStateSize; ++k) xs[k] = x(k);
   KernelRecord rec;
-  EvalKernel<double>(inputs, faults, xs, xd, workspace, &rec);
+  EvalKernel<double>(inputs, faults, soil, xs, xd, workspace, &rec);
   for (int k = 0; k < kStateSize; ++k) out->state_derivative(k) = xd[k];
 
   const double m = P.body.mass_kg, W = P.Weight_N();

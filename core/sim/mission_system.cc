@@ -43,7 +43,8 @@ MissionSystem::MissionSystem(std::shared_ptr<const RoverModel> real_model,
     oc.sample_period_s = real.sample_period_s;
     block_ = std::make_unique<ObserverMonitorBlock>(
         std::move(observer_model), mission, oc, n_,
-        options_.monitor ? std::optional<HealthMonitorParams>(options_.monitor_params) : std::nullopt);
+        options_.monitor ? std::optional<HealthMonitorParams>(options_.monitor_params) : std::nullopt,
+        options_.soil_estimator);
     n_ += block_->StateSize();
   }
   // Scheduled events: onsets of the real rover's faults, ascending.

@@ -52,6 +52,9 @@ struct MissionSystemOptions {
   // true pose (docs/model.md, "What the onboard model knows").
   bool observer_starts_from_navigation = false;
   HealthMonitorParams monitor_params;
+  // The observer estimates its soil online (core/estimation/soil_estimator.h); nullopt: it
+  // keeps its model's soil.
+  std::optional<SoilEstimatorParams> soil_estimator;
 };
 
 struct MissionOutcome {

@@ -64,7 +64,8 @@ MonitorInputs MakeMonitorInputs(const MonitoredSignals& rs, const MonitoredSigna
 }
 
 double ObserverOrMonitorSignalValue(Signal signal, int wheel, const AgentSample& o,
-                                    const RoverInputs& observer_inputs, const MonitorSample& m,
+                                    const RoverInputs& observer_inputs, const SoilContact& observer_soil,
+                                    const MonitorSample& m,
                                     const MonitorInputs& in, bool real_complete) {
   auto flag = [](bool b) { return b ? 1.0 : 0.0; };
   auto actuator = [&](ResidualFamily f, int index) -> const ResidualSample& {
@@ -81,6 +82,8 @@ double ObserverOrMonitorSignalValue(Signal signal, int wheel, const AgentSample&
     case Signal::kObserverTargetIndex: return o.guidance.target_index;
     case Signal::kObserverWheelSpeed: return o.truth.wheel_speed_rad_s[w];
     case Signal::kObserverMotorCurrent: return o.truth.motor_current_A[w];
+    case Signal::kObserverPeakFriction: return observer_soil.peak_friction_coefficient;
+    case Signal::kObserverRollingResistance: return observer_soil.rolling_resistance_coefficient;
     case Signal::kSignalAccel: return m.signals.forward_accel_m_s2;
     case Signal::kSignalDistanceRate: return m.signals.distance_rate_m_s;
     case Signal::kSignalHeadingRate: return m.signals.heading_rate_rad_s;

@@ -38,11 +38,13 @@ MonitoredSignals MonitoredSignalsOf(const AgentSample& sample, const RoverInputs
 MonitorInputs MakeMonitorInputs(const MonitoredSignals& real, const MonitoredSignals& observer);
 
 // Value of an observer-block or monitor-block signal (core/sim/signals.h) at a sample:
-// `observer` is the observer's sample with its held voltages `observer_inputs`, `m` the
+// `observer` is the observer's sample with its held voltages `observer_inputs` and the soil it
+// runs on over the next interval `observer_soil`, `m` the
 // monitor's sample computed from `in`, `real_complete` whether the real rover has collected
 // its last waypoint. Throws std::logic_error for a rover-block signal.
 double ObserverOrMonitorSignalValue(Signal signal, int wheel, const AgentSample& observer,
-                                    const RoverInputs& observer_inputs, const MonitorSample& m,
+                                    const RoverInputs& observer_inputs, const SoilContact& observer_soil,
+                                    const MonitorSample& m,
                                     const MonitorInputs& in, bool real_complete);
 
 }  // namespace roverhm

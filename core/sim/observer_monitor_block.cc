@@ -11,8 +11,13 @@ RoverAgentConfig FaultFree(RoverAgentConfig c) {
 
 ObserverMonitorBlock::ObserverMonitorBlock(std::shared_ptr<const RoverModel> model, const MissionSpec& mission,
                                            RoverAgentConfig config, int offset,
-                                           const std::optional<HealthMonitorParams>& monitor)
+                                           const std::optional<HealthMonitorParams>& monitor,
+                                           const std::optional<SoilEstimatorParams>& soil)
     : mission_(mission), observer_(std::move(model), mission, FaultFree(std::move(config)), offset) {
+  if (soil) {
+    soil_.emplace(*soil, observer_.model().parameters(), observer_.model().NominalSoil());
+    soil_->Initialise(soil_data_);
+  }
   size_ = RoverState::kSize;
   if (monitor) {
     monitor_.emplace(*monitor);
@@ -88,15 +93,26 @@ MonitoredSignals ObserverMonitorBlock::ObserverSignals() const {
 
 void ObserverMonitorBlock::SampleMonitor(long k, double t, Eigen::Ref<Eigen::VectorXd> x_full,
                                          const MonitoredSignals& real) {
-  if (!monitor_) return;
-  const MonitorInputs in = MakeMonitorInputs(real, ObserverSignals());
-  monitor_sample_ =
-      monitor_->Step(monitor_data_, k, t, x_full.segment(monitor_offset(), monitor_->StateSize()), in);
-  monitor_inputs_ = in;
+  if (monitor_) {
+    const MonitorInputs in = MakeMonitorInputs(real, ObserverSignals());
+    monitor_sample_ =
+        monitor_->Step(monitor_data_, k, t, x_full.segment(monitor_offset(), monitor_->StateSize()), in);
+    monitor_inputs_ = in;
+  }
+  if (soil_) {
+    if (k == 0) soil_->Initialise(soil_data_);
+    SoilSample s;
+    s.sample_period_s = observer_.config().sample_period_s;
+    s.real = &real.measurement;
+    s.observer = &observer_.last_outputs();
+    soil_->Update(soil_data_, s);
+    observer_.SetSoil(soil_data_.Soil());
+  }
 }
 
 double ObserverMonitorBlock::SignalValue(Signal signal, int wheel, bool real_complete) const {
-  return ObserverOrMonitorSignalValue(signal, wheel, observer_.last_sample(), observer_.inputs(), monitor_sample_,
+  return ObserverOrMonitorSignalValue(signal, wheel, observer_.last_sample(), observer_.inputs(), observer_.soil(),
+                                      monitor_sample_,
                                       monitor_inputs_, real_complete);
 }
 

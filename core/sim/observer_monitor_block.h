@@ -15,10 +15,16 @@
 //                   following another rover's active waypoint) and control — or, open loop,
 //                   the held voltages it is given;
 //   SampleMonitor   the monitor fed MakeMonitorInputs(real, observer) (core/sim/monitor_feed.h):
-//                   HealthMonitor::Step, which starts the run at k = 0;
+//                   HealthMonitor::Step, which starts the run at k = 0; then, when the block
+//                   estimates its soil, the estimate's update from the real rover's measurement
+//                   (core/estimation/soil_estimator.h), which the observer runs on from t_k
+//                   until the next sample;
 //   SignalValue     the observer- and monitor-block columns of the recorded row.
 // The monitor is an immutable HealthMonitor; its per-run discrete state is the block's
-// HealthMonitorData. The observer plant's scratch (RoverWorkspace) is the lead system's, passed
+// HealthMonitorData. Likewise the soil estimator is immutable and its per-run state the
+// block's SoilEstimatorData: the observer's RoverModel never changes, the soil it is evaluated
+// on is data of the run (RoverAgent::SetSoil), held between samples, so the block's continuous
+// state, derivatives and Jacobian keep their form (the Jacobian is that of the held soil). The observer plant's scratch (RoverWorkspace) is the lead system's, passed
 // in, as for the real rover.
 #pragma once
 
@@ -30,6 +36,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "core/estimation/soil_estimator.h"
 #include "core/monitor/health_monitor.h"
 #include "core/sim/monitor_feed.h"
 #include "core/sim/rover_agent.h"
@@ -42,9 +49,12 @@ class ObserverMonitorBlock {
   // `config`: the observer's GNC and sample period (its faults are dropped: the observer is
   // fault-free by definition). `offset`: where the block starts in the lead system's state.
   // `monitor`: the monitor's parameters, or nullopt for an observer without a monitor.
+  // `soil`: the online soil estimator's parameters, or nullopt for an observer that keeps its
+  // model's soil (its prior: the model's NominalSoil()).
   ObserverMonitorBlock(std::shared_ptr<const RoverModel> model, const MissionSpec& mission,
                        RoverAgentConfig config, int offset,
-                       const std::optional<HealthMonitorParams>& monitor);
+                       const std::optional<HealthMonitorParams>& monitor,
+                       const std::optional<SoilEstimatorParams>& soil = std::nullopt);
 
   int offset() const { return observer_.offset(); }
   int StateSize() const { return size_; }
@@ -55,6 +65,8 @@ class ObserverMonitorBlock {
   const HealthMonitorData& monitor_data() const { return monitor_data_; }
   const MonitorSample& monitor_sample() const { return monitor_sample_; }
   const MonitorInputs& monitor_inputs() const { return monitor_inputs_; }
+  const SoilEstimator* soil_estimator() const { return soil_ ? &*soil_ : nullptr; }
+  const SoilEstimatorData& soil_data() const { return soil_data_; }
 
   // The observer's resting start state into its segment; the monitor's states are set at the
   // first sample (HealthMonitor::Step).
@@ -85,8 +97,9 @@ class ObserverMonitorBlock {
   // The observer's monitored signals at its last sample.
   MonitoredSignals ObserverSignals() const;
   // Sample k of the monitor (after SampleObserver at the same k): inputs from `real` and the
-  // observer, its discrete update and, at k = 0, its initial state in x_full. No-op without a
-  // monitor.
+  // observer, its discrete update and, at k = 0, its initial state in x_full (nothing without a
+  // monitor); then the soil estimate's update from `real` (k = 0 starts it at the prior), set as
+  // the observer's soil for [t_k, t_{k+1}).
   void SampleMonitor(long k, double t, Eigen::Ref<Eigen::VectorXd> x_full, const MonitoredSignals& real);
   // Value of an observer- or monitor-block signal at the last sample (ObserverOrMonitorSignalValue).
   double SignalValue(Signal signal, int wheel, bool real_complete) const;
@@ -99,6 +112,8 @@ class ObserverMonitorBlock {
   MonitorSample monitor_sample_;
   MonitorInputs monitor_inputs_;  // inputs of the last sample (logged: commands)
   Eigen::MatrixXd monitor_jacobian_;  // constant
+  std::optional<SoilEstimator> soil_;
+  SoilEstimatorData soil_data_;
   int size_ = 0;
 };
 

@@ -63,6 +63,7 @@ RoverAgent::RoverAgent(std::shared_ptr<const RoverModel> model, const MissionSpe
       navigation_(config.navigation, model_ ? model_->parameters().geometry.wheel_radius_m : 1.0),
       guidance_(config.guidance, mission.waypoints, mission.start),
       controller_(config.control),
+      soil_(model_ ? model_->NominalSoil() : SoilContact{}),
       start_(mission.start),
       start_heading_rad_(mission.start_heading_rad) {
   if (!model_) throw std::invalid_argument("RoverAgent: model is null");
@@ -79,20 +80,20 @@ void RoverAgent::InitialiseState(Eigen::Ref<Eigen::VectorXd> x_full, RoverWorksp
 
 void RoverAgent::CalcDerivatives(const Eigen::Ref<const Eigen::VectorXd>& x_full,
                                  Eigen::Ref<Eigen::VectorXd> xdot_full, RoverWorkspace& ws) const {
-  model_->CalcDerivatives(inputs_, plant_faults_, x_full.segment<RoverState::kSize>(offset_),
+  model_->CalcDerivatives(inputs_, plant_faults_, soil_, x_full.segment<RoverState::kSize>(offset_),
                           xdot_full.segment<RoverState::kSize>(offset_), ws);
 }
 
 void RoverAgent::CalcJacobian(const Eigen::Ref<const Eigen::VectorXd>& x_full,
                               Eigen::Ref<Eigen::MatrixXd> J_full, RoverWorkspace& ws) const {
-  model_->CalcJacobian(inputs_, plant_faults_, x_full.segment<RoverState::kSize>(offset_),
+  model_->CalcJacobian(inputs_, plant_faults_, soil_, x_full.segment<RoverState::kSize>(offset_),
                        J_full.block<RoverState::kSize, RoverState::kSize>(offset_, offset_), ws);
 }
 
 TrueSignals RoverAgent::CalcTruth(const Eigen::Ref<const Eigen::VectorXd>& x_full, RoverWorkspace& ws,
                                   RoverOutputs* out) const {
   const auto x = x_full.segment<RoverState::kSize>(offset_);
-  model_->CalcOutputs(inputs_, plant_faults_, x, ws, out);
+  model_->CalcOutputs(inputs_, plant_faults_, soil_, x, ws, out);
   TrueSignals s;
   const double phi = x[RoverState::kRoll], th = x[RoverState::kPitch];
   s.heading_rad = WrapAngle(x[RoverState::kYaw]);

@@ -68,6 +68,13 @@ class RoverAgent {
   const RoverInputs& inputs() const { return inputs_; }
   const PlantFaultState& plant_faults() const { return plant_faults_; }
   const AgentSample& last_sample() const { return sample_; }
+  // The plant's outputs (normal loads, slips, torques) at the last sample.
+  const RoverOutputs& last_outputs() const { return outputs_; }
+  // The soil the plant is evaluated on (the model's NominalSoil() until SetSoil): from the next
+  // evaluation on, held until changed. The observer's online soil estimate sets it at each
+  // sample (ObserverMonitorBlock); the real rover keeps its own.
+  const SoilContact& soil() const { return soil_; }
+  void SetSoil(const SoilContact& soil) { soil_ = soil; }
 
   // Writes the resting start state into x_full's segment.
   void InitialiseState(Eigen::Ref<Eigen::VectorXd> x_full, RoverWorkspace& ws) const;
@@ -103,6 +110,7 @@ class RoverAgent {
   RoverController controller_;
   RoverInputs inputs_;
   PlantFaultState plant_faults_;
+  SoilContact soil_;
   AgentSample sample_;
   Waypoint start_;
   double start_heading_rad_;

@@ -68,6 +68,8 @@ enum class Signal : int {
   kObserverTargetIndex,
   kObserverWheelSpeed,    // per wheel
   kObserverMotorCurrent,  // per wheel
+  kObserverPeakFriction,
+  kObserverRollingResistance,
   // Monitor block: vital inputs, vitals, health, residuals and thresholds.
   kSignalAccel,
   kSignalDistanceRate,
@@ -203,6 +205,11 @@ inline constexpr std::array<SignalSpec, kSignalCount> kSignals = [] {
        "observer wheel speed ω_obs (the expected encoder reading)"},
       {S::kObserverMotorCurrent, "observer.current", "A", kObserver, kPerWheel, RS::kMotorCurrentBegin,
        "observer motor current i_obs (the expected current)"},
+      {S::kObserverPeakFriction, "observer.peak_friction", "", kObserver, kScalar, kNoState,
+       "peak wheel-soil friction μ̂_max the observer runs on until the next sample: its online estimate "
+       "(observer.soil.estimate) or its fixed soil"},
+      {S::kObserverRollingResistance, "observer.rolling_resistance", "", kObserver, kScalar, kNoState,
+       "rolling-resistance coefficient Ĉ_rr the observer runs on (its online estimate or its fixed value)"},
       {S::kSignalAccel, "signal_accel", "m/s^2", kMonitor, kScalar, kNoState,
        "vital input a_x (smoothed)"},
       {S::kSignalDistanceRate, "signal_distance_rate", "m/s", kMonitor, kScalar, kNoState,

@@ -20,7 +20,8 @@ TelemetrySystem::TelemetrySystem(std::shared_ptr<const RoverModel> observer_mode
     : mission_(mission),
       log_(log),
       options_(options),
-      block_(std::move(observer_model), mission, ObserverConfig(observer, log), 0, options.monitor_params) {
+      block_(std::move(observer_model), mission, ObserverConfig(observer, log), 0, options.monitor_params,
+             options.soil_estimator) {
   if (options_.observer == ObserverMode::kNone)
     throw std::invalid_argument("TelemetrySystem: the monitor needs an observer (closed_loop or open_loop)");
   if (log_.t_s.empty()) throw std::invalid_argument("TelemetrySystem: empty log");

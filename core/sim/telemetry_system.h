@@ -36,6 +36,7 @@ struct TelemetrySystemOptions {
   ObserverMode observer = ObserverMode::kClosedLoop;  // closed_loop | open_loop
   bool observer_follows_waypoints = true;             // closed loop: follow target_index
   HealthMonitorParams monitor_params;
+  std::optional<SoilEstimatorParams> soil_estimator;  // the observer's online soil estimate (or none)
 };
 
 class TelemetrySystem final : public HybridSystem {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include "core/config/validation.h"
 #include "core/plant/wheel_laws.h"

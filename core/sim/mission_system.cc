@@ -141,7 +141,7 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
     const bool open = options_.observer == ObserverMode::kOpenLoop;
     const int follow = options_.observer_follows_waypoints ? rs.guidance.target_index : -1;
     block_->SampleObserver(k, t, x, workspaces_.observer, open ? &forced : nullptr, follow);
-    block_->SampleMonitor(k, t, x, MonitoredSignalsOf(rs, real_.inputs()));
+    block_->SampleMonitor(k, t, x, MonitoredSignalsOf(rs, real_.inputs()), workspaces_.observer);
   }
   Record(t, x);
   if (!rs.contacts_valid) {
@@ -159,6 +159,13 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
     }
   }
   return DiscreteOutcome::Continue();
+}
+
+bool MissionSystem::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump) const {
+  jump.setZero();
+  real_.CalcHeldInputJump(jump);
+  if (block_) block_->CalcHeldInputJump(jump);
+  return true;
 }
 
 void MissionSystem::DeclareColumns() {

@@ -93,6 +93,9 @@ class MissionSystem final : public HybridSystem {
   double SamplePeriod() const override { return real_.config().sample_period_s; }
   std::vector<double> EventTimes() const override;
   DiscreteOutcome OnSample(long k, double t, Eigen::Ref<Eigen::VectorXd> x) override;
+  // Both rovers' voltage jumps and the monitor filters' (their rates before and after the
+  // sample's held inputs, at the same state).
+  bool CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump) const override;
   DiscreteOutcome OnEvent(int index, double t, Eigen::Ref<Eigen::VectorXd> x) override;
   DiscreteOutcome OnRoot(const std::vector<int>& roots, double t,
                          Eigen::Ref<Eigen::VectorXd> x) override;

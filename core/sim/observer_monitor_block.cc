@@ -25,6 +25,7 @@ ObserverMonitorBlock::ObserverMonitorBlock(std::shared_ptr<const RoverModel> mod
     size_ += m;
     monitor_jacobian_ = Eigen::MatrixXd::Zero(m, m);
     monitor_->CalcJacobian(monitor_jacobian_);
+    monitor_rate_before_ = monitor_jump_ = Eigen::VectorXd::Zero(m);
   }
 }
 
@@ -92,12 +93,15 @@ MonitoredSignals ObserverMonitorBlock::ObserverSignals() const {
 }
 
 void ObserverMonitorBlock::SampleMonitor(long k, double t, Eigen::Ref<Eigen::VectorXd> x_full,
-                                         const MonitoredSignals& real) {
+                                         const MonitoredSignals& real, RoverWorkspace& ws) {
   if (monitor_) {
     const MonitorInputs in = MakeMonitorInputs(real, ObserverSignals());
-    monitor_sample_ =
-        monitor_->Step(monitor_data_, k, t, x_full.segment(monitor_offset(), monitor_->StateSize()), in);
+    auto xm = x_full.segment(monitor_offset(), monitor_->StateSize());
+    monitor_->CalcDerivatives(monitor_data_, xm, monitor_rate_before_);
+    monitor_sample_ = monitor_->Step(monitor_data_, k, t, xm, in);
     monitor_inputs_ = in;
+    monitor_->CalcDerivatives(monitor_data_, xm, monitor_jump_);
+    monitor_jump_ -= monitor_rate_before_;
   }
   if (soil_) {
     if (k == 0) soil_->Initialise(soil_data_);
@@ -106,8 +110,13 @@ void ObserverMonitorBlock::SampleMonitor(long k, double t, Eigen::Ref<Eigen::Vec
     s.real = &real.measurement;
     s.observer = &observer_.last_outputs();
     soil_->Update(soil_data_, s);
-    observer_.SetSoil(soil_data_.Soil());
+    observer_.SetSoil(soil_data_.Soil(), x_full, ws);
   }
+}
+
+void ObserverMonitorBlock::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump_full) const {
+  observer_.CalcHeldInputJump(jump_full);
+  if (monitor_) jump_full.segment(monitor_offset(), monitor_->StateSize()) = monitor_jump_;
 }
 
 double ObserverMonitorBlock::SignalValue(Signal signal, int wheel, bool real_complete) const {

@@ -99,8 +99,13 @@ class ObserverMonitorBlock {
   // Sample k of the monitor (after SampleObserver at the same k): inputs from `real` and the
   // observer, its discrete update and, at k = 0, its initial state in x_full (nothing without a
   // monitor); then the soil estimate's update from `real` (k = 0 starts it at the prior), set as
-  // the observer's soil for [t_k, t_{k+1}).
-  void SampleMonitor(long k, double t, Eigen::Ref<Eigen::VectorXd> x_full, const MonitoredSignals& real);
+  // the observer's soil for [t_k, t_{k+1}) (`ws`: the observer's scratch, for the soil's jump).
+  void SampleMonitor(long k, double t, Eigen::Ref<Eigen::VectorXd> x_full, const MonitoredSignals& real,
+                     RoverWorkspace& ws);
+  // The held-input jump f(x; inputs after the last sample) − f(x; inputs before) on the block's
+  // segment of jump_full: the observer's voltage and soil jump (RoverAgent::CalcHeldInputJump) and the
+  // monitor filters' rate difference at the same state (recorded by SampleMonitor).
+  void CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump_full) const;
   // Value of an observer- or monitor-block signal at the last sample (ObserverOrMonitorSignalValue).
   double SignalValue(Signal signal, int wheel, bool real_complete) const;
 
@@ -112,6 +117,7 @@ class ObserverMonitorBlock {
   MonitorSample monitor_sample_;
   MonitorInputs monitor_inputs_;  // inputs of the last sample (logged: commands)
   Eigen::MatrixXd monitor_jacobian_;  // constant
+  Eigen::VectorXd monitor_rate_before_, monitor_jump_;  // the monitor's held-input jump
   std::optional<SoilEstimator> soil_;
   SoilEstimatorData soil_data_;
   int size_ = 0;

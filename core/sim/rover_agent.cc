@@ -114,6 +114,8 @@ const AgentSample& RoverAgent::OnSample(long k, double t,
                                         const Eigen::Ref<const Eigen::VectorXd>& x_full,
                                         RoverWorkspace& ws, const RoverInputs* forced,
                                         int follow_target_index) {
+  previous_inputs_ = inputs_;
+  soil_jump_.setZero();
   sample_.truth = CalcTruth(x_full, ws, &outputs_);
   sample_.contacts_valid = outputs_.all_contacts_valid;
   sample_.measurement = sensors_.Sample(k, t, sample_.truth);
@@ -136,6 +138,23 @@ const AgentSample& RoverAgent::OnSample(long k, double t,
     inputs_ = RoverInputs::Sides(sample_.control.v_left_V, sample_.control.v_right_V);
   }
   return sample_;
+}
+
+void RoverAgent::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump_full) const {
+  model_->CalcInputJump(previous_inputs_, inputs_, jump_full.segment<RoverState::kSize>(offset_));
+  jump_full.segment<RoverState::kSize>(offset_) += soil_jump_;
+}
+
+void RoverAgent::SetSoil(const SoilContact& soil, const Eigen::Ref<const Eigen::VectorXd>& x_full,
+                         RoverWorkspace& ws) {
+  if (soil == soil_) return;
+  // The jump is exact: f is evaluated at the same x and inputs on both soils.
+  Eigen::Matrix<double, RoverState::kSize, 1> before, after;
+  const auto x = x_full.segment<RoverState::kSize>(offset_);
+  model_->CalcDerivatives(inputs_, plant_faults_, soil_, x, before, ws);
+  model_->CalcDerivatives(inputs_, plant_faults_, soil, x, after, ws);
+  soil_jump_ += after - before;
+  soil_ = soil;
 }
 
 void RoverAgent::OnFaultOnset(int index, Eigen::Ref<Eigen::VectorXd> x_full) {

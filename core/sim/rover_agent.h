@@ -72,9 +72,11 @@ class RoverAgent {
   const RoverOutputs& last_outputs() const { return outputs_; }
   // The soil the plant is evaluated on (the model's NominalSoil() until SetSoil): from the next
   // evaluation on, held until changed. The observer's online soil estimate sets it at each
-  // sample (ObserverMonitorBlock); the real rover keeps its own.
+  // sample, after OnSample (ObserverMonitorBlock); the real rover keeps its own. SetSoil records
+  // the change f(x; inputs(), soil) − f(x; inputs(), previous soil) at x_full for
+  // CalcHeldInputJump (until the next OnSample).
   const SoilContact& soil() const { return soil_; }
-  void SetSoil(const SoilContact& soil) { soil_ = soil; }
+  void SetSoil(const SoilContact& soil, const Eigen::Ref<const Eigen::VectorXd>& x_full, RoverWorkspace& ws);
 
   // Writes the resting start state into x_full's segment.
   void InitialiseState(Eigen::Ref<Eigen::VectorXd> x_full, RoverWorkspace& ws) const;
@@ -91,6 +93,11 @@ class RoverAgent {
   const AgentSample& OnSample(long k, double t, const Eigen::Ref<const Eigen::VectorXd>& x_full,
                               RoverWorkspace& ws, const RoverInputs* forced = nullptr,
                               int follow_target_index = -1);
+
+  // f(x; inputs(), soil()) − f(x; inputs and soil before the last OnSample) on this rover's
+  // segment of jump_full: the voltages' (RoverModel::CalcInputJump) plus the soil's recorded by
+  // SetSoil; the other entries are left alone.
+  void CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump_full) const;
 
   // Fault `index` of config().faults starts at t: update the plant fault state (wheel faults)
   // and apply the discrete onset (locked wheel stops).
@@ -109,8 +116,10 @@ class RoverAgent {
   LosGuidance guidance_;
   RoverController controller_;
   RoverInputs inputs_;
+  RoverInputs previous_inputs_;  // held before the last OnSample
   PlantFaultState plant_faults_;
   SoilContact soil_;
+  Eigen::Matrix<double, RoverState::kSize, 1> soil_jump_ = Eigen::Matrix<double, RoverState::kSize, 1>::Zero();
   AgentSample sample_;
   Waypoint start_;
   double start_heading_rad_;

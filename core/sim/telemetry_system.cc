@@ -104,7 +104,7 @@ DiscreteOutcome TelemetrySystem::OnSample(long k, double t, Eigen::Ref<Eigen::Ve
     real.heading_command_rad = open ? os.guidance.heading_ref_rad : obs.heading_command_rad;
   if (!log_.has_velocity_command) real.velocity_command_m_s = obs.velocity_command_m_s;
 
-  block_.SampleMonitor(k, t, x, real);
+  block_.SampleMonitor(k, t, x, real, observer_workspace_);
   Record(t, real, row_);
   if (real.complete && !outcome_.completed) {
     outcome_.completed = true;
@@ -116,6 +116,12 @@ DiscreteOutcome TelemetrySystem::OnSample(long k, double t, Eigen::Ref<Eigen::Ve
     return Stop(outcome_.completed ? RunStatus::kCompleted : RunStatus::kTimeLimit, msg.str());
   }
   return DiscreteOutcome::Continue();
+}
+
+bool TelemetrySystem::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump) const {
+  jump.setZero();
+  block_.CalcHeldInputJump(jump);
+  return true;
 }
 
 void TelemetrySystem::Record(double t, const MonitoredSignals& real, size_t row) {

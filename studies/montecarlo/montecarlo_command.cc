@@ -62,7 +62,7 @@ void WriteReport(const ResultStore& store, const StudySpec& spec, const std::str
                  bool quiet) {
   const std::vector<RunRecord> runs = store.LoadAll();
   store.ExportCsv(dir + "/runs.csv");
-  StudyReport report = MakeStudyReport(runs, spec.roc_scales);
+  StudyReport report = MakeStudyReport(runs, spec.roc_scales, spec.targets);
   report.planned_runs = spec.TotalRuns();
   WriteStudyReport(report, dir, "roverhm montecarlo " + fs::path(spec.source).filename().string());
   if (!quiet) std::cout << report.ToMarkdown();

@@ -18,9 +18,11 @@ namespace {
 
 bool SameNumber(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
 
+// alarms.fault_present is not compared: it is the record's fault_type, which SameResult compares.
 bool SameDetection(const DetectionRecord& a, const DetectionRecord& b) {
-  return SameNumber(a.first_alarm_s, b.first_alarm_s) && SameNumber(a.delay_s, b.delay_s) &&
-         a.false_alarm == b.false_alarm && a.detected == b.detected;
+  return SameNumber(a.first_alarm_s, b.first_alarm_s) && SameNumber(a.alarms.delay_s, b.alarms.delay_s) &&
+         a.alarms.alarm_before_onset == b.alarms.alarm_before_onset &&
+         SameNumber(a.at_risk_s, b.at_risk_s) && a.detected == b.detected;
 }
 
 bool SameRoc(const RocRecord& a, const RocRecord& b) {
@@ -30,14 +32,18 @@ bool SameRoc(const RocRecord& a, const RocRecord& b) {
   return true;
 }
 
-DetectionRecord FromResult(const DetectionResult& d) {
+}  // namespace
+
+DetectionRecord MakeDetectionRecord(const DetectionResult& d) {
   DetectionRecord r;
   r.first_alarm_s = d.any_alarm ? d.first_alarm_s : NAN;
-  r.delay_s = d.detection_delay_s;
-  r.false_alarm = d.false_alarm;
+  r.alarms = d.alarms;
+  r.at_risk_s = d.at_risk_s;
   r.detected = d.detected;
   return r;
 }
+
+namespace {
 
 // The residual and threshold columns of a residual group's channels; static thresholds are
 // the constant levels of the run's configuration.
@@ -67,7 +73,9 @@ GroupTraces TracesOf(const TimeSeries& s, Residual group, const HealthMonitorPar
 RocRecord Roc(const TimeSeries& s, const GroupTraces& g, ThresholdKind kind,
               std::optional<double> onset, const DetectionParams& p,
               const std::vector<double>& scales) {
-  const std::vector<double> t = s.Column(Signal::kTime), active = s.Column(Signal::kMonitorActive);
+  const std::vector<double> t = s.Column(Signal::kTime), active_column = s.Column(Signal::kMonitorActive);
+  std::vector<bool> active(t.size());
+  for (size_t i = 0; i < t.size(); ++i) active[i] = active_column[i] > 0.5;
   RocRecord roc;
   std::vector<bool> alarm(t.size());
   for (double k : scales) {
@@ -77,9 +85,9 @@ RocRecord Roc(const TimeSeries& s, const GroupTraces& g, ThresholdKind kind,
         const double tol = kind == ThresholdKind::kAdaptive ? g.adaptive_tol[c][i] : g.static_level[c];
         a = std::abs(g.residual[c][i]) > k * tol;
       }
-      alarm[i] = active[i] > 0.5 && a;
+      alarm[i] = a;
     }
-    const DetectionResult d = EvaluateDetection(t, alarm, onset, p);
+    const DetectionResult d = EvaluateDetection(t, alarm, active, onset, p);
     roc.false_alarm.push_back(d.false_alarm ? 1 : 0);
     roc.delay_s.push_back(d.detected ? d.detection_delay_s : NAN);
   }
@@ -104,6 +112,8 @@ RunRecord BaseRecord(const StudyRun& run) {
     rec.fault_onset_s = f->onset_s;
     rec.fault_magnitude = f->magnitude;
     if (IsWheelFault(f->type)) rec.fault_wheel = WheelName(static_cast<Wheel>(f->wheel));
+    for (auto& per_kind : rec.detection)
+      for (DetectionRecord& d : per_kind) d.alarms.fault_present = true;
   }
   for (const auto& [k, v] : run.sampled) rec.sampled[k] = v.ToString();
   rec.config_yaml = WriteRunConfig(run.config);
@@ -152,8 +162,8 @@ RunRecord MakeRunRecord(const StudyRun& run, const RunResult& result,
     for (Residual g : kResiduals) {
       const int r = static_cast<int>(g);
       const ResidualDetection& det = g == Residual::kAny ? result.detection.any : result.detection.family[r];
-      rec.detection[r][0] = FromResult(det.adaptive);
-      rec.detection[r][1] = FromResult(det.fixed);
+      rec.detection[r][0] = MakeDetectionRecord(det.adaptive);
+      rec.detection[r][1] = MakeDetectionRecord(det.fixed);
       const GroupTraces traces = TracesOf(result.series, g, run.config.monitor);
       for (ThresholdKind k : kThresholdKinds)
         rec.roc[r][int(k)] = Roc(result.series, traces, k, result.fault_onset_s, dp, roc_scales);

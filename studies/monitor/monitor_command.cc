@@ -87,7 +87,7 @@ void MarkOnsetAndFirstAlarm(const RunResult& r, const DetectionResult& d, plot::
 }
 
 // Heading and velocity residuals against their thresholds, the actuator residuals as
-// max |R|/ΔR_tol per family (an alarm where it exceeds 1), and the health H.
+// max |R|/ΔR_tol per family (an alarm where it exceeds 1), the health H and the observer's soil.
 void RenderMonitorFigure(const RunResult& r, const std::string& stem, const std::string& title) {
   const TimeSeries& s = r.series;
   const auto t = s.Column(Signal::kTime);
@@ -163,6 +163,17 @@ void RenderMonitorFigure(const RunResult& r, const std::string& stem, const std:
   h.y_max = 1.05;
   MarkOnsetAndFirstAlarm(r, r.detection.any.adaptive, h);
   f.panels.push_back(h);
+  // The soil the observer runs on: its online estimate (observer.soil.estimate) or its fixed
+  // soil, μ̂_max and Ĉ_rr (docs/model.md §2.12).
+  plot::Panel soil;
+  soil.title = "observer soil: peak friction and rolling resistance";
+  soil.x_label = "t [s]";
+  soil.y_label = "coefficient";
+  soil.series.push_back(Line("peak friction", t, s.Column(Signal::kObserverPeakFriction), "#1f77b4"));
+  soil.series.push_back(Line("rolling resistance", t, s.Column(Signal::kObserverRollingResistance), "#2ca02c"));
+  soil.y_min = 0.0;
+  MarkOnsetAndFirstAlarm(r, r.detection.any.adaptive, soil);
+  f.panels.push_back(soil);
   const plot::RenderReport rr = plot::RenderFigure(f, stem);
   if (!rr.ok) std::fprintf(stderr, "monitor: figure not rendered: %s\n", rr.message.c_str());
 }

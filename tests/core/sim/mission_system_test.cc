@@ -151,5 +151,31 @@ TEST(MissionSystemHeldInputs, JumpIsTheRightHandSideDifference) {
   }
 }
 
+TEST(MissionSystemHeldInputs, TheObserversSoilChangeIsInTheJump) {
+  // With the online soil estimate the observer's soil changes at every sample: its effect on
+  // f at the sample's state (traction and rolling resistance: wheel-speed and body rows) must
+  // be in the reported jump. Both rovers are set rolling (slipping wheels, loaded motors) so
+  // the estimate moves and the soil enters f.
+  const Fixture f;
+  MissionSystemOptions o;
+  o.observer = ObserverMode::kClosedLoop;
+  o.monitor = true;
+  o.soil_estimator = SoilEstimatorParams{};
+  MissionSystem sys(f.model, f.model, f.mission, f.agent, f.agent, o);
+  Eigen::VectorXd x = sys.InitialState();
+  for (const int offset : {0, RoverState::kSize}) {
+    x[offset + RoverState::kU] = 0.1;
+    for (int i = 0; i < kWheelCount; ++i) {
+      x[offset + RoverState::WheelSpeed(i)] = 1.1 * 0.1 / f.model->parameters().geometry.wheel_radius_m;
+      x[offset + RoverState::MotorCurrent(i)] = 0.3;
+    }
+  }
+  sys.OnSample(0, 0.0, x);
+  const SoilContact nominal = f.model->NominalSoil();
+  for (long k = 1; k <= 3; ++k) ExpectHeldInputJumpIsTheRhsDifference(sys, k, k * 0.02, x);
+  ASSERT_NE(sys.observer(), nullptr);
+  EXPECT_FALSE(sys.observer()->soil() == nominal) << "the estimate never moved";
+}
+
 }  // namespace
 }  // namespace roverhm

@@ -50,7 +50,7 @@ void ScoringParams::Validate() const {
 }
 
 void ObserverKnowledge::SetAll(bool realistic) {
-  onboard_map = nominal_soil = soil_estimate = start_from_navigation = realistic;
+  onboard_map = nominal_soil = start_from_navigation = realistic;
 }
 
 void ObserverKnowledge::Validate() const {
@@ -494,7 +494,7 @@ const FieldTable<RunConfig>& RunConfigFields() {
     t.push_back(Flag<C>("observer.soil.estimate", [](auto& c) -> auto& { return c.observer_knowledge.soil_estimate; },
                         "observer learns its soil as it drives: online estimate of the peak friction and rolling "
                         "resistance from the real rover's wheel speeds, currents, speed and acceleration, started at "
-                        "the soil above (docs/model.md 2.12)"));
+                        "the soil above (docs/model.md 2.12); not set by observer.knowledge"));
     NestFields(t, "observer.soil", [](auto& c) -> auto& { return c.observer_knowledge.soil_estimator; },
                SoilEstimatorFields());
     t.push_back(BoolChoice<C>("observer.start.source",
@@ -620,7 +620,7 @@ const FieldTable<RunConfig>& RunConfigFields() {
     t.push_back(Choice<C>("integrator.restart", [](auto& c) -> auto& { return c.restart.policy; },
                           {"every-sample", "on-jump"}, ParseRestartPolicy,
                           "restart the integrator at every sample, or only where the held-input jump J exceeds the bound"));
-    t.push_back(Number<C>("integrator.restart_jump_bound", [](auto& c) -> auto& { return c.restart.jump_bound; }, "",
+    t.push_back(Number<C>("integrator.restart_jump_bound", [](auto& c) -> auto& { return c.restart.jump_bound; }, "1",
                           kNonNegative, "on-jump: restart when J = h |df|_W (tolerance units) exceeds this"));
     return t;
   }();

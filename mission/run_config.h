@@ -87,21 +87,22 @@ struct ScoringParams {
 //          friction_scale is its error);
 //   start  at rest where the real rover's navigation puts it at t_0 (sample 0's measured
 //          position and estimated heading) | the true start pose.
-// And whether the observer learns its soil as it drives (soil_estimate: an online estimate of
-// mu_max and C_rr from the real rover's measurements, core/estimation/soil_estimator.h, started
-// at the soil above) | keeps it fixed (the oracle knows it already).
+// Apart from the three items (not set by `observer.knowledge`): whether the observer learns its
+// soil as it drives (soil_estimate: an online estimate of mu_max and C_rr from the real rover's
+// measurements, core/estimation/soil_estimator.h, started at the soil above) | keeps it fixed
+// (the default: docs/model.md 2.12).
 // observer.mismatch applies on top in both cases.
 struct ObserverKnowledge {
   bool onboard_map = true;
   double map_spacing_m = 1.0;  // requested post spacing of the onboard map, > 0
   bool nominal_soil = true;
   double soil_peak_friction_coefficient = DefaultRoverParameters().traction.peak_friction_coefficient;
-  bool soil_estimate = true;
+  bool soil_estimate = false;
   SoilEstimatorParams soil_estimator;
   bool start_from_navigation = true;
   // Every item realistic (true) or every item the truth (false): `observer.knowledge`.
   void SetAll(bool realistic);
-  bool IsOracle() const { return !onboard_map && !nominal_soil && !soil_estimate && !start_from_navigation; }
+  bool IsOracle() const { return !onboard_map && !nominal_soil && !start_from_navigation; }
   void Validate() const;  // throws naming observer.<key>
 };
 

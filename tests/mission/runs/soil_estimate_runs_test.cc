@@ -22,11 +22,12 @@ std::shared_ptr<const Terrain> SharedTerrain() {
   return t;
 }
 
-RunResult Run(const std::vector<FaultSpec>& faults) {
+RunResult RunSerpentine(const std::vector<FaultSpec>& faults) {
   RunConfig c;
   c.mission = MakeMission(MissionKind::kSerpentine);
   c.mission.duration_s = kDuration_s;
   c.rover.traction.peak_friction_coefficient = kRunSoil;
+  c.observer_knowledge.soil_estimate = true;
   c.faults = faults;
   RunOptions o;
   o.terrain = SharedTerrain();
@@ -43,7 +44,7 @@ double At(const RunResult& r, Signal s, double t_s) {
 }
 
 TEST(SoilEstimateRuns, TheEstimateMovesToTheRunsSoil) {
-  const RunResult r = Run({});
+  const RunResult r = RunSerpentine({});
   ASSERT_TRUE(r.ok()) << r.BriefReport();
   const double start = At(r, Signal::kObserverPeakFriction, 0.0);
   EXPECT_EQ(start, 0.6);  // the nominal soil
@@ -54,14 +55,14 @@ TEST(SoilEstimateRuns, TheEstimateMovesToTheRunsSoil) {
 }
 
 TEST(SoilEstimateRuns, AOneWheelFaultStaysInItsStructuredResidualWhileTheSoilConverges) {
-  const RunResult clean = Run({});
+  const RunResult clean = RunSerpentine({});
   for (const FaultType type : {FaultType::kMotorDegradation, FaultType::kFriction}) {
     FaultSpec f;
     f.type = type;
     f.onset_s = kOnset_s;
     f.wheel = Wheel::kMiddleLeft;
     f.magnitude = type == FaultType::kMotorDegradation ? 0.7 : 3.0;
-    const RunResult r = Run({f});
+    const RunResult r = RunSerpentine({f});
     ASSERT_TRUE(r.ok()) << r.BriefReport();
     // The fault is detected after the onset on the faulty wheel's own motor-current channel and
     // isolated on its wheel.

@@ -43,7 +43,8 @@ MissionSystem::MissionSystem(std::shared_ptr<const RoverModel> real_model,
     oc.sample_period_s = real.sample_period_s;
     block_ = std::make_unique<ObserverMonitorBlock>(
         std::move(observer_model), mission, oc, n_,
-        options_.monitor ? std::optional<HealthMonitorParams>(options_.monitor_params) : std::nullopt);
+        options_.monitor ? std::optional<HealthMonitorParams>(options_.monitor_params) : std::nullopt,
+        options_.soil_estimator);
     n_ += block_->StateSize();
   }
   // Scheduled events: onsets of the real rover's faults, ascending.
@@ -140,7 +141,7 @@ DiscreteOutcome MissionSystem::OnSample(long k, double t, Eigen::Ref<Eigen::Vect
     const bool open = options_.observer == ObserverMode::kOpenLoop;
     const int follow = options_.observer_follows_waypoints ? rs.guidance.target_index : -1;
     block_->SampleObserver(k, t, x, workspaces_.observer, open ? &forced : nullptr, follow);
-    block_->SampleMonitor(k, t, x, MonitoredSignalsOf(rs, real_.inputs()));
+    block_->SampleMonitor(k, t, x, MonitoredSignalsOf(rs, real_.inputs()), workspaces_.observer);
   }
   Record(t, x);
   if (!rs.contacts_valid) {

@@ -63,6 +63,7 @@ RoverAgent::RoverAgent(std::shared_ptr<const RoverModel> model, const MissionSpe
       navigation_(config.navigation, model_ ? model_->parameters().geometry.wheel_radius_m : 1.0),
       guidance_(config.guidance, mission.waypoints, mission.start),
       controller_(config.control),
+      soil_(model_ ? model_->NominalSoil() : SoilContact{}),
       start_(mission.start),
       start_heading_rad_(mission.start_heading_rad) {
   if (!model_) throw std::invalid_argument("RoverAgent: model is null");
@@ -79,20 +80,20 @@ void RoverAgent::InitialiseState(Eigen::Ref<Eigen::VectorXd> x_full, RoverWorksp
 
 void RoverAgent::CalcDerivatives(const Eigen::Ref<const Eigen::VectorXd>& x_full,
                                  Eigen::Ref<Eigen::VectorXd> xdot_full, RoverWorkspace& ws) const {
-  model_->CalcDerivatives(inputs_, plant_faults_, x_full.segment<RoverState::kSize>(offset_),
+  model_->CalcDerivatives(inputs_, plant_faults_, soil_, x_full.segment<RoverState::kSize>(offset_),
                           xdot_full.segment<RoverState::kSize>(offset_), ws);
 }
 
 void RoverAgent::CalcJacobian(const Eigen::Ref<const Eigen::VectorXd>& x_full,
                               Eigen::Ref<Eigen::MatrixXd> J_full, RoverWorkspace& ws) const {
-  model_->CalcJacobian(inputs_, plant_faults_, x_full.segment<RoverState::kSize>(offset_),
+  model_->CalcJacobian(inputs_, plant_faults_, soil_, x_full.segment<RoverState::kSize>(offset_),
                        J_full.block<RoverState::kSize, RoverState::kSize>(offset_, offset_), ws);
 }
 
 TrueSignals RoverAgent::CalcTruth(const Eigen::Ref<const Eigen::VectorXd>& x_full, RoverWorkspace& ws,
                                   RoverOutputs* out) const {
   const auto x = x_full.segment<RoverState::kSize>(offset_);
-  model_->CalcOutputs(inputs_, plant_faults_, x, ws, out);
+  model_->CalcOutputs(inputs_, plant_faults_, soil_, x, ws, out);
   TrueSignals s;
   const double phi = x[RoverState::kRoll], th = x[RoverState::kPitch];
   s.heading_rad = WrapAngle(x[RoverState::kYaw]);
@@ -114,6 +115,7 @@ const AgentSample& RoverAgent::OnSample(long k, double t,
                                         RoverWorkspace& ws, const RoverInputs* forced,
                                         int follow_target_index) {
   previous_inputs_ = inputs_;
+  soil_jump_.setZero();
   sample_.truth = CalcTruth(x_full, ws, &outputs_);
   sample_.contacts_valid = outputs_.all_contacts_valid;
   sample_.measurement = sensors_.Sample(k, t, sample_.truth);
@@ -140,6 +142,19 @@ const AgentSample& RoverAgent::OnSample(long k, double t,
 
 void RoverAgent::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump_full) const {
   model_->CalcInputJump(previous_inputs_, inputs_, jump_full.segment<RoverState::kSize>(offset_));
+  jump_full.segment<RoverState::kSize>(offset_) += soil_jump_;
+}
+
+void RoverAgent::SetSoil(const SoilContact& soil, const Eigen::Ref<const Eigen::VectorXd>& x_full,
+                         RoverWorkspace& ws) {
+  if (soil == soil_) return;
+  // The jump is exact: f is evaluated at the same x and inputs on both soils.
+  Eigen::Matrix<double, RoverState::kSize, 1> before, after;
+  const auto x = x_full.segment<RoverState::kSize>(offset_);
+  model_->CalcDerivatives(inputs_, plant_faults_, soil_, x, before, ws);
+  model_->CalcDerivatives(inputs_, plant_faults_, soil, x, after, ws);
+  soil_jump_ += after - before;
+  soil_ = soil;
 }
 
 void RoverAgent::OnFaultOnset(int index, Eigen::Ref<Eigen::VectorXd> x_full) {

@@ -68,6 +68,15 @@ class RoverAgent {
   const RoverInputs& inputs() const { return inputs_; }
   const PlantFaultState& plant_faults() const { return plant_faults_; }
   const AgentSample& last_sample() const { return sample_; }
+  // The plant's outputs (normal loads, slips, torques) at the last sample.
+  const RoverOutputs& last_outputs() const { return outputs_; }
+  // The soil the plant is evaluated on (the model's NominalSoil() until SetSoil): from the next
+  // evaluation on, held until changed. The observer's online soil estimate sets it at each
+  // sample, after OnSample (ObserverMonitorBlock); the real rover keeps its own. SetSoil records
+  // the change f(x; inputs(), soil) − f(x; inputs(), previous soil) at x_full for
+  // CalcHeldInputJump (until the next OnSample).
+  const SoilContact& soil() const { return soil_; }
+  void SetSoil(const SoilContact& soil, const Eigen::Ref<const Eigen::VectorXd>& x_full, RoverWorkspace& ws);
 
   // Writes the resting start state into x_full's segment.
   void InitialiseState(Eigen::Ref<Eigen::VectorXd> x_full, RoverWorkspace& ws) const;
@@ -85,8 +94,9 @@ class RoverAgent {
                               RoverWorkspace& ws, const RoverInputs* forced = nullptr,
                               int follow_target_index = -1);
 
-  // f(x; inputs()) − f(x; inputs before the last OnSample) on this rover's segment of
-  // jump_full (RoverModel::CalcInputJump); the other entries are left alone.
+  // f(x; inputs(), soil()) − f(x; inputs and soil before the last OnSample) on this rover's
+  // segment of jump_full: the voltages' (RoverModel::CalcInputJump) plus the soil's recorded by
+  // SetSoil; the other entries are left alone.
   void CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump_full) const;
 
   // Fault `index` of config().faults starts at t: update the plant fault state (wheel faults)
@@ -108,6 +118,8 @@ class RoverAgent {
   RoverInputs inputs_;
   RoverInputs previous_inputs_;  // held before the last OnSample
   PlantFaultState plant_faults_;
+  SoilContact soil_;
+  Eigen::Matrix<double, RoverState::kSize, 1> soil_jump_ = Eigen::Matrix<double, RoverState::kSize, 1>::Zero();
   AgentSample sample_;
   Waypoint start_;
   double start_heading_rad_;

@@ -20,7 +20,8 @@ TelemetrySystem::TelemetrySystem(std::shared_ptr<const RoverModel> observer_mode
     : mission_(mission),
       log_(log),
       options_(options),
-      block_(std::move(observer_model), mission, ObserverConfig(observer, log), 0, options.monitor_params) {
+      block_(std::move(observer_model), mission, ObserverConfig(observer, log), 0, options.monitor_params,
+             options.soil_estimator) {
   if (options_.observer == ObserverMode::kNone)
     throw std::invalid_argument("TelemetrySystem: the monitor needs an observer (closed_loop or open_loop)");
   if (log_.t_s.empty()) throw std::invalid_argument("TelemetrySystem: empty log");
@@ -119,7 +120,7 @@ DiscreteOutcome TelemetrySystem::OnSample(long k, double t, Eigen::Ref<Eigen::Ve
 
   const LogInstant instant = log_.grid.instants[static_cast<size_t>(k)];
   if (instant == LogInstant::kGap) block_.HoldMonitor();  // no row: nothing enters the monitor
-  else block_.SampleMonitor(k, t, x, real, /*restart=*/instant == LogInstant::kRestart);
+  else block_.SampleMonitor(k, t, x, real, observer_workspace_, /*restart=*/instant == LogInstant::kRestart);
   Record(t, real, row_, instant != LogInstant::kMonitored);
   if (real.complete && !outcome_.completed) {
     outcome_.completed = true;

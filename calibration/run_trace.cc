@@ -5,6 +5,7 @@
 
 #include "core/config/validation.h"
 #include "core/monitor/monitor_replay.h"
+#include "mission/mission_runner.h"
 
 namespace roverhm {
 
@@ -47,10 +48,12 @@ void RunTrace::Append(double t, bool is_active, const MonitorInputs& in, const V
   distance_rate.push_back(sig.distance_rate_m_s);
   heading_rate.push_back(sig.heading_rate_rad_s);
   voltage_rate.push_back(sig.voltage_rate_V_s);
-  heading_residual.push_back(in.heading_residual_rad);
-  velocity_residual.push_back(in.velocity_residual_m_s);
-  heading_command.push_back(in.heading_command_rad);
-  velocity_command.push_back(in.velocity_command_m_s);
+  for (int c = 0; c < kResidualChannelCount; ++c) {
+    residual[c].push_back(in.Residual(c));
+    command[c].push_back(in.Command(c));
+  }
+  map_slope.push_back(in.map.slope);
+  map_roughness_m.push_back(in.map.roughness_m);
 }
 
 void RunTrace::Validate(const std::string& name) const {
@@ -65,16 +68,18 @@ void RunTrace::Validate(const std::string& name) const {
     os << name << "." << column << "[" << k << "]: " << what;
     throw std::invalid_argument(os.str());
   };
-  const std::pair<const char*, const std::vector<double>*> columns[] = {
+  std::vector<std::pair<std::string, const std::vector<double>*>> columns = {
       {"t_s", &t_s},
       {"accel", &accel},
       {"distance_rate", &distance_rate},
       {"heading_rate", &heading_rate},
       {"voltage_rate", &voltage_rate},
-      {"heading_residual", &heading_residual},
-      {"velocity_residual", &velocity_residual},
-      {"heading_command", &heading_command},
-      {"velocity_command", &velocity_command}};
+      {"map_slope", &map_slope},
+      {"map_roughness_m", &map_roughness_m}};
+  for (int c = 0; c < ChannelCount(); ++c) {
+    columns.push_back({"residual[" + ChannelName(c) + "]", &residual[c]});
+    columns.push_back({"command[" + ChannelName(c) + "]", &command[c]});
+  }
   for (const auto& [column, v] : columns) {
     if (v->size() != n) {
       std::ostringstream os;
@@ -85,9 +90,13 @@ void RunTrace::Validate(const std::string& name) const {
       if (!std::isfinite((*v)[k])) {
         std::ostringstream os;
         os << (*v)[k] << " is not finite";
-        fail(column, k, os.str());
+        fail(column.c_str(), k, os.str());
       }
   }
+  for (int c = ChannelCount(); c < kResidualChannelCount; ++c)
+    if (!residual[c].empty() || !command[c].empty())
+      throw std::invalid_argument(name + ".residual[" + ChannelName(c) + "]: the actuator channels are "
+                                  "present only in part (all of them or none)");
   if (active.size() != n) {
     std::ostringstream os;
     os << name << ".active: " << active.size() << " samples, t_s has " << n;
@@ -130,10 +139,14 @@ RunTrace RunTraceFromSeries(const TimeSeries& series, double onset_s, double sam
   r.distance_rate = series.Column(Signal::kSignalDistanceRate);
   r.heading_rate = series.Column(Signal::kSignalHeadingRate);
   r.voltage_rate = series.Column(Signal::kSignalVoltageRate);
-  r.heading_residual = series.Column(Signal::kHeadingResidual);
-  r.velocity_residual = series.Column(Signal::kVelocityResidual);
-  r.heading_command = series.Column(Signal::kHeadingCommand);
-  r.velocity_command = series.Column(Signal::kVelocityCommand);
+  // The residual and command columns of every channel, as the isolation reads them.
+  IsolationTraces channels = IsolationTracesOf(series);
+  for (int c = 0; c < kResidualChannelCount; ++c) {
+    r.residual[c] = std::move(channels.residual[c]);
+    r.command[c] = std::move(channels.expected[c]);
+  }
+  r.map_slope = series.Column(Signal::kMapSlope);
+  r.map_roughness_m = series.Column(Signal::kMapRoughness);
   r.Validate("RunTraceFromSeries");
   return r;
 }

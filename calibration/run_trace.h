@@ -1,7 +1,7 @@
 // RunTrace: the per-sample signals of one monitored run that calibration and threshold tuning
 // need, so that fits and candidate thresholds are evaluated by replay (core/monitor/
 // monitor_replay.h) instead of by re-simulating. Everything the monitor computes downstream of
-// these columns (vitals, P, H, thresholds, alarms) depends only on them and on the monitor
+// these columns (vitals, P, H, thresholds, CUSUM, alarms) depends only on them and on the monitor
 // parameters: the thresholds never feed back into the plant before an alarm, and the vital
 // signals are the differentiator's output, which no calibrated parameter changes.
 //
@@ -14,16 +14,23 @@
 //   distance_rate       ḋ_t   [m/s]   after smoothing)                            kSignalDistanceRate
 //   heading_rate        ψ̇     [rad/s]                                             kSignalHeadingRate
 //   voltage_rate        V̇_c   [V/s]                                               kSignalVoltageRate
-//   heading_residual    R_ψ   [rad]                                               kHeadingResidual
-//   velocity_residual   R_V   [m/s]                                               kVelocityResidual
-//   heading_command     U_ψ   [rad]   HPF input for ThresholdInput::kCommand      kHeadingCommand
-//   velocity_command    U_V   [m/s]                                               kVelocityCommand
+//   residual[c]         R of residual channel c (core/monitor/residuals.h order:   R_psi, R_V,
+//                       heading, velocity, wheel_speed ×6, motor_current ×6,      R_omega_*, ...
+//                       effort ×2), in the family's unit
+//   command[c]          the HPF command U of channel c (ThresholdInput::kCommand): heading_command,
+//                       heading and speed commands, the observer's wheel speed,   velocity_command,
+//                       current and side voltage                                  observer.*
+//   map_slope           S [1]   the observer's map under the rover                 kMapSlope
+//   map_roughness_m     Q [m]   (core/monitor/map_features.h)                      kMapRoughness
 // Scalars: onset_s, the first fault onset [s] (NaN: fault-free run); sample_period_s, T [s].
+// A trace of the paper's channels only (actuator residuals off) has empty residual[c] and
+// command[c] for c ≥ kPaperChannelCount; ChannelCount() says how many it holds.
 //
 // Nominal samples of a run are its active samples with t_k < onset_s (all active samples of a
-// fault-free run): the population the vital σ and the threshold c are calibrated on.
+// fault-free run): the population the vital σ and the threshold constants are calibrated on.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -31,6 +38,7 @@
 #include <vector>
 
 #include "core/monitor/health_monitor.h"
+#include "core/monitor/monitor_replay.h"
 #include "core/monitor/vitals.h"
 #include "core/sim/time_series.h"
 
@@ -42,21 +50,28 @@ struct RunTrace {
   std::vector<double> t_s;
   std::vector<std::uint8_t> active;
   std::vector<double> accel, distance_rate, heading_rate, voltage_rate;
-  std::vector<double> heading_residual, velocity_residual;
-  std::vector<double> heading_command, velocity_command;
+  std::array<std::vector<double>, kResidualChannelCount> residual, command;
+  std::vector<double> map_slope, map_roughness_m;
 
   long size() const { return static_cast<long>(t_s.size()); }
+  // Channels held: kResidualChannelCount, or kPaperChannelCount when the actuator columns are empty.
+  int ChannelCount() const { return residual[kPaperChannelCount].empty() ? kPaperChannelCount : kResidualChannelCount; }
+  // The replay's view of channel c with the health H_f (dim size()).
+  ChannelSeries Channel(int c, const std::vector<double>& health) const {
+    return {residual[c], command[c], health, map_slope, map_roughness_m};
+  }
   bool fault_free() const { return std::isnan(onset_s); }
   bool Nominal(long k) const { return active[k] != 0 && (fault_free() || t_s[k] < onset_s); }
   VitalInputs SignalsAt(long k) const {
     return {accel[k], distance_rate[k], heading_rate[k], voltage_rate[k]};
   }
-  // Appends sample k of a monitored run: the monitor's inputs and its output at that sample.
+  // Appends sample k of a monitored run: the monitor's inputs (all channels, map features) and
+  // its vital signals at that sample.
   void Append(double t_s, bool active, const MonitorInputs& in, const VitalInputs& signals);
 
   // Throws std::invalid_argument naming `name` and the offending column/sample: n ≥ 1, equal
-  // lengths, sample_period_s finite > 0, t_k = t_0 + k·T within 1e-6·T, finite values,
-  // onset_s NaN or finite.
+  // lengths (the actuator channels all present or all empty), sample_period_s finite > 0,
+  // t_k = t_0 + k·T within 1e-6·T, finite values, onset_s NaN or finite.
   void Validate(const std::string& name = "trace") const;
 };
 

@@ -1,6 +1,7 @@
 #include "calibration/threshold_scoring.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -16,34 +17,31 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The candidate's threshold replays, rebuilt only when the sample period changes between runs.
-class ReplayPair {
+// The candidate's threshold replays, one per family, rebuilt only when the sample period changes
+// between runs.
+class FamilyReplays {
  public:
-  explicit ReplayPair(const HealthMonitorParams& p) : p_(p) {}
-  void SetPeriod(double T) {
-    if (heading_ && T == heading_->period_s()) return;
-    heading_.emplace(p_.heading_threshold, T, p_.initial_state);
-    velocity_.emplace(p_.velocity_threshold, T, p_.initial_state);
+  explicit FamilyReplays(const HealthMonitorParams& p) : p_(p) {}
+  const ThresholdReplay& At(ResidualFamily f, double T) {
+    std::optional<ThresholdReplay>& r = replay_[static_cast<int>(f)];
+    if (!r || r->period_s() != T) r.emplace(p_.Threshold(f), T, p_.initial_state);
+    return *r;
   }
-  const ThresholdReplay& heading() const { return *heading_; }
-  const ThresholdReplay& velocity() const { return *velocity_; }
 
  private:
   const HealthMonitorParams& p_;
-  std::optional<ThresholdReplay> heading_, velocity_;
+  std::array<std::optional<ThresholdReplay>, kResidualFamilyCount> replay_;
 };
 
-// A run's outcome over the detector's thresholds: the largest s*, the earliest first alarm at or
+// A run's outcome over the detector's tests: the largest s*, the earliest first alarm at or
 // after onset (sampled and interpolated; NaN: none yet).
 struct RunOutcome {
   double s_star = 0.0;
   double first_after = kNaN, first_after_interpolated = kNaN;
-  void Fold(const RunTrace& run, const std::vector<double>& residual,
-            const std::vector<double>& tolerance) {
-    s_star =
-        std::max(s_star, CalcCriticalScale(run.t_s, residual, tolerance, run.active, run.onset_s));
+  void Fold(const RunTrace& run, const std::vector<double>& statistic, const std::vector<double>& level) {
+    s_star = std::max(s_star, CalcCriticalScale(run.t_s, statistic, level, run.active, run.onset_s));
     if (run.fault_free()) return;
-    const FirstAlarms a = FindFirstAlarms(run.t_s, residual, tolerance, run.active, run.onset_s);
+    const FirstAlarms a = FindFirstAlarms(run.t_s, statistic, level, run.active, run.onset_s);
     if (std::isnan(a.after_onset_s)) return;
     if (!(a.after_onset_s >= first_after)) first_after = a.after_onset_s;
     if (!(a.after_onset_interpolated_s >= first_after_interpolated))
@@ -51,16 +49,27 @@ struct RunOutcome {
   }
 };
 
+bool UsesAdaptive(DetectorKind d) { return d == DetectorKind::kAdaptive || d == DetectorKind::kAdaptiveOrStatic; }
+bool UsesStatic(DetectorKind d) { return d == DetectorKind::kStatic || d == DetectorKind::kAdaptiveOrStatic; }
+
+// Folds D_k = ratio of one channel into the running per-sample maximum.
+void FoldRatio(const std::vector<double>& statistic, const std::vector<double>& level, std::vector<double>& D) {
+  for (size_t k = 0; k < D.size(); ++k) {
+    const double d = std::abs(statistic[k]), l = level[k];
+    // d > s·l for s < d/l when l > 0; for every s when l ≤ 0 < d (an LPF of order 2 may undershoot).
+    const double r = l > 0 ? d / l : (d > 0 ? std::numeric_limits<double>::infinity() : 0.0);
+    D[k] = std::max(D[k], r);
+  }
+}
+
 }  // namespace
 
 const char* ToString(DetectorKind d) {
   switch (d) {
-    case DetectorKind::kAdaptive:
-      return "adaptive";
-    case DetectorKind::kStatic:
-      return "static";
-    case DetectorKind::kAdaptiveOrStatic:
-      return "adaptive-or-static";
+    case DetectorKind::kAdaptive: return "adaptive";
+    case DetectorKind::kStatic: return "static";
+    case DetectorKind::kAdaptiveOrStatic: return "adaptive-or-static";
+    case DetectorKind::kCusum: return "cusum";
   }
   return "?";
 }
@@ -69,9 +78,50 @@ DetectorKind ParseDetectorKind(const std::string& s, const std::string& option) 
   if (s == "adaptive") return DetectorKind::kAdaptive;
   if (s == "static") return DetectorKind::kStatic;
   if (s == "adaptive-or-static") return DetectorKind::kAdaptiveOrStatic;
+  if (s == "cusum") return DetectorKind::kCusum;
   throw std::invalid_argument(option + ": unknown value '" + s +
-                              "' (allowed: adaptive|static|adaptive-or-static)");
+                              "' (allowed: adaptive|static|adaptive-or-static|cusum)");
 }
+
+DetectorKind DetectorKindOf(Detector d) {
+  switch (d) {
+    case Detector::kAdaptive: return DetectorKind::kAdaptive;
+    case Detector::kStatic: return DetectorKind::kStatic;
+    case Detector::kCusum: return DetectorKind::kCusum;
+  }
+  return DetectorKind::kAdaptive;
+}
+
+// ---- AlarmProfile ----
+
+const AlarmRecord* AlarmProfile::FirstBefore(double scale) const {
+  for (const AlarmRecord& r : before)
+    if (r.ratio > scale) return &r;
+  return nullptr;
+}
+
+const AlarmRecord* AlarmProfile::FirstAfter(double scale) const {
+  for (const AlarmRecord& r : after)
+    if (r.ratio > scale) return &r;
+  return nullptr;
+}
+
+double AlarmProfile::DelayAt(double scale) const {
+  if (!fault_present) return kNaN;
+  const AlarmRecord* a = FirstAfter(scale);
+  return a ? a->t_s - onset_s : kNaN;
+}
+
+bool AlarmProfile::DetectedAt(double scale, double window_s) const {
+  return fault_present && !FalseAlarmAt(scale) && DelayAt(scale) <= window_s;
+}
+
+double AlarmProfile::AtRiskAt(double scale) const {
+  const AlarmRecord* fa = FirstBefore(scale);
+  return fa ? fa->at_risk_s : at_risk_s;
+}
+
+// ---- TraceScorer ----
 
 TraceScorer::TraceScorer(const std::vector<RunTrace>& runs, const HealthMonitorParams& monitor,
                          const DetectionParams& detection)
@@ -85,13 +135,36 @@ TraceScorer::TraceScorer(const std::vector<RunTrace>& runs, const HealthMonitorP
   }
 }
 
+template <class Visit>
+void TraceScorer::ForEachTest(long i, const HealthMonitorParams& candidate, DetectorKind detector,
+                              ScoringWorkspace& ws, Visit&& visit) const {
+  const RunTrace& run = (*runs_)[i];
+  FamilyReplays replay(candidate);
+  const int channels = std::min(candidate.ChannelsUsed(), run.ChannelCount());
+  const size_t n = run.t_s.size();
+  for (int c = 0; c < channels; ++c) {
+    const ResidualFamily f = ChannelAt(c).family;
+    const ChannelSeries series = run.Channel(c, health_[i]);
+    if (UsesAdaptive(detector)) {
+      replay.At(f, run.sample_period_s).CalcSeries(series, ws.level);
+      visit(run.residual[c], ws.level);
+    }
+    if (UsesStatic(detector)) {
+      ws.level.assign(n, candidate.Static(f).level);
+      visit(run.residual[c], ws.level);
+    }
+    if (detector == DetectorKind::kCusum) {
+      replay.At(f, run.sample_period_s).CalcSeries(series, ws.statistic, &ws.cusum);
+      ws.level.assign(n, candidate.Threshold(f).cusum.threshold);
+      visit(ws.cusum, ws.level);
+    }
+  }
+}
+
 CandidateScore TraceScorer::Score(const HealthMonitorParams& candidate, DetectorKind detector,
                                   ScoringWorkspace& ws) const {
   candidate.Validate();
-  const bool adaptive = detector != DetectorKind::kStatic;
-  const bool fixed = detector != DetectorKind::kAdaptive;
   const double window = detection_.window_s;
-  ReplayPair replay(candidate);
   const long n_runs = run_count();
   ws.critical_scale.resize(n_runs);
   ws.delay_s.resize(n_runs);
@@ -103,28 +176,17 @@ CandidateScore TraceScorer::Score(const HealthMonitorParams& candidate, Detector
   for (long i = 0; i < n_runs; ++i) {
     const RunTrace& run = (*runs_)[i];
     RunOutcome o;
-    if (adaptive) {
-      replay.SetPeriod(run.sample_period_s);
-      replay.heading().CalcTolerances(run.heading_residual, run.heading_command, health_[i],
-                                      ws.heading_tolerance);
-      replay.velocity().CalcTolerances(run.velocity_residual, run.velocity_command, health_[i],
-                                       ws.velocity_tolerance);
-      o.Fold(run, run.heading_residual, ws.heading_tolerance);
-      o.Fold(run, run.velocity_residual, ws.velocity_tolerance);
-    }
-    if (fixed) {
-      ws.heading_level.assign(run.t_s.size(), candidate.heading_static.level);
-      ws.velocity_level.assign(run.t_s.size(), candidate.velocity_static.level);
-      o.Fold(run, run.heading_residual, ws.heading_level);
-      o.Fold(run, run.velocity_residual, ws.velocity_level);
-    }
+    ForEachTest(i, candidate, detector, ws,
+                [&](const std::vector<double>& d, const std::vector<double>& l) { o.Fold(run, d, l); });
     ws.critical_scale[i] = o.s_star;
-    score.false_alarm_runs += o.s_star > 1.0;
+    const bool false_alarm = o.s_star > 1.0;
+    score.false_alarm_runs += false_alarm;
     ws.delay_s[i] = ws.interpolated_delay_s[i] = kNaN;
     if (run.fault_free()) continue;
     ++score.faulty_runs;
+    // A faulty run that alarmed before its onset is a false alarm, never a detection.
     const double delay = o.first_after - run.onset_s;  // NaN when no alarm after onset
-    const bool detected = delay <= window;
+    const bool detected = !false_alarm && delay <= window;
     ws.delay_s[i] = detected ? delay : window;
     ws.interpolated_delay_s[i] =
         detected ? std::min(o.first_after_interpolated - run.onset_s, window) : window;
@@ -151,6 +213,41 @@ CandidateScore TraceScorer::Score(const HealthMonitorParams& candidate,
                                   DetectorKind detector) const {
   ScoringWorkspace ws;
   return Score(candidate, detector, ws);
+}
+
+std::vector<AlarmProfile> TraceScorer::CalcAlarmProfiles(const HealthMonitorParams& candidate,
+                                                         DetectorKind detector) const {
+  candidate.Validate();
+  ScoringWorkspace ws;
+  std::vector<double> D;
+  std::vector<AlarmProfile> out(static_cast<size_t>(run_count()));
+  for (long i = 0; i < run_count(); ++i) {
+    const RunTrace& run = (*runs_)[i];
+    D.assign(run.t_s.size(), 0.0);
+    ForEachTest(i, candidate, detector, ws,
+                [&](const std::vector<double>& d, const std::vector<double>& l) { FoldRatio(d, l, D); });
+    AlarmProfile& p = out[i];
+    p.fault_present = !run.fault_free();
+    p.onset_s = run.onset_s;
+    double at_risk = 0.0;
+    double best_before = 0.0, best_after = 0.0;
+    for (long k = 0; k < run.size(); ++k) {
+      if (!run.active[k]) continue;
+      const bool before = run.fault_free() || run.t_s[k] < run.onset_s;
+      if (before && D[k] > best_before) {
+        best_before = D[k];
+        p.before.push_back({D[k], run.t_s[k], at_risk});
+      } else if (!before && D[k] > best_after) {
+        best_after = D[k];
+        p.after.push_back({D[k], run.t_s[k], at_risk});
+      }
+      // The interval [t_k, t_{k+1}) of an active sample before the onset is time at risk.
+      if (before && k + 1 < run.size())
+        at_risk += (run.fault_free() ? run.t_s[k + 1] : std::min(run.t_s[k + 1], run.onset_s)) - run.t_s[k];
+    }
+    p.at_risk_s = at_risk;
+  }
+  return out;
 }
 
 double BenchmarkScoring(int runs, int samples, int repeats) {

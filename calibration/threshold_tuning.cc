@@ -31,8 +31,14 @@ bool IsStatic(TunedParameter p) {
   return p == TunedParameter::kHeadingStatic || p == TunedParameter::kVelocityStatic;
 }
 
+// Static levels: the static tests. c and the HPF: the adaptive tolerance and the CUSUM's scale
+// c·T + th_d. κ and the LPF: the adaptive tolerance only (the CUSUM's scale has neither).
 bool UsedBy(TunedParameter p, DetectorKind d) {
-  return IsStatic(p) ? d != DetectorKind::kAdaptive : d != DetectorKind::kStatic;
+  const bool adaptive = d == DetectorKind::kAdaptive || d == DetectorKind::kAdaptiveOrStatic;
+  const bool fixed = d == DetectorKind::kStatic || d == DetectorKind::kAdaptiveOrStatic;
+  if (IsStatic(p)) return fixed;
+  if (p == TunedParameter::kKappa || p == TunedParameter::kLpfCutoff) return adaptive;
+  return adaptive || d == DetectorKind::kCusum;
 }
 
 double Get(const HealthMonitorParams& m, TunedParameter p) {

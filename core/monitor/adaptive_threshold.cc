@@ -2,6 +2,8 @@
 
 #include "core/config/validation.h"
 
+#include <algorithm>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -56,6 +58,18 @@ const FieldTable<ThresholdParams>& ThresholdFields() {
       if (f.path.rfind("hpf.", 0) == 0) f.doc = "high-pass of U: " + f.doc;
       if (f.path.rfind("lpf.", 0) == 0) f.doc = "low-pass of the tolerance: " + f.doc;
     }
+    t.push_back(Number<P>("terrain_slope_gain", [](auto& p) -> auto& { return p.terrain_slope_gain; }, "1",
+                          kTerrainGainRange,
+                          "beta_s of th_c = c (1 + beta_s S + beta_q Q), S the map's slope under the rover "
+                          "(docs/model.md 7.8)"));
+    t.push_back(Number<P>("terrain_roughness_gain_per_m",
+                          [](auto& p) -> auto& { return p.terrain_roughness_gain_per_m; }, "1/m", kTerrainGainRange,
+                          "beta_q of th_c = c (1 + beta_s S + beta_q Q), Q the map's roughness under the rover"));
+    t.push_back(Number<P>("cusum.drift", [](auto& p) -> auto& { return p.cusum.drift; }, "1", kCusumDriftRange,
+                          "CUSUM drift nu (monitor.detector: cusum): z = R / (th_c + th_d) must stay above it to "
+                          "accumulate (docs/model.md 7.9)"));
+    t.push_back(Number<P>("cusum.threshold", [](auto& p) -> auto& { return p.cusum.threshold; }, "1",
+                          kCusumThresholdRange, "CUSUM decision threshold h: alarm when max(g+, g-) > h"));
     return t;
   }();
   return table;
@@ -63,7 +77,8 @@ const FieldTable<ThresholdParams>& ThresholdFields() {
 
 bool ThresholdParams::operator==(const ThresholdParams& o) const {
   return c == o.c && kappa == o.kappa && demand_gain == o.demand_gain && hpf == o.hpf && lpf == o.lpf && input == o.input &&
-         unwrap_angle == o.unwrap_angle;
+         unwrap_angle == o.unwrap_angle && terrain_slope_gain == o.terrain_slope_gain &&
+         terrain_roughness_gain_per_m == o.terrain_roughness_gain_per_m && cusum == o.cusum;
 }
 
 ThresholdParams ThresholdParams::PaperFigureHeading() {
@@ -145,19 +160,33 @@ double ThresholdBlock::HpfInput(double residual, double command, const Threshold
   return held.hpf_input + WrapAngle(u - held.hpf_input);
 }
 
+namespace {
+// z = R / scale, ±∞ for a zero scale under a nonzero residual, 0 when both are 0.
+double NormalisedResidual(double residual, double scale) {
+  if (scale > 0) return residual / scale;
+  if (residual == 0) return 0.0;
+  return residual > 0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+}
+}  // namespace
+
 ThresholdSample ThresholdBlock::OnSample(const Eigen::Ref<const Eigen::VectorXd>& x,
                                          double residual, double command, double health,
-                                         ThresholdHeld& held) const {
+                                         const MapFeatures& terrain, ThresholdHeld& held) const {
   const int nh = hpf_.StateSize(), nl = lpf_.StateSize();
   ThresholdSample s;
   s.residual = residual;
   const double u = HpfInput(residual, command, held);
-  s.th_c = p_.c;
+  s.th_c = p_.c * p_.TerrainFactor(terrain);
   s.th_d = p_.demand_gain * std::abs(hpf_.Output(x.segment(0, nh), u));
   s.th_l = p_.kappa * health * std::abs(residual);
   const double w = s.th_c + s.th_d + s.th_l;
   s.tolerance = lpf_.Output(x.segment(nh, nl), w);
   s.alarm = Alarm(residual, s.tolerance);
+  // CUSUM (header comment): two one-sided tests on z, restarted after an alarm.
+  s.normalised = NormalisedResidual(residual, s.th_c + s.th_d);
+  s.cusum = CusumUpdate(s.normalised, p_.cusum.drift, held.cusum_up, held.cusum_down);
+  s.cusum_alarm = s.cusum > p_.cusum.threshold;
+  if (s.cusum_alarm) held.cusum_up = held.cusum_down = 0.0;
   held.hpf_input = u;
   held.lpf_input = w;
   held.primed = true;
@@ -165,7 +194,8 @@ ThresholdSample ThresholdBlock::OnSample(const Eigen::Ref<const Eigen::VectorXd>
 }
 
 void ThresholdBlock::CalcInitialState(double residual, double command, double health,
-                                      FilterInit init, Eigen::Ref<Eigen::VectorXd> x) const {
+                                      const MapFeatures& terrain, FilterInit init,
+                                      Eigen::Ref<Eigen::VectorXd> x) const {
   const int nh = hpf_.StateSize(), nl = lpf_.StateSize();
   if (init == FilterInit::kZero) {
     x.setZero();
@@ -173,9 +203,9 @@ void ThresholdBlock::CalcInitialState(double residual, double command, double he
   }
   const double u = p_.input == ThresholdInput::kResidual ? residual : command;
   hpf_.CalcSteadyState(u, x.segment(0, nh));
-  // At rest the HPF output is (DC gain 0)·u = 0, so w_0 = c + κ H_0 |R_0|.
+  // At rest the HPF output is (DC gain 0)·u = 0, so w_0 = c T_0 + κ H_0 |R_0|.
   const double th_d = p_.demand_gain * std::abs(hpf_.Output(x.segment(0, nh), u));
-  const double w = p_.c + th_d + p_.kappa * health * std::abs(residual);
+  const double w = p_.c * p_.TerrainFactor(terrain) + th_d + p_.kappa * health * std::abs(residual);
   lpf_.CalcSteadyState(w, x.segment(nh, nl));
 }
 

@@ -1,8 +1,12 @@
-// Adaptive threshold on one residual R (paper §V, Fig. 5; docs/model.md §7).
+// Adaptive threshold on one residual R (paper §V, Fig. 5; docs/model.md §7), and the sequential
+// test (CUSUM) that can replace it as the monitor's detector (monitor.detector, §7.9).
 //
-//   ΔR_tol = LPF( th_c + th_d + th_l ),   th_c = c,   th_d = g·|HPF(U)|,   th_l = κ·H·|R|
+//   ΔR_tol = LPF( th_c + th_d + th_l ),   th_c = c·T,   th_d = g·|HPF(U)|,   th_l = κ·H·|R|
+//   T = 1 + β_s·S + β_q·Q       (terrain factor; S, Q the map's slope and roughness under the
+//                                rover, core/monitor/map_features.h; docs/model.md §7.8)
 //
-// g (demand_gain) is this toolkit's: the paper's th_d is |HPF(U)| (g = 1).
+// g (demand_gain) is this toolkit's: the paper's th_d is |HPF(U)| (g = 1). So is the terrain
+// factor (β_s = β_q = 0, the default before calibration, is the paper's constant th_c = c).
 //
 // U is the high-pass input: R itself (kResidual, default — the paper's Fig. 5 wires R into the
 // HPF) or a command signal (kCommand — the paper's text says "the input, U"). H is the filtered
@@ -32,8 +36,29 @@
 // unwrap_angle (heading): the HPF's job is the dynamic range of U, and a ±π wrap of an angle
 // residual or heading command is not dynamics; with the flag the HPF input is unwrapped
 // sample to sample. th_l always uses the wrapped |R|.
+//
+// CUSUM (Basseville & Nikiforov, Detection of Abrupt Changes, 1993, chapter 2, §2.2). At each
+// sample, after step 3, the residual is normalised by the threshold's own scale — the parts of
+// the tolerance that do not depend on R (th_l does, and would let a fault widen its own scale):
+//   z_k = R_k / (th_c,k + th_d,k)                    (z = ±∞ when the scale is 0 and R ≠ 0,
+//                                                     0 when both are 0)
+// and two one-sided tests run in parallel, one per sign of a change in the mean of z:
+//   g⁺_k = max(0, g⁺_{k−1} + z_k − ν),   g⁻_k = max(0, g⁻_{k−1} − z_k − ν),   G_k = max(g⁺_k, g⁻_k)
+//   alarm_k = G_k > h;   after an alarm sample both restart at 0.
+// This is the book's two-sided CUSUM for a change of ±2ν in the mean of an independent unit-
+// variance Gaussian sequence (§2.2.5; the recursive decision function g_k = (g_{k−1} + s_k)⁺ and
+// stopping time t_a = min{k : g_k ≥ h} of §2.2.1 with the log-likelihood ratio increment
+// s_k = (μ₁/σ²)(y_k − μ₁/2) of §2.1 for μ₀ = 0, σ = 1, μ₁ = 2ν, divided through by μ₁): ν is the
+// drift ("reference value", half the change the test is tuned to), h the decision threshold in
+// the same units. The restart after an alarm is the book's reading of CUSUM as a repeated
+// sequential probability ratio test (§2.2.2): each alarm ends one test and starts the next. The
+// nominal z is neither independent nor Gaussian, so ν and h are not set from the book's ARL
+// formulas but fitted on nominal runs to a false-alarm budget (calibration/detector_fit.h).
+// A fault whose |z| stays above ν is detected after about h/(|z| − ν) samples, however far below
+// the adaptive level it sits; one with |z| − ν > h alarms on its first sample.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -44,6 +69,7 @@
 
 #include "core/config/field_table.h"
 #include "core/monitor/linear_filter.h"
+#include "core/monitor/map_features.h"
 
 namespace roverhm {
 
@@ -61,6 +87,19 @@ FilterInit ParseFilterInit(const std::string& s, const std::string& option);
 inline constexpr ValueRange kThresholdLevelRange = Between(0, 1e3);
 inline constexpr ValueRange kThresholdGainRange = Between(0, 1e3);
 
+// Ranges of the terrain gains (β_s per unit slope, β_q per metre of roughness) and of the CUSUM's
+// drift ν and decision threshold h (units of the normalised residual z).
+inline constexpr ValueRange kTerrainGainRange = Between(0, 1e3);
+inline constexpr ValueRange kCusumDriftRange = Between(0, 1e3);
+inline constexpr ValueRange kCusumThresholdRange = Between(0, 1e9, true);
+
+// The CUSUM of one residual (header comment).
+struct CusumParams {
+  double drift = 0.5;      // ν ≥ 0
+  double threshold = 5.0;  // h > 0
+  bool operator==(const CusumParams& o) const { return drift == o.drift && threshold == o.threshold; }
+};
+
 struct ThresholdParams {
   double c = 0.0;         // th_c, in the residual's unit (rad, m/s, rad/s, A, V); paper gives none
   double kappa = 1.0;     // κ, gain of th_l (dimensionless)
@@ -69,6 +108,13 @@ struct ThresholdParams {
   FilterSpec lpf = FilterSpec::LowPass(1, 1.0);   // must be low-pass
   ThresholdInput input = ThresholdInput::kResidual;
   bool unwrap_angle = false;  // unwrap the HPF input (angle residuals/commands)
+  double terrain_slope_gain = 0.0;            // β_s [1 per unit slope]
+  double terrain_roughness_gain_per_m = 0.0;  // β_q [1/m]
+  CusumParams cusum;
+  // T = 1 + β_s S + β_q Q, the factor of c at a sample with these map features.
+  double TerrainFactor(const MapFeatures& m) const {
+    return 1.0 + terrain_slope_gain * m.slope + terrain_roughness_gain_per_m * m.roughness_m;
+  }
   // The ranges of ThresholdFields() and the filter kinds; throws std::invalid_argument naming
   // "<name>.<field>" and its value.
   void Validate(const std::string& name) const;
@@ -94,6 +140,14 @@ struct ThresholdParams {
 // the residual's, set by the monitor's table for each family).
 const FieldTable<ThresholdParams>& ThresholdFields();
 
+// One step of the two-sided CUSUM recursion (header comment) without the restart:
+// g⁺ ← max(0, g⁺ + z − ν), g⁻ ← max(0, g⁻ − z − ν); returns G = max(g⁺, g⁻).
+inline double CusumUpdate(double z, double drift, double& up, double& down) {
+  up = std::max(0.0, up + z - drift);
+  down = std::max(0.0, down - z - drift);
+  return std::max(up, down);
+}
+
 // Fixed level for comparison with the adaptive threshold: alarm when |R| > level.
 struct StaticThreshold {
   double level = 0.0;  // residual unit, in kThresholdLevelRange
@@ -103,20 +157,26 @@ struct StaticThreshold {
   bool operator==(const StaticThreshold& o) const { return level == o.level; }
 };
 
-// Discrete state of one block: the inputs held over the current interval.
+// Discrete state of one block: the inputs held over the current interval and the CUSUM's
+// statistics.
 struct ThresholdHeld {
   double hpf_input = 0.0;  // U_k
-  double lpf_input = 0.0;  // w_k = c + th_d,k + th_l,k
+  double lpf_input = 0.0;  // w_k = th_c,k + th_d,k + th_l,k
+  double cusum_up = 0.0;   // g⁺_k (0 after an alarm)
+  double cusum_down = 0.0; // g⁻_k
   bool primed = false;     // false before the first sample (no U_{k−1} to unwrap against)
 };
 
 struct ThresholdSample {
   double residual = 0.0;   // R_k
-  double th_c = 0.0;
+  double th_c = 0.0;       // c·T_k
   double th_d = 0.0;       // |HPF(U)| at t_k⁺
   double th_l = 0.0;       // κ H_k |R_k|
   double tolerance = 0.0;  // ΔR_tol,k (LPF output at t_k)
   bool alarm = false;      // |R_k| > ΔR_tol,k
+  double normalised = 0.0; // z_k = R_k / (th_c,k + th_d,k)
+  double cusum = 0.0;      // G_k = max(g⁺_k, g⁻_k), before the restart
+  bool cusum_alarm = false;  // G_k > h
 };
 
 // One residual's threshold generator: immutable structure (filters, c, κ); the held inputs
@@ -142,13 +202,14 @@ class ThresholdBlock {
   // Appends the structural nonzeros of ∂ẋ/∂x with their (constant) values, shifted by offset.
   void AppendJacobianTriplets(int offset, std::vector<Eigen::Triplet<double>>& out) const;
 
-  // Steps 1–6 of the header comment. x: the block's state at t_k (dim StateSize()).
-  // `command` is used only for ThresholdInput::kCommand. Updates `held`.
+  // Steps 1–6 of the header comment, and the CUSUM. x: the block's state at t_k (dim
+  // StateSize()). `command` is used only for ThresholdInput::kCommand. Updates `held`.
   ThresholdSample OnSample(const Eigen::Ref<const Eigen::VectorXd>& x, double residual,
-                           double command, double health, ThresholdHeld& held) const;
+                           double command, double health, const MapFeatures& terrain,
+                           ThresholdHeld& held) const;
   // Initial state for the first sample's inputs (see header comment). x: (dim StateSize()).
-  void CalcInitialState(double residual, double command, double health, FilterInit init,
-                        Eigen::Ref<Eigen::VectorXd> x) const;
+  void CalcInitialState(double residual, double command, double health, const MapFeatures& terrain,
+                        FilterInit init, Eigen::Ref<Eigen::VectorXd> x) const;
 
   static bool Alarm(double residual, double tolerance) { return std::abs(residual) > tolerance; }
 

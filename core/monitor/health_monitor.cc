@@ -5,6 +5,22 @@
 
 namespace roverhm {
 
+const char* ToString(Detector d) {
+  switch (d) {
+    case Detector::kAdaptive: return "adaptive";
+    case Detector::kStatic: return "static";
+    case Detector::kCusum: return "cusum";
+  }
+  return "?";
+}
+
+Detector ParseDetector(const std::string& s, const std::string& option) {
+  if (s == "adaptive") return Detector::kAdaptive;
+  if (s == "static") return Detector::kStatic;
+  if (s == "cusum") return Detector::kCusum;
+  throw std::invalid_argument(option + ": unknown value '" + s + "' (allowed: adaptive|static|cusum)");
+}
+
 void HealthMonitorParams::Validate() const {
   // The key ranges (the table), then what a table cannot say: each threshold's filter kinds.
   CheckFields(HealthMonitorFields(), *this, "monitor");
@@ -14,8 +30,8 @@ void HealthMonitorParams::Validate() const {
 bool HealthMonitorParams::operator==(const HealthMonitorParams& o) const {
   for (ResidualFamily f : kResidualFamilies)
     if (!(Threshold(f) == o.Threshold(f)) || !(Static(f) == o.Static(f))) return false;
-  return vitals == o.vitals && health == o.health && actuator_residuals == o.actuator_residuals &&
-         initial_state == o.initial_state;
+  return detector == o.detector && terrain == o.terrain && vitals == o.vitals && health == o.health &&
+         actuator_residuals == o.actuator_residuals && initial_state == o.initial_state;
 }
 
 std::string ThresholdKey(ResidualFamily f) { return std::string(ToString(f)) + "_threshold"; }
@@ -35,9 +51,14 @@ const FieldTable<HealthMonitorParams>& HealthMonitorFields() {
   static const FieldTable<HealthMonitorParams> table = [] {
     using M = HealthMonitorParams;
     FieldTable<M> t;
+    t.push_back(Choice<M>("detector", [](auto& m) -> auto& { return m.detector; }, {"adaptive", "static", "cusum"},
+                          ParseDetector,
+                          "the test whose alarm every verdict and the isolation read: the paper's adaptive "
+                          "threshold, the static level, or a two-sided CUSUM on R / (th_c + th_d) (docs/model.md 7.9)"));
     t.push_back(Flag<M>("actuator_residuals", [](auto& m) -> auto& { return m.actuator_residuals; },
                         "run the actuator-level residuals (wheel speed, motor current, effort; docs/model.md 7a); "
                         "false: the paper's heading and velocity residuals only"));
+    NestFields(t, "terrain", [](auto& m) -> auto& { return m.terrain; }, MapFeatureFields());
     NestFields(t, "vitals", [](auto& m) -> auto& { return m.vitals; }, VitalFields());
     NestFields(t, "health", [](auto& m) -> auto& { return m.health; }, HealthFields());
     for (ResidualFamily f : kResidualFamilies) {
@@ -193,7 +214,7 @@ void HealthMonitor::CalcInitialState(const MonitorInputs& in, Eigen::Ref<Eigen::
   health_filter_.CalcSteadyState(hv.health_raw, x.segment(L.health_offset, L.health_size));
   const double h_f = health_filter_.Output(x.segment(L.health_offset, L.health_size), hv.health_raw);
   for (int c = 0; c < p_.ChannelsUsed(); ++c)
-    Block(c).CalcInitialState(in.Residual(c), in.Command(c), h_f, FilterInit::kSteadyState,
+    Block(c).CalcInitialState(in.Residual(c), in.Command(c), h_f, in.map, FilterInit::kSteadyState,
                               x.segment(L.channel_offset[c], L.channel_size[c]));
 }
 
@@ -215,10 +236,13 @@ MonitorSample HealthMonitor::OnSample(HealthMonitorData& data, long k, double t,
     ResidualSample& r = s.channel(c);
     const double residual = in.Residual(c);
     r.adaptive = Block(c).OnSample(x.segment(L.channel_offset[c], L.channel_size[c]), residual,
-                                   in.Command(c), s.health_filtered, data.channel[c]);
+                                   in.Command(c), s.health_filtered, in.map, data.channel[c]);
     const StaticThreshold& level = p_.Static(ChannelAt(c).family);
     r.static_threshold = level.level;
     r.static_alarm = level.Alarm(residual);
+    r.alarm = p_.detector == Detector::kAdaptive ? r.adaptive.alarm
+              : p_.detector == Detector::kStatic ? r.static_alarm
+                                                 : r.adaptive.cusum_alarm;
   }
   data.health_input = hv.health_raw;
   return s;

@@ -15,8 +15,12 @@
 //   vitals    V_i;   P = min(1, η ΣV_i);   H_raw,k = 1 − h(P_eff)
 //   H_f,k     = health-filter output at t_k (C x_f: strictly proper, reflects H_raw up to k−1)
 //   residuals R_ψ,k = wrap(ψ_m − ψ_obs), R_V,k = V_m − V_obs, actuator residuals (the caller)
-//   thresholds ThresholdBlock::OnSample with H = H_f,k (see adaptive_threshold.h for the hold)
+//   terrain   S_k, Q_k: the observer's map under the rover (MonitorInputs::map, map_features.h)
+//   thresholds ThresholdBlock::OnSample with H = H_f,k (see adaptive_threshold.h for the hold):
+//             the adaptive tolerance and alarm, and the CUSUM's statistic and alarm
 //   static    |R| > level
+//   alarm     the detector's (monitor.detector): the adaptive threshold's (default), the static
+//             level's or the CUSUM's — the alarm every verdict, isolation and report reads
 //   hold      health filter input H_raw,k; threshold inputs U_k, w_k; over [t_k, t_{k+1}).
 //
 // Model and data (as RoverModel / RoverWorkspace, ThresholdBlock / ThresholdHeld): a
@@ -53,7 +57,16 @@
 
 namespace roverhm {
 
+// Which test raises a residual's alarm (`monitor.detector`, docs/model.md §7.9). Every test is
+// computed at every sample; the detector's alarm is the one the alarm columns, the verdicts and
+// the isolation read.
+enum class Detector { kAdaptive, kStatic, kCusum };
+const char* ToString(Detector d);  // "adaptive" | "static" | "cusum"
+Detector ParseDetector(const std::string& s, const std::string& option);
+
 struct HealthMonitorParams {
+  Detector detector = Detector::kAdaptive;
+  MapFeatureParams terrain;
   VitalParams vitals;
   HealthParams health;
   ThresholdParams heading_threshold = ThresholdParams::HeadingDefaults();
@@ -130,6 +143,9 @@ struct MonitorInputs {
   static constexpr int kActuatorChannels = kResidualChannelCount - kPaperChannelCount;
   std::array<double, kActuatorChannels> actuator_residual{};
   std::array<double, kActuatorChannels> actuator_expected{};
+  // The observer's map under the rover (CalcMapFeatures at the observer's position; zero when
+  // nobody computed them: a terrain-blind threshold).
+  MapFeatures map;
 
   double DistanceToTarget() const;
   // Residual and HPF command of channel c (0 ≤ c < kResidualChannelCount).
@@ -138,9 +154,10 @@ struct MonitorInputs {
 };
 
 struct ResidualSample {
-  ThresholdSample adaptive;        // R, th_c, th_d, th_l, ΔR_tol, adaptive alarm
+  ThresholdSample adaptive;        // R, th_c, th_d, th_l, ΔR_tol, adaptive alarm, CUSUM
   double static_threshold = 0.0;
   bool static_alarm = false;
+  bool alarm = false;              // the detector's alarm (adaptive, static or CUSUM)
 };
 
 struct MonitorSample {

@@ -134,16 +134,16 @@ ThresholdReplay::ThresholdReplay(const ThresholdParams& params, double period_s,
 }
 
 ThresholdSample ThresholdReplay::Step(double residual, double command, double health,
-                                      ThresholdReplayState& s) const {
+                                      const MapFeatures& map, ThresholdReplayState& s) const {
   using Vector = Eigen::Matrix<double, ThresholdReplayState::kMaxSize, 1>;
   const int n = block_.StateSize();
   if (!s.started) {
     s.x.setZero();
     s.held = ThresholdHeld{};
-    block_.CalcInitialState(residual, command, health, init_, s.x.head(n));
+    block_.CalcInitialState(residual, command, health, map, init_, s.x.head(n));
     s.started = true;
   }
-  const ThresholdSample out = block_.OnSample(s.x.head(n), residual, command, health, s.held);
+  const ThresholdSample out = block_.OnSample(s.x.head(n), residual, command, health, map, s.held);
   // ZOH to the next sample: b = ẋ(0; U_k, w_k).
   const Vector zero = Vector::Zero();
   Vector b = Vector::Zero();
@@ -152,19 +152,31 @@ ThresholdSample ThresholdReplay::Step(double residual, double command, double he
   return out;
 }
 
-void ThresholdReplay::CalcTolerances(const std::vector<double>& residual,
-                                     const std::vector<double>& command,
-                                     const std::vector<double>& health,
-                                     std::vector<double>& tolerance) const {
-  const size_t n = residual.size();
-  CheckLength("ThresholdReplay::CalcTolerances", "health", health.size(), n);
+void ThresholdReplay::CalcSeries(const ChannelSeries& in, std::vector<double>& tolerance,
+                                 std::vector<double>* cusum, std::vector<double>* scale) const {
+  const size_t n = in.residual.size();
+  const char* what = "ThresholdReplay::CalcSeries";
+  CheckLength(what, "health", in.health.size(), n);
   const bool uses_command = block_.params().input == ThresholdInput::kCommand;
-  if (uses_command || !command.empty())
-    CheckLength("ThresholdReplay::CalcTolerances", "command", command.size(), n);
+  if (uses_command || !in.command.empty()) CheckLength(what, "command", in.command.size(), n);
+  const bool mapped = !in.slope.empty() || !in.roughness_m.empty();
+  if (mapped) {
+    CheckLength(what, "slope", in.slope.size(), n);
+    CheckLength(what, "roughness_m", in.roughness_m.size(), n);
+  }
   tolerance.resize(n);
+  if (cusum) cusum->resize(n);
+  if (scale) scale->resize(n);
   ThresholdReplayState state;
-  for (size_t k = 0; k < n; ++k)
-    tolerance[k] = Step(residual[k], uses_command ? command[k] : 0.0, health[k], state).tolerance;
+  double up = 0.0, down = 0.0;  // the CUSUM without its restart
+  const double drift = block_.params().cusum.drift;
+  for (size_t k = 0; k < n; ++k) {
+    const MapFeatures map = mapped ? MapFeatures{in.slope[k], in.roughness_m[k]} : MapFeatures{};
+    const ThresholdSample s = Step(in.residual[k], uses_command ? in.command[k] : 0.0, in.health[k], map, state);
+    tolerance[k] = s.tolerance;
+    if (cusum) (*cusum)[k] = CusumUpdate(s.normalised, drift, up, down);
+    if (scale) (*scale)[k] = s.th_c + s.th_d;
+  }
 }
 
 // ---- scaled thresholds ----

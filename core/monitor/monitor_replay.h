@@ -20,8 +20,8 @@
 //                    output as logged per sample): V_i → P → H_raw → health filter → H_f,k. Used to
 //                    recompute the health with recalibrated σ, k, x0 (the signals do not depend on
 //                    them).
-//   ThresholdReplay  one residual's adaptive threshold from R_k, U_k (ThresholdInput::kCommand) and
-//                    H_f,k: ΔR_tol,k and the alarm. The thresholds never feed back into the plant,
+//   ThresholdReplay  one residual's adaptive threshold from R_k, U_k (ThresholdInput::kCommand),
+//                    H_f,k and the map features S_k, Q_k: ΔR_tol,k, the alarm and the CUSUM. The thresholds never feed back into the plant,
 //                    the observer or the health, so candidate thresholds can be scored on stored
 //                    traces (tuning, ROC curves).
 //
@@ -49,7 +49,7 @@
 // (t_0 + k·T rounds differently from sample to sample; a relative change of 1e-9 in T moves
 // x_{k+1} by ~1e-9·|ẋ|T, far below the monitor's resolution).
 //
-// Allocation: Step, CalcTolerances (when `tolerance` has the capacity), FindFirstAlarms and
+// Allocation: Step, CalcSeries (when its outputs have the capacity), FindFirstAlarms and
 // CalcCriticalScale do not allocate; constructors and MonitorReplay's period changes do.
 #pragma once
 
@@ -155,9 +155,20 @@ struct ThresholdReplayState {
   bool started = false;
 };
 
-// One residual's adaptive threshold at a fixed period. Per sample k: ThresholdBlock::OnSample at
-// x(t_k) (first sample: ThresholdBlock::CalcInitialState from its inputs with `init`), then the
-// ZOH step to t_{k+1} with the inputs it held.
+// One channel of a run as ThresholdReplay reads it (every vector of the residual's length n,
+// except those that may be empty: `command` for ThresholdInput::kResidual, and `slope`,
+// `roughness_m` for a run without map features, read as S = Q = 0).
+struct ChannelSeries {
+  const std::vector<double>& residual;     // R_k
+  const std::vector<double>& command;      // U_k (kCommand)
+  const std::vector<double>& health;       // H_f,k
+  const std::vector<double>& slope;        // S_k
+  const std::vector<double>& roughness_m;  // Q_k
+};
+
+// One residual's adaptive threshold and CUSUM at a fixed period. Per sample k:
+// ThresholdBlock::OnSample at x(t_k) (first sample: ThresholdBlock::CalcInitialState from its
+// inputs with `init`), then the ZOH step to t_{k+1} with the inputs it held.
 class ThresholdReplay {
  public:
   ThresholdReplay(const ThresholdParams& params, double period_s,
@@ -165,13 +176,16 @@ class ThresholdReplay {
 
   void Reset(ThresholdReplayState& state) const { state.started = false; }
   // `command` is used only for ThresholdInput::kCommand.
-  ThresholdSample Step(double residual, double command, double health,
+  ThresholdSample Step(double residual, double command, double health, const MapFeatures& map,
                        ThresholdReplayState& state) const;
-  // A whole run: tolerance[k] = ΔR_tol,k, k < residual.size(). `command` may be empty for
-  // ThresholdInput::kResidual; otherwise command and health have residual's length (throws
-  // std::invalid_argument otherwise). `tolerance` is resized.
-  void CalcTolerances(const std::vector<double>& residual, const std::vector<double>& command,
-                      const std::vector<double>& health, std::vector<double>& tolerance) const;
+  // A whole run: tolerance[k] = ΔR_tol,k; unless null, cusum[k] = G_k of the CUSUM run
+  // WITHOUT its restart (CusumUpdate on the z_k of every sample) and scale[k] = th_c,k + th_d,k,
+  // the CUSUM's normaliser. Up to the first k with G_k > h the statistic is the monitor's for
+  // every h, so a run alarms (first) at the first k with cusum[k] > h — what scoring, which reads
+  // first alarms only, needs for any h. Throws std::invalid_argument on a length mismatch. The
+  // outputs are resized.
+  void CalcSeries(const ChannelSeries& in, std::vector<double>& tolerance,
+                  std::vector<double>* cusum = nullptr, std::vector<double>* scale = nullptr) const;
 
   const ThresholdBlock& block() const { return block_; }
   double period_s() const { return period_s_; }

@@ -87,6 +87,8 @@ double ObserverOrMonitorSignalValue(Signal signal, int wheel, const AgentSample&
     case Signal::kSignalVoltageRate: return m.signals.voltage_rate_V_s;
     case Signal::kHeadingCommand: return in.heading_command_rad;
     case Signal::kVelocityCommand: return in.velocity_command_m_s;
+    case Signal::kMapSlope: return in.map.slope;
+    case Signal::kMapRoughness: return in.map.roughness_m;
     case Signal::kVitalAccel: return m.vitals.forward_accel;
     case Signal::kVitalDistanceRate: return m.vitals.distance_rate;
     case Signal::kVitalHeadingRate: return m.vitals.heading_rate;
@@ -99,30 +101,30 @@ double ObserverOrMonitorSignalValue(Signal signal, int wheel, const AgentSample&
     case Signal::kHeadingThresholdDemand: return m.heading.adaptive.th_d;
     case Signal::kHeadingThresholdLevel: return m.heading.adaptive.th_l;
     case Signal::kHeadingStaticThreshold: return m.heading.static_threshold;
-    case Signal::kHeadingAlarm: return flag(m.heading.adaptive.alarm);
+    case Signal::kHeadingAlarm: return flag(m.heading.alarm);
     case Signal::kHeadingStaticAlarm: return flag(m.heading.static_alarm);
     case Signal::kVelocityResidual: return m.velocity.adaptive.residual;
     case Signal::kVelocityThreshold: return m.velocity.adaptive.tolerance;
     case Signal::kVelocityThresholdDemand: return m.velocity.adaptive.th_d;
     case Signal::kVelocityThresholdLevel: return m.velocity.adaptive.th_l;
     case Signal::kVelocityStaticThreshold: return m.velocity.static_threshold;
-    case Signal::kVelocityAlarm: return flag(m.velocity.adaptive.alarm);
+    case Signal::kVelocityAlarm: return flag(m.velocity.alarm);
     case Signal::kVelocityStaticAlarm: return flag(m.velocity.static_alarm);
     case Signal::kWheelSpeedResidual: return actuator(ResidualFamily::kWheelSpeed, wheel).adaptive.residual;
     case Signal::kWheelSpeedThreshold: return actuator(ResidualFamily::kWheelSpeed, wheel).adaptive.tolerance;
-    case Signal::kWheelSpeedAlarm: return flag(actuator(ResidualFamily::kWheelSpeed, wheel).adaptive.alarm);
+    case Signal::kWheelSpeedAlarm: return flag(actuator(ResidualFamily::kWheelSpeed, wheel).alarm);
     case Signal::kWheelSpeedStaticAlarm: return flag(actuator(ResidualFamily::kWheelSpeed, wheel).static_alarm);
     case Signal::kMotorCurrentResidual: return actuator(ResidualFamily::kMotorCurrent, wheel).adaptive.residual;
     case Signal::kMotorCurrentThreshold: return actuator(ResidualFamily::kMotorCurrent, wheel).adaptive.tolerance;
-    case Signal::kMotorCurrentAlarm: return flag(actuator(ResidualFamily::kMotorCurrent, wheel).adaptive.alarm);
+    case Signal::kMotorCurrentAlarm: return flag(actuator(ResidualFamily::kMotorCurrent, wheel).alarm);
     case Signal::kMotorCurrentStaticAlarm: return flag(actuator(ResidualFamily::kMotorCurrent, wheel).static_alarm);
     case Signal::kEffortResidualLeft: return actuator(ResidualFamily::kEffort, 0).adaptive.residual;
     case Signal::kEffortThresholdLeft: return actuator(ResidualFamily::kEffort, 0).adaptive.tolerance;
-    case Signal::kEffortAlarmLeft: return flag(actuator(ResidualFamily::kEffort, 0).adaptive.alarm);
+    case Signal::kEffortAlarmLeft: return flag(actuator(ResidualFamily::kEffort, 0).alarm);
     case Signal::kEffortStaticAlarmLeft: return flag(actuator(ResidualFamily::kEffort, 0).static_alarm);
     case Signal::kEffortResidualRight: return actuator(ResidualFamily::kEffort, 1).adaptive.residual;
     case Signal::kEffortThresholdRight: return actuator(ResidualFamily::kEffort, 1).adaptive.tolerance;
-    case Signal::kEffortAlarmRight: return flag(actuator(ResidualFamily::kEffort, 1).adaptive.alarm);
+    case Signal::kEffortAlarmRight: return flag(actuator(ResidualFamily::kEffort, 1).alarm);
     case Signal::kEffortStaticAlarmRight: return flag(actuator(ResidualFamily::kEffort, 1).static_alarm);
     // Residuals compare against the observer's mission: once either rover has collected its
     // last waypoint (and stops) there is no common reference left, so detection is scored

@@ -89,7 +89,11 @@ MonitoredSignals ObserverMonitorBlock::ObserverSignals() const {
 void ObserverMonitorBlock::SampleMonitor(long k, double t, Eigen::Ref<Eigen::VectorXd> x_full,
                                          const MonitoredSignals& real) {
   if (!monitor_) return;
-  const MonitorInputs in = MakeMonitorInputs(real, ObserverSignals());
+  MonitorInputs in = MakeMonitorInputs(real, ObserverSignals());
+  // The ground under the rover as the observer's map shows it (docs/model.md §7.8), at the
+  // observer's own position: the map it drives on, never the real rover's terrain.
+  const AgentSample& o = observer_.last_sample();
+  in.map = CalcMapFeatures(observer_.model().terrain(), o.truth.x_m, o.truth.y_m, monitor_->params().terrain);
   monitor_sample_ =
       monitor_->Step(monitor_data_, k, t, x_full.segment(monitor_offset(), monitor_->StateSize()), in);
   monitor_inputs_ = in;

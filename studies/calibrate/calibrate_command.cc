@@ -5,12 +5,12 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
-#include "calibration/threshold_constant_fit.h"
 #include "calibration/vital_fit.h"
 #include "core/faults/fault.h"
 #include "studies/calibrate/ensemble.h"
@@ -31,6 +31,7 @@ struct CalibrateOptions {
   StudySelection study;
   std::string out_path = "calibration.yaml";
   std::string report_dir;  // default: results/calibration
+  std::string traces_dir;  // --traces: TraceStore directory (empty: none)
   bool force = false;
   bool accept_bounded = false;
   double quantile = 0.95, nominal_vital = 0.1;
@@ -93,11 +94,13 @@ void Calibrate(CalibrateOptions o) {
   eo.threads = threads;
   eo.progress = !quiet;
   eo.label = "calibrate";
-  const Ensemble e = RunEnsemble(spec, eo);
+  std::optional<TraceStore> store;
+  if (!o.traces_dir.empty()) store.emplace(o.traces_dir);
+  const Ensemble e = RunEnsemble(spec, eo, store ? &*store : nullptr);
   long nominal_runs = 0, faulty_runs = 0;
   for (const RunTrace& t : e.traces) (t.fault_free() ? nominal_runs : faulty_runs)++;
-  std::fprintf(stderr, "calibrate: %zu runs simulated (%zu usable: %ld fault-free, %ld faulty) in %.1f s\n",
-               e.records.size(), e.traces.size(), nominal_runs, faulty_runs, e.execution.wall_s);
+  std::fprintf(stderr, "calibrate: %zu runs (%ld read from --traces, %zu usable: %ld fault-free, %ld faulty) in %.1f s\n",
+               e.records.size(), e.reused, e.traces.size(), nominal_runs, faulty_runs, e.execution.wall_s);
   if (e.traces.empty()) throw std::runtime_error("calibrate: no usable run in the ensemble");
 
   // `cal` holds what the calibration file will hold: each later fit uses the earlier written
@@ -175,22 +178,7 @@ void Calibrate(CalibrateOptions o) {
     rows.push_back(rx);
   }
 
-  // c of each residual, with the health of the vitals the file holds.
-  ThresholdConstantFitOptions co;
-  co.margin = o.margin;
-  co.quantile = o.c_quantile;
-  co.bootstrap_replicates = o.bootstrap;
-  co.seed = spec.seed;
-  for (ResidualFamily r : {ResidualFamily::kHeading, ResidualFamily::kVelocity}) {
-    double& c = r == ResidualFamily::kHeading ? cal.heading_threshold.c : cal.velocity_threshold.c;
-    ParameterRow row{std::string(ToString(r)) + "_threshold.c", r == ResidualFamily::kHeading ? "rad" : "m/s", c};
-    const ThresholdConstantFit f = FitThresholdConstant(e.traces, cal, r, co);
-    if (Decide(row, f.c, f.c_uncertainty, f.summary, o.accept_bounded)) c = f.c;
-    char cov[64];
-    std::snprintf(cov, sizeof cov, "; coverage %.4f of %ld samples", f.coverage, f.samples);
-    row.summary = f.summary.BriefReport() + cov;
-    rows.push_back(row);
-  }
+  // DETECTOR FIT (in progress)
   cal.Validate();
   long kept = 0;
   for (const ParameterRow& r : rows) kept += r.fitted && !r.written;
@@ -281,6 +269,9 @@ void AddCalibrateCommand(CLI::App& app) {
   AddStudySelectionOptions(cmd, o->study, "Study file (montecarlo format): fault-free groups give the nominal samples, wheel-fault groups the degraded samples of the logistic fit");
   cmd->add_option("--out", o->out_path, "Calibration file to write")->capture_default_str();
   cmd->add_option("--report", o->report_dir, "Report directory (default results/calibration)");
+  cmd->add_option("--traces", o->traces_dir,
+                  "Keep every run's trace in this directory (one file per run, written as it finishes) and read "
+                  "the runs stored there under the same configuration instead of simulating them again");
   cmd->add_option("--quantile", o->quantile, "q: fraction of nominal samples with each Gaussian vital <= v_nom")
       ->capture_default_str()->check(CLI::Range(0.5, 0.9999));
   cmd->add_option("--nominal-vital", o->nominal_vital, "v_nom: the vital level at the q-quantile")

@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "core/monitor/detection_metrics.h"
 #include "core/monitor/health_monitor.h"
 #include "core/monitor/monitor_replay.h"
 #include "core/monitor/vitals.h"
@@ -61,7 +62,7 @@ struct RunTrace {
     return {residual[c], command[c], health, map_slope, map_roughness_m};
   }
   bool fault_free() const { return std::isnan(onset_s); }
-  bool Nominal(long k) const { return active[k] != 0 && (fault_free() || t_s[k] < onset_s); }
+  bool Nominal(long k) const { return active[k] != 0 && IsBeforeOnset(t_s[k], onset_s); }
   VitalInputs SignalsAt(long k) const {
     return {accel[k], distance_rate[k], heading_rate[k], voltage_rate[k]};
   }

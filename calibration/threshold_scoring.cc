@@ -179,14 +179,17 @@ CandidateScore TraceScorer::Score(const HealthMonitorParams& candidate, Detector
     ForEachTest(i, candidate, detector, ws,
                 [&](const std::vector<double>& d, const std::vector<double>& l) { o.Fold(run, d, l); });
     ws.critical_scale[i] = o.s_star;
-    const bool false_alarm = o.s_star > 1.0;
-    score.false_alarm_runs += false_alarm;
+    // The run's alarm facts, scored by the rule (core/monitor/detection_metrics.h).
+    AlarmOutcome alarms;
+    alarms.fault_present = !run.fault_free();
+    alarms.alarm_before_onset = o.s_star > 1.0;
+    alarms.delay_s = o.first_after - run.onset_s;  // NaN when no alarm after onset
+    score.false_alarm_runs += IsFalseAlarm(alarms);
     ws.delay_s[i] = ws.interpolated_delay_s[i] = kNaN;
     if (run.fault_free()) continue;
     ++score.faulty_runs;
-    // A faulty run that alarmed before its onset is a false alarm, never a detection.
-    const double delay = o.first_after - run.onset_s;  // NaN when no alarm after onset
-    const bool detected = !false_alarm && delay <= window;
+    const bool detected = DetectedWithin(alarms, window);
+    const double delay = alarms.delay_s;
     ws.delay_s[i] = detected ? delay : window;
     ws.interpolated_delay_s[i] =
         detected ? std::min(o.first_after_interpolated - run.onset_s, window) : window;

@@ -18,11 +18,13 @@
 // the alarm facts go to the scoring rule (core/monitor/detection_metrics.h):
 //   false alarm   an alarm at some t_k < t_f (any alarm in a fault-free run)
 //   delay         δ = t_a − t_f, t_a the first alarm at t_k ≥ t_f; detected iff no false alarm
-//                 and δ ≤ window (the scorer's DetectionParams::window_s); a run that is not
-//                 detected counts as δ = window
+//                 and δ ≤ window (the scorer's DetectionParams::window_s, the run configuration's
+//                 scoring.detection.window_s); a run that is not detected — missed, or a faulty
+//                 run that false-alarmed before its onset — counts as δ = window
 //   s*            the critical scale: the largest, over channels and samples before onset, of
 //                 d_k/ℓ_k — the run false-alarms iff s* > 1, and would with every level scaled
 //                 by s iff s* > s (used by the tuning constraint)
+// (EvaluateDetection of the replayed alarm series gives the same verdict, run by run).
 // Over N runs, F of them faulty:
 //   false_alarm_rate   = #false alarms / N,  with its Wilson 95 % interval
 //   detection_rate     = #detected / F

@@ -20,6 +20,7 @@ ObserverMonitorBlock::ObserverMonitorBlock(std::shared_ptr<const RoverModel> mod
     size_ += m;
     monitor_jacobian_ = Eigen::MatrixXd::Zero(m, m);
     monitor_->CalcJacobian(monitor_jacobian_);
+    monitor_rate_before_ = monitor_jump_ = Eigen::VectorXd::Zero(m);
   }
 }
 
@@ -93,10 +94,19 @@ void ObserverMonitorBlock::SampleMonitor(long k, double t, Eigen::Ref<Eigen::Vec
   // The ground under the rover as the observer's map shows it (docs/model.md §7.8), at the
   // observer's own position: the map it drives on, never the real rover's terrain.
   const AgentSample& o = observer_.last_sample();
-  in.map = CalcMapFeatures(observer_.model().terrain(), o.truth.x_m, o.truth.y_m, monitor_->params().terrain);
-  monitor_sample_ =
-      monitor_->Step(monitor_data_, k, t, x_full.segment(monitor_offset(), monitor_->StateSize()), in);
+  in.map = CalcMapFeatures(observer_.model().terrain(), o.truth.x_m, o.truth.y_m,
+                           monitor_->params().terrain);
+  auto xm = x_full.segment(monitor_offset(), monitor_->StateSize());
+  monitor_->CalcDerivatives(monitor_data_, xm, monitor_rate_before_);
+  monitor_sample_ = monitor_->Step(monitor_data_, k, t, xm, in);
   monitor_inputs_ = in;
+  monitor_->CalcDerivatives(monitor_data_, xm, monitor_jump_);
+  monitor_jump_ -= monitor_rate_before_;
+}
+
+void ObserverMonitorBlock::CalcHeldInputJump(Eigen::Ref<Eigen::VectorXd> jump_full) const {
+  observer_.CalcHeldInputJump(jump_full);
+  if (monitor_) jump_full.segment(monitor_offset(), monitor_->StateSize()) = monitor_jump_;
 }
 
 double ObserverMonitorBlock::SignalValue(Signal signal, int wheel, bool real_complete) const {

@@ -251,7 +251,7 @@ const char* NameOf(Shape s) {
   }
   return "?";
 }
-double& Field(ThresholdParams& p, Shape s) {
+double& ShapeField(ThresholdParams& p, Shape s) {
   switch (s) {
     case Shape::kKappa: return p.kappa;
     case Shape::kHpf: return p.hpf.cutoff_hz;
@@ -405,7 +405,7 @@ DetectorFit FitDetectors(const std::vector<RunTrace>& runs, const HealthMonitorP
       for (Shape s : kShapes)
         for (double v : grid_of(s)) {
           ThresholdParams trial = tp;
-          Field(trial, s) = v;
+          ShapeField(trial, s) = v;
           const auto [Jt, ct] = evaluate(trial);
           fit.path.push_back({NameOf(s), v, ct, Jt});
           if (Jt < J * (1 - 1e-12)) {  // ties keep the current value

@@ -139,11 +139,20 @@ RunTrace RunTraceFromSeries(const TimeSeries& series, double onset_s, double sam
   r.distance_rate = series.Column(Signal::kSignalDistanceRate);
   r.heading_rate = series.Column(Signal::kSignalHeadingRate);
   r.voltage_rate = series.Column(Signal::kSignalVoltageRate);
-  // The residual and command columns of every channel, as the isolation reads them.
-  IsolationTraces channels = IsolationTracesOf(series);
-  for (int c = 0; c < kResidualChannelCount; ++c) {
-    r.residual[c] = std::move(channels.residual[c]);
-    r.command[c] = std::move(channels.expected[c]);
+  // The residual and command columns of every channel, as the isolation reads them; a series
+  // of the paper's channels only (actuator residuals off) leaves the actuator channels empty.
+  const ResidualSignals first_actuator = ResidualSignalsOf(kPaperChannelCount);
+  if (series.Find(ColumnName(first_actuator.residual, first_actuator.wheel)) >= 0) {
+    IsolationTraces channels = IsolationTracesOf(series);
+    for (int c = 0; c < kResidualChannelCount; ++c) {
+      r.residual[c] = std::move(channels.residual[c]);
+      r.command[c] = std::move(channels.expected[c]);
+    }
+  } else {
+    r.residual[0] = series.Column(Signal::kHeadingResidual);
+    r.command[0] = series.Column(Signal::kHeadingCommand);
+    r.residual[1] = series.Column(Signal::kVelocityResidual);
+    r.command[1] = series.Column(Signal::kVelocityCommand);
   }
   r.map_slope = series.Column(Signal::kMapSlope);
   r.map_roughness_m = series.Column(Signal::kMapRoughness);

@@ -25,8 +25,10 @@ if want accuracy; then
 fi
 if want calibration; then
   step calibration
-  "$R" calibrate studies/montecarlo/paper.yaml --runs 30 --quiet --force \
-      --out results/calibration/calibration.yaml --report results/calibration
+  # Every channel's detector constants of the default rover on the development set (the
+  # built-in defaults: then python3 scripts/calibration_defaults.py and rebuild; docs/model.md 9.1).
+  "$R" calibrate studies/evaluation/development.yaml --fit detector --quiet --force \
+      --traces out/traces/development --out results/calibration/calibration.yaml --report results/calibration
 fi
 if want tuning; then
   step tuning

@@ -12,6 +12,7 @@
 #include "studies/accuracy_command.h"
 #include "studies/bench/bench_command.h"
 #include "studies/calibrate/calibrate_command.h"
+#include "studies/calibrate/detectors_command.h"
 #include "studies/calibrate/identify_command.h"
 #include "studies/calibrate/tune_command.h"
 #include "studies/detectability/detectability_command.h"

@@ -94,30 +94,6 @@ ThresholdParams ThresholdParams::PaperFigureVelocity() {
   return p;
 }
 
-namespace {
-ThresholdParams CommandInput(double c, double kappa, bool unwrap = false) {
-  ThresholdParams p;
-  p.c = c;
-  p.kappa = kappa;
-  p.input = ThresholdInput::kCommand;
-  p.unwrap_angle = unwrap;
-  return p;
-}
-}  // namespace
-
-// g = 0.25 for heading: with g = 1 the HPF of the commanded heading reaches ≈ 0.5 rad while the
-// command sweeps through a serpentine turn, which hides a 5–15° gyro offset starting there
-// (docs/model.md §7.2: 45/50 within 1 s at g = 1, 50/50 at 0.25, on the same seeds).
-ThresholdParams ThresholdParams::HeadingDefaults() {
-  ThresholdParams p = CommandInput(DegToRad(1.0), 0.3, true);
-  p.demand_gain = 0.25;
-  return p;
-}
-ThresholdParams ThresholdParams::VelocityDefaults() { return CommandInput(0.025, 0.3); }
-ThresholdParams ThresholdParams::WheelSpeedDefaults() { return CommandInput(0.3, 0.3); }
-ThresholdParams ThresholdParams::MotorCurrentDefaults() { return CommandInput(0.1, 0.3); }
-ThresholdParams ThresholdParams::EffortDefaults() { return CommandInput(0.4, 0.3); }
-
 bool StaticThreshold::Alarm(double residual) const { return std::abs(residual) > level; }
 
 void StaticThreshold::Validate(const std::string& name) const {

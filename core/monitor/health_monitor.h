@@ -64,6 +64,11 @@ enum class Detector { kAdaptive, kStatic, kCusum };
 const char* ToString(Detector d);  // "adaptive" | "static" | "cusum"
 Detector ParseDetector(const std::string& s, const std::string& option);
 
+// The built-in static level of a family: the committed calibration of the default rover on the
+// development set (docs/model.md §9.1; defined in health_monitor.cc, beside nothing else that
+// a recalibration changes, so that updating them recompiles one file).
+StaticThreshold DefaultStaticThreshold(ResidualFamily f);
+
 struct HealthMonitorParams {
   Detector detector = Detector::kAdaptive;
   MapFeatureParams terrain;
@@ -71,18 +76,17 @@ struct HealthMonitorParams {
   HealthParams health;
   ThresholdParams heading_threshold = ThresholdParams::HeadingDefaults();
   ThresholdParams velocity_threshold = ThresholdParams::VelocityDefaults();
-  // Static comparison levels (paper gives none): 5° = half the 10° gyro-offset test case;
-  // 0.05 m/s = 20% of the 0.25 m/s cruise speed.
-  StaticThreshold heading_static{0.087266462599716474};  // rad (5°)
-  StaticThreshold velocity_static{0.05};                 // m/s
+  // Static comparison levels (paper gives none): DefaultStaticThreshold.
+  StaticThreshold heading_static = DefaultStaticThreshold(ResidualFamily::kHeading);    // rad
+  StaticThreshold velocity_static = DefaultStaticThreshold(ResidualFamily::kVelocity);  // m/s
   // Actuator-level residuals (docs/model.md §7a); false: the paper's two residuals only.
   bool actuator_residuals = true;
   ThresholdParams wheel_speed_threshold = ThresholdParams::WheelSpeedDefaults();
   ThresholdParams motor_current_threshold = ThresholdParams::MotorCurrentDefaults();
   ThresholdParams effort_threshold = ThresholdParams::EffortDefaults();
-  StaticThreshold wheel_speed_static{kWheelSpeedStaticLevel};      // rad/s
-  StaticThreshold motor_current_static{kMotorCurrentStaticLevel};  // A
-  StaticThreshold effort_static{kEffortStaticLevel};               // V
+  StaticThreshold wheel_speed_static = DefaultStaticThreshold(ResidualFamily::kWheelSpeed);      // rad/s
+  StaticThreshold motor_current_static = DefaultStaticThreshold(ResidualFamily::kMotorCurrent);  // A
+  StaticThreshold effort_static = DefaultStaticThreshold(ResidualFamily::kEffort);               // V
   FilterInit initial_state = FilterInit::kSteadyState;
   // The ranges of HealthMonitorFields(); throws std::invalid_argument naming the key
   // ("monitor.vitals.sigma_accel = ...").
@@ -96,13 +100,6 @@ struct HealthMonitorParams {
   // Channels the monitor runs: kResidualChannelCount, or kPaperChannelCount without actuators.
   int ChannelsUsed() const { return actuator_residuals ? kResidualChannelCount : kPaperChannelCount; }
 
-  // Static levels of the actuator families: see the ThresholdParams defaults (adaptive_threshold.h).
-  static constexpr double kWheelSpeedStaticLevel = 0.5;
-  static constexpr double kMotorCurrentStaticLevel = 0.15;
-  // Each level sits above the family's nominal maximum (docs/model.md §7.4). Effort: 0.8 V, above
-  // the 0.63 V a fault-free serpentine reaches when the real rover collects a waypoint three
-  // samples after its observer (seed 1, t = 91 s; 0.6 V false-alarmed there).
-  static constexpr double kEffortStaticLevel = 0.8;
 };
 
 // The YAML keys of HealthMonitorParams (the `monitor:` section of a run configuration):

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "calibration/detector_fit.h"
 #include "calibration/vital_fit.h"
 #include "core/faults/fault.h"
 #include "studies/calibrate/ensemble.h"
@@ -35,7 +36,9 @@ struct CalibrateOptions {
   bool force = false;
   bool accept_bounded = false;
   double quantile = 0.95, nominal_vital = 0.1;
-  double margin = 0.1, c_quantile = 1.0;
+  bool fit_vitals = true, fit_detector = true;  // --fit
+  std::string fit = "all";
+  double false_alarms_per_hour = DetectorFitOptions{}.false_alarms_per_hour;
   int bootstrap = 200;
   int logistic_stride = 10;
 };
@@ -80,6 +83,8 @@ std::string IntervalText(const Uncertainty& u) {
 }
 
 void Calibrate(CalibrateOptions o) {
+  o.fit_vitals = o.fit != "detector";
+  o.fit_detector = o.fit != "vitals";
   StudySpec spec = o.study.Load();
   const int threads = o.study.Threads();
   const bool quiet = o.study.quiet, quick = o.study.quick;
@@ -108,77 +113,123 @@ void Calibrate(CalibrateOptions o) {
   HealthMonitorParams cal = start;
   std::vector<ParameterRow> rows;
 
-  // σ of the three Gaussian vitals, fitted for the normalised form (which the file then sets
-  // when at least one σ is written).
-  GaussianVitalFitOptions go;
-  go.quantile = o.quantile;
-  go.nominal_vital = o.nominal_vital;
-  go.bootstrap_replicates = o.bootstrap;
-  go.seed = spec.seed;
-  const GaussianVitalsCalibration gv = CalibrateGaussianVitals(e.traces, cal.vitals, go);
-  const struct {
-    const char* name;
-    const char* unit;
-    double& value;
-    const GaussianVitalFit& fit;
-  } sigmas[] = {{"vitals.sigma_accel", "m/s^2", cal.vitals.sigma_accel, gv.accel},
-                {"vitals.sigma_heading_rate", "rad/s", cal.vitals.sigma_heading_rate, gv.heading_rate},
-                {"vitals.sigma_voltage_rate", "V/s", cal.vitals.sigma_voltage_rate, gv.voltage_rate}};
-  for (const auto& sg : sigmas) {
-    ParameterRow row{sg.name, sg.unit, sg.value};
-    if (Decide(row, sg.fit.sigma, sg.fit.sigma_uncertainty, sg.fit.summary, o.accept_bounded)) {
-      sg.value = sg.fit.sigma;
-      cal.vitals.gaussian_form = GaussianForm::kNormalised;
-    }
-    row.summary = sg.fit.summary.BriefReport() + "; " + std::to_string(sg.fit.inliers) + "/" +
-                  std::to_string(sg.fit.samples) + " samples inliers";
-    rows.push_back(row);
-  }
-
-  // k, x0 of the logistic distance-rate vital (one fit: both written or neither).
-  {
-    ParameterRow rk{"vitals.k_distance_rate", "s/m", start.vitals.k_distance_rate};
-    ParameterRow rx{"vitals.x0_distance_rate_m_s", "m/s", start.vitals.x0_distance_rate_m_s};
-    std::vector<double> x;
-    std::vector<uint8_t> y;
-    auto add = [&](const std::vector<RunTrace>& runs, SampleSelection sel, uint8_t label) {
-      for (const auto& run : CollectSignal(runs, VitalChannel::kDistanceRate, sel))
-        for (size_t i = 0; i < run.size(); i += static_cast<size_t>(o.logistic_stride)) {
-          x.push_back(run[i]);
-          y.push_back(label);
-        }
-    };
-    // Degraded samples: after onset in runs with a wheel fault (the rover is slowed or stalled);
-    // a sensor fault leaves ḋ nominal and would only blur the classes.
-    std::set<uint64_t> wheel_fault_runs;
-    for (const RunRecord& r : e.records)
-      if (r.fault_type != "none" && IsWheelFault(ParseFaultType(r.fault_type, "fault_type")))
-        wheel_fault_runs.insert(r.run_index);
-    std::vector<RunTrace> degraded;
-    for (size_t i = 0; i < e.traces.size(); ++i)
-      if (wheel_fault_runs.count(e.trace_run_index[i])) degraded.push_back(e.traces[i]);
-    add(e.traces, SampleSelection::kNominal, 0);
-    add(degraded, SampleSelection::kAfterOnset, 1);
-    if (degraded.empty()) {
-      rk.new_value = rk.old_value;
-      rx.new_value = rx.old_value;
-      rk.summary = rx.summary = "not fitted: the study has no wheel-fault runs (degraded samples)";
-    } else {
-      const LogisticVitalFit f = FitLogisticVital(x, y);
-      Decide(rk, f.k, f.k_uncertainty, f.summary, o.accept_bounded);
-      if (Decide(rx, f.x0, f.x0_uncertainty, f.summary, o.accept_bounded)) {
-        cal.vitals.k_distance_rate = f.k;
-        cal.vitals.x0_distance_rate_m_s = f.x0;
+  if (o.fit_vitals) {
+    // σ of the three Gaussian vitals, fitted for the normalised form (which the file then sets
+    // when at least one σ is written).
+    GaussianVitalFitOptions go;
+    go.quantile = o.quantile;
+    go.nominal_vital = o.nominal_vital;
+    go.bootstrap_replicates = o.bootstrap;
+    go.seed = spec.seed;
+    const GaussianVitalsCalibration gv = CalibrateGaussianVitals(e.traces, cal.vitals, go);
+    const struct {
+      const char* name;
+      const char* unit;
+      double& value;
+      const GaussianVitalFit& fit;
+    } sigmas[] = {{"vitals.sigma_accel", "m/s^2", cal.vitals.sigma_accel, gv.accel},
+                  {"vitals.sigma_heading_rate", "rad/s", cal.vitals.sigma_heading_rate, gv.heading_rate},
+                  {"vitals.sigma_voltage_rate", "V/s", cal.vitals.sigma_voltage_rate, gv.voltage_rate}};
+    for (const auto& sg : sigmas) {
+      ParameterRow row{sg.name, sg.unit, sg.value};
+      if (Decide(row, sg.fit.sigma, sg.fit.sigma_uncertainty, sg.fit.summary, o.accept_bounded)) {
+        sg.value = sg.fit.sigma;
+        cal.vitals.gaussian_form = GaussianForm::kNormalised;
       }
-      rk.summary = rx.summary = f.summary.BriefReport() + "; " + std::to_string(f.samples) + " samples (" +
-                                std::to_string(f.degraded_samples) + " degraded, every " +
-                                std::to_string(o.logistic_stride) + "th)";
+      row.summary = sg.fit.summary.BriefReport() + "; " + std::to_string(sg.fit.inliers) + "/" +
+                    std::to_string(sg.fit.samples) + " samples inliers";
+      rows.push_back(row);
     }
-    rows.push_back(rk);
-    rows.push_back(rx);
+
+    // k, x0 of the logistic distance-rate vital (one fit: both written or neither).
+    {
+      ParameterRow rk{"vitals.k_distance_rate", "s/m", start.vitals.k_distance_rate};
+      ParameterRow rx{"vitals.x0_distance_rate_m_s", "m/s", start.vitals.x0_distance_rate_m_s};
+      std::vector<double> x;
+      std::vector<uint8_t> y;
+      auto add = [&](const std::vector<RunTrace>& runs, SampleSelection sel, uint8_t label) {
+        for (const auto& run : CollectSignal(runs, VitalChannel::kDistanceRate, sel))
+          for (size_t i = 0; i < run.size(); i += static_cast<size_t>(o.logistic_stride)) {
+            x.push_back(run[i]);
+            y.push_back(label);
+          }
+      };
+      // Degraded samples: after onset in runs with a wheel fault (the rover is slowed or stalled);
+      // a sensor fault leaves ḋ nominal and would only blur the classes.
+      std::set<uint64_t> wheel_fault_runs;
+      for (const RunRecord& r : e.records)
+        if (r.fault_type != "none" && IsWheelFault(ParseFaultType(r.fault_type, "fault_type")))
+          wheel_fault_runs.insert(r.run_index);
+      std::vector<RunTrace> degraded;
+      for (size_t i = 0; i < e.traces.size(); ++i)
+        if (wheel_fault_runs.count(e.trace_run_index[i])) degraded.push_back(e.traces[i]);
+      add(e.traces, SampleSelection::kNominal, 0);
+      add(degraded, SampleSelection::kAfterOnset, 1);
+      if (degraded.empty()) {
+        rk.new_value = rk.old_value;
+        rx.new_value = rx.old_value;
+        rk.summary = rx.summary = "not fitted: the study has no wheel-fault runs (degraded samples)";
+      } else {
+        const LogisticVitalFit f = FitLogisticVital(x, y);
+        Decide(rk, f.k, f.k_uncertainty, f.summary, o.accept_bounded);
+        if (Decide(rx, f.x0, f.x0_uncertainty, f.summary, o.accept_bounded)) {
+          cal.vitals.k_distance_rate = f.k;
+          cal.vitals.x0_distance_rate_m_s = f.x0;
+        }
+        rk.summary = rx.summary = f.summary.BriefReport() + "; " + std::to_string(f.samples) + " samples (" +
+                                  std::to_string(f.degraded_samples) + " degraded, every " +
+                                  std::to_string(o.logistic_stride) + "th)";
+      }
+      rows.push_back(rk);
+      rows.push_back(rx);
+    }
   }
 
-  // DETECTOR FIT (in progress)
+  // Every channel's detector constants (calibration/detector_fit.h) on the nominal samples, to
+  // the false-alarm budget per hour, with the health of the vitals the file holds. One fit per
+  // residual family: its parameters are written together or not at all.
+  if (o.fit_detector) {
+    DetectorFitOptions dfo;
+    dfo.false_alarms_per_hour = o.false_alarms_per_hour;
+    dfo.bootstrap_replicates = o.bootstrap;
+    dfo.seed = spec.seed;
+    const DetectorFit df = FitDetectors(e.traces, cal, dfo);
+    std::fprintf(stderr, "calibrate: detector fit on %ld runs, %.3f h of nominal driving, budget %g false alarms/h\n",
+                 df.runs, df.exposure_h, o.false_alarms_per_hour);
+    for (const FamilyFit& ff : df.families) {
+      const ThresholdParams old_tp = cal.Threshold(ff.family);
+      const std::string key = ThresholdKey(ff.family) + ".";
+      const std::string unit = UnitOf(ff.family);
+      const Uncertainty none;
+      const struct {
+        std::string name, unit;
+        double old_value, estimate;
+        const Uncertainty& u;
+      } fitted[] = {
+          {key + "c", unit, old_tp.c, ff.threshold.c, ff.adaptive.uncertainty},
+          {key + "kappa", "1", old_tp.kappa, ff.threshold.kappa, none},
+          {key + "hpf.cutoff_hz", "Hz", old_tp.hpf.cutoff_hz, ff.threshold.hpf.cutoff_hz, none},
+          {key + "lpf.cutoff_hz", "Hz", old_tp.lpf.cutoff_hz, ff.threshold.lpf.cutoff_hz, none},
+          {key + "terrain_slope_gain", "1", old_tp.terrain_slope_gain, ff.threshold.terrain_slope_gain, none},
+          {key + "terrain_roughness_gain_per_m", "1/m", old_tp.terrain_roughness_gain_per_m,
+           ff.threshold.terrain_roughness_gain_per_m, none},
+          {key + "cusum.drift", "1", old_tp.cusum.drift, ff.threshold.cusum.drift, none},
+          {key + "cusum.threshold", "1", old_tp.cusum.threshold, ff.threshold.cusum.threshold, ff.cusum.uncertainty},
+          {"static_thresholds." + StaticLevelKey(ff.family), unit, cal.Static(ff.family).level, ff.static_level,
+           ff.fixed.uncertainty}};
+      bool written = false;
+      for (const auto& fp : fitted) {
+        ParameterRow row{fp.name, fp.unit, fp.old_value};
+        written = Decide(row, fp.estimate, fp.u, ff.summary, o.accept_bounded);
+        row.summary = ff.summary.message;
+        rows.push_back(row);
+      }
+      if (written) {
+        cal.Threshold(ff.family) = ff.threshold;
+        cal.Static(ff.family).level = ff.static_level;
+      }
+    }
+  }
   cal.Validate();
   long kept = 0;
   for (const ParameterRow& r : rows) kept += r.fitted && !r.written;
@@ -191,7 +242,8 @@ void Calibrate(CalibrateOptions o) {
   y << "# roverhm calibrate " << study_path << (quick ? " --quick" : "") << (o.accept_bounded ? " --accept-bounded" : "")
     << ": " << e.traces.size() << " runs (" << nominal_runs << " fault-free, " << faulty_runs << " faulty)\n"
     << "# Targets: " << o.quantile * 100 << "% of nominal samples with each Gaussian vital <= " << o.nominal_vital
-    << "; nominal |R| <= threshold / (1 + " << o.margin << ") on " << o.c_quantile * 100 << "% of samples.\n"
+    << "; detector: " << o.false_alarms_per_hour << " false alarms per hour of nominal driving (fitted: " << o.fit
+    << ").\n"
     << "# old = " << old_source << "\n";
   for (const ParameterRow& r : rows)
     y << "#   " << r.name << ": " << FormatNumber(r.old_value) << " -> " << FormatNumber(r.new_value) << " " << r.unit
@@ -221,8 +273,8 @@ void Calibrate(CalibrateOptions o) {
   js["flagged"] = flagged;
   js["kept_old"] = kept;
   js["runs"] = {{"usable", e.traces.size()}, {"fault_free", nominal_runs}, {"faulty", faulty_runs}};
-  js["targets"] = {{"quantile", o.quantile}, {"nominal_vital", o.nominal_vital}, {"margin", o.margin},
-                   {"c_quantile", o.c_quantile}};
+  js["targets"] = {{"quantile", o.quantile}, {"nominal_vital", o.nominal_vital},
+                   {"false_alarms_per_hour", o.false_alarms_per_hour}, {"fit", o.fit}};
   std::vector<ParameterChange> changes;
   for (const ParameterRow& r : rows) {
     const std::string flags = r.Flags();
@@ -263,8 +315,9 @@ void AddCalibrateCommand(CLI::App& app) {
   auto o = std::make_shared<CalibrateOptions>();
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
-      "Fit the vital sigmas (Ceres, robust), the logistic k and x0 (Ceres, Bernoulli ML) and the "
-      "threshold constants c to the nominal runs of a study; writes a calibration.yaml that run, "
+      "Fit the vital sigmas (Ceres, robust), the logistic k and x0 (Ceres, Bernoulli ML) and every residual "
+      "channel's detector constants (c, kappa, filter cut-offs, terrain gains, CUSUM, static level; to a "
+      "false-alarm budget per hour) to the nominal runs of a study; writes a calibration.yaml that run, "
       "reproduce, montecarlo --config and tune --config accept");
   AddStudySelectionOptions(cmd, o->study, "Study file (montecarlo format): fault-free groups give the nominal samples, wheel-fault groups the degraded samples of the logistic fit");
   cmd->add_option("--out", o->out_path, "Calibration file to write")->capture_default_str();
@@ -276,10 +329,14 @@ void AddCalibrateCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0.5, 0.9999));
   cmd->add_option("--nominal-vital", o->nominal_vital, "v_nom: the vital level at the q-quantile")
       ->capture_default_str()->check(CLI::Range(1e-4, 0.9));
-  cmd->add_option("--margin", o->margin, "m: nominal |R| must stay below threshold/(1+m)")
-      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
-  cmd->add_option("--c-quantile", o->c_quantile, "fraction of nominal samples the threshold must cover (1 = envelope)")
-      ->capture_default_str()->check(CLI::Range(0.5, 1.0));
+  cmd->add_option("--fit", o->fit,
+                  "What to fit: all, vitals (sigmas, k, x0) or detector (every channel's c, kappa, filter cut-offs, "
+                  "terrain gains, CUSUM drift and threshold, static level); what is not fitted keeps its old value")
+      ->capture_default_str()->check(CLI::IsMember({"all", "vitals", "detector"}));
+  cmd->add_option("--false-alarms-per-hour", o->false_alarms_per_hour,
+                  "B: the detector's false-alarm budget per hour of nominal driving, for the whole monitor, split "
+                  "across the channels in proportion to their number (calibration/detector_fit.h)")
+      ->capture_default_str()->check(CLI::Range(1e-6, 1e3));
   cmd->add_option("--bootstrap", o->bootstrap, "bootstrap replicates for the intervals (0 = none)")
       ->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_option("--logistic-stride", o->logistic_stride, "use every n-th sample in the logistic fit")

@@ -5,8 +5,10 @@
 //   k, x0            logistic distance-rate vital, nominal (label 0) versus after-onset samples
 //                    of the study's wheel-fault runs (motor failure, degradation, friction;
 //                    label 1) (Bernoulli ML; Fisher covariance)
-//   c_ψ, c_V         smallest constant threshold component keeping nominal |R| under the
-//                    adaptive threshold with the margin (with the calibrated vitals' health)
+//   detector         every residual family's c, κ, HPF/LPF cut-offs, terrain gains β_s, β_q,
+//                    CUSUM drift ν and threshold h and static level, to a false-alarm budget per
+//                    hour of nominal driving (calibration/detector_fit.h; with the vitals' health
+//                    of the file). --fit vitals|detector|all chooses what is fitted.
 // Nominal samples: every active sample of a fault-free run and the pre-onset samples of faulty
 // runs. Writes the calibration file (a run-config YAML with a `monitor:` section, accepted by
 // `run`, `reproduce` and, with --config, `montecarlo` and `tune`), and a report (summary.md,

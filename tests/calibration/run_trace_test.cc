@@ -81,6 +81,7 @@ TEST(RunTrace, ReadsTheMonitorColumnsOfATimeSeries) {
                             Signal::kSignalHeadingRate, Signal::kSignalVoltageRate,
                             Signal::kHeadingResidual, Signal::kVelocityResidual,
                             Signal::kHeadingCommand,  Signal::kVelocityCommand,
+                            Signal::kMapSlope,        Signal::kMapRoughness,
                             Signal::kX};
   for (Signal s : signals) ts.AddColumn(ColumnName(s), Spec(s).unit);
   for (int k = 0; k < 4; ++k) {
@@ -94,8 +95,11 @@ TEST(RunTrace, ReadsTheMonitorColumnsOfATimeSeries) {
   EXPECT_EQ(r.active, (std::vector<std::uint8_t>{1, 1, 1, 0}));
   EXPECT_EQ(r.accel[2], 22.0);
   EXPECT_EQ(r.voltage_rate[1], 51.0);
-  EXPECT_EQ(r.heading_residual[3], 63.0);
-  EXPECT_EQ(r.velocity_command[0], 90.0);
+  EXPECT_EQ(r.residual[0][3], 63.0);  // R_ψ
+  EXPECT_EQ(r.command[1][0], 90.0);   // U_V
+  EXPECT_EQ(r.map_slope[1], 101.0);
+  EXPECT_EQ(r.map_roughness_m[2], 112.0);
+  EXPECT_EQ(r.ChannelCount(), kPaperChannelCount);  // no actuator columns in this series
   EXPECT_EQ(r.onset_s, 0.03);
   // Nominal: active and before onset.
   EXPECT_TRUE(r.Nominal(1));

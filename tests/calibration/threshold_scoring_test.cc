@@ -71,10 +71,10 @@ std::vector<bool> AlarmSeries(const RunTrace& r, const HealthMonitorParams& p, D
   std::vector<bool> alarm;
   for (long k = 0; k < r.size(); ++k) {
     const double h = health.Step(r.SignalsAt(k), hs).health_filtered;
-    const bool a_h = hd.Step(r.heading_residual[k], r.heading_command[k], h, s_h).alarm;
-    const bool a_v = vl.Step(r.velocity_residual[k], r.velocity_command[k], h, s_v).alarm;
-    const bool st = p.heading_static.Alarm(r.heading_residual[k]) ||
-                    p.velocity_static.Alarm(r.velocity_residual[k]);
+    const bool a_h = hd.Step(r.residual[0][k], r.command[0][k], h, {}, s_h).alarm;
+    const bool a_v = vl.Step(r.residual[1][k], r.command[1][k], h, {}, s_v).alarm;
+    const bool st = p.heading_static.Alarm(r.residual[0][k]) ||
+                    p.velocity_static.Alarm(r.residual[1][k]);
     const bool any =
         (d != DetectorKind::kStatic && (a_h || a_v)) || (d != DetectorKind::kAdaptive && st);
     alarm.push_back(any && r.active[k] != 0);
@@ -160,7 +160,7 @@ TEST(TraceScorer, HandMadeTracesScoreAsTheRule) {
     sp.onset_s = onset_s;
     RunTrace r = MakeSyntheticTrace(sp, 1, 0);
     for (auto [lo, hi] : heading_on)
-      for (long k = lo; k <= hi; ++k) r.heading_residual[k] = 0.1;
+      for (long k = lo; k <= hi; ++k) r.residual[0][k] = 0.1;
     return r;
   };
   const std::vector<RunTrace> runs = {
@@ -191,7 +191,7 @@ TEST(TraceScorer, HandMadeTracesScoreAsTheRule) {
     const RunTrace& r = runs[i];
     std::vector<bool> alarm, active;
     for (long k = 0; k < r.size(); ++k) {
-      alarm.push_back(std::abs(r.heading_residual[k]) > 0.05 || std::abs(r.velocity_residual[k]) > 0.05);
+      alarm.push_back(std::abs(r.residual[0][k]) > 0.05 || std::abs(r.residual[1][k]) > 0.05);
       active.push_back(r.active[k] != 0);
     }
     const DetectionResult e = EvaluateDetection(
@@ -217,7 +217,7 @@ TEST(TraceScorer, StaticDetectorAndCriticalScaleByHand) {
     for (long k = 0; k < r.size(); ++k)
       if (r.Nominal(k))
         s = std::max(
-            {s, std::abs(r.heading_residual[k]) / 0.03, std::abs(r.velocity_residual[k]) / 0.02});
+            {s, std::abs(r.residual[0][k]) / 0.03, std::abs(r.residual[1][k]) / 0.02});
     EXPECT_DOUBLE_EQ(ws.critical_scale[i], s) << "run " << i;
   }
   // Scaling both levels by s* of the worst run leaves exactly that run at the boundary.
@@ -256,7 +256,7 @@ TEST(TraceScorer, NoAllocationPerSampleOrPerRun) {
   double sink = 0.0;
   for (int k = 0; k < 1000; ++k) {
     sink += health.Step(VitalInputs{0.1, -0.2, 0.01 * k, 0.0}, hs).health_filtered;
-    sink += replay.Step(0.001 * std::sin(k), 0.0, 0.9, ts).tolerance;
+    sink += replay.Step(0.001 * std::sin(k), 0.0, 0.9, {}, ts).tolerance;
   }
   EXPECT_EQ(g_mallocs.load() - before, 0);
   // The whole monitor at a fixed period: Φ, Γ computed at the second sample and kept, although

@@ -39,8 +39,8 @@ std::vector<RunTrace> RampProblem(uint64_t seed, long samples = 1000) {
       for (long k = 0; k < r.size(); ++k)
         if (r.t_s[k] >= r.onset_s) {
           const double ramp = kRamp * (r.t_s[k] - r.onset_s);
-          r.heading_residual[k] = i % 3 == 1 ? ramp : 0.0;
-          r.velocity_residual[k] = i % 3 == 2 ? ramp : 0.0;
+          r.residual[0][k] = i % 3 == 1 ? ramp : 0.0;
+          r.residual[1][k] = i % 3 == 2 ? ramp : 0.0;
         }
     runs.push_back(r);
   }
@@ -57,8 +57,8 @@ KnownOptimum Optimum(const std::vector<RunTrace>& runs, const TraceScorer& score
   for (const RunTrace& r : runs)
     for (long k = 0; k < r.size(); ++k)
       if (r.Nominal(k)) {
-        o.heading = std::max(o.heading, std::abs(r.heading_residual[k]));
-        o.velocity = std::max(o.velocity, std::abs(r.velocity_residual[k]));
+        o.heading = std::max(o.heading, std::abs(r.residual[0][k]));
+        o.velocity = std::max(o.velocity, std::abs(r.residual[1][k]));
       }
   HealthMonitorParams p;
   p.heading_static.level = o.heading;
@@ -221,8 +221,8 @@ TEST(TuneParetoFront, DelayNeverIncreasesWithTheFalseAlarmBound) {
   for (RunTrace& r : runs)
     if (r.fault_free())
       for (long k = 0; k < r.size(); ++k) {
-        r.heading_residual[k] *= 1.5;
-        r.velocity_residual[k] *= 1.5;
+        r.residual[0][k] *= 1.5;
+        r.residual[1][k] *= 1.5;
       }
   const TraceScorer scorer(runs, StaticStart());
   const std::vector<ParetoPoint> front = TuneParetoFront(scorer, StaticStart(), StaticSpace(),

@@ -27,7 +27,7 @@ TEST(ThresholdBlock, FormulaOnHeldInputsByHand) {
   ASSERT_EQ(b.StateSize(), 2);
   Eigen::Vector2d x(0.3, 0.07);  // x_h (low-passed U inside the HPF), x_l (LPF state)
   ThresholdHeld held;
-  const ThresholdSample s = b.OnSample(x, 0.1, 0.0, 0.8, held);
+  const ThresholdSample s = b.OnSample(x, 0.1, 0.0, 0.8, {}, held);
   EXPECT_NEAR(s.th_c, 0.02, kHandTol);
   EXPECT_NEAR(s.th_d, 0.2, kHandTol);   // |U − x_h| = |0.1 − 0.3|
   EXPECT_NEAR(s.th_l, 0.08, kHandTol);  // κ H |R| = 0.8 · 0.1
@@ -43,7 +43,7 @@ TEST(ThresholdBlock, FormulaOnHeldInputsByHand) {
   EXPECT_NEAR(xdot(1), (0.3 - 0.07) / tau_l, 1e-12);
   // A negative residual enters through |R|.
   ThresholdHeld held2;
-  const ThresholdSample n = b.OnSample(x, -0.1, 0.0, 0.8, held2);
+  const ThresholdSample n = b.OnSample(x, -0.1, 0.0, 0.8, {}, held2);
   EXPECT_NEAR(n.th_d, 0.4, kHandTol);  // |−0.1 − 0.3|
   EXPECT_NEAR(n.th_l, 0.08, kHandTol);
   EXPECT_TRUE(n.alarm);
@@ -60,13 +60,13 @@ TEST(ThresholdBlock, HoldPlacementOverAResidualStep) {
   const double ah = std::exp(-T * 2 * M_PI * 0.5), al = std::exp(-T * 2 * M_PI * 1.0);
 
   Eigen::Vector2d x;
-  b.CalcInitialState(r0, 0.0, H, FilterInit::kSteadyState, x);
+  b.CalcInitialState(r0, 0.0, H, {}, FilterInit::kSteadyState, x);
   ThresholdHeld held;
   double xh = r0, xl = c + kappa * H * r0;  // hand: both filters at rest for the first inputs
   std::vector<bool> alarms;
   for (int k = 0; k < n; ++k) {
     const double R = k < kf ? r0 : r1;
-    const ThresholdSample s = b.OnSample(x, R, 0.0, H, held);
+    const ThresholdSample s = b.OnSample(x, R, 0.0, H, {}, held);
     // Hand value of this sample.
     const double th_d = std::abs(R - xh), w = c + th_d + kappa * H * std::abs(R);
     ASSERT_NEAR(s.th_d, th_d, kReplayTol) << k;
@@ -93,7 +93,7 @@ TEST(ThresholdBlock, CommandInputDrivesTheHighPass) {
   const ThresholdBlock b(p);
   Eigen::Vector2d x(0.0, 0.0);
   ThresholdHeld held;
-  const ThresholdSample s = b.OnSample(x, 0.1, 0.5, 1.0, held);
+  const ThresholdSample s = b.OnSample(x, 0.1, 0.5, 1.0, {}, held);
   EXPECT_NEAR(s.th_d, 0.5, kHandTol);  // |U − x_h| with U = command
   EXPECT_EQ(held.hpf_input, 0.5);
   EXPECT_EQ(s.th_l, 0.0);  // κ = 0
@@ -107,13 +107,13 @@ TEST(ThresholdBlock, UnwrapsAngleInputAcrossPi) {
   const ThresholdBlock raw(p);
   const double r_before = M_PI - 0.01, r_after = -M_PI + 0.01;  // a +0.02 rad change
   Eigen::Vector2d xw, xr;
-  wrapped.CalcInitialState(r_before, 0.0, 1.0, FilterInit::kSteadyState, xw);
-  raw.CalcInitialState(r_before, 0.0, 1.0, FilterInit::kSteadyState, xr);
+  wrapped.CalcInitialState(r_before, 0.0, 1.0, {}, FilterInit::kSteadyState, xw);
+  raw.CalcInitialState(r_before, 0.0, 1.0, {}, FilterInit::kSteadyState, xr);
   ThresholdHeld hw, hr;
-  wrapped.OnSample(xw, r_before, 0.0, 1.0, hw);
-  raw.OnSample(xr, r_before, 0.0, 1.0, hr);
-  const ThresholdSample sw = wrapped.OnSample(xw, r_after, 0.0, 1.0, hw);
-  const ThresholdSample sr = raw.OnSample(xr, r_after, 0.0, 1.0, hr);
+  wrapped.OnSample(xw, r_before, 0.0, 1.0, {}, hw);
+  raw.OnSample(xr, r_before, 0.0, 1.0, {}, hr);
+  const ThresholdSample sw = wrapped.OnSample(xw, r_after, 0.0, 1.0, {}, hw);
+  const ThresholdSample sr = raw.OnSample(xr, r_after, 0.0, 1.0, {}, hr);
   EXPECT_NEAR(sw.th_d, 0.02, 1e-12);                  // the real change
   EXPECT_NEAR(sr.th_d, 2 * M_PI - 0.02, 1e-12);       // the wrap seen as a 2π step
   EXPECT_NEAR(hw.hpf_input, M_PI + 0.01, 1e-12);      // unwrapped input held
@@ -124,16 +124,16 @@ TEST(ThresholdBlock, InitialStates) {
   const ThresholdBlock b(Params(0.02, 1.0));
   Eigen::Vector2d x;
   ThresholdHeld held;
-  b.CalcInitialState(0.05, 0.0, 0.6, FilterInit::kSteadyState, x);
-  ThresholdSample s = b.OnSample(x, 0.05, 0.0, 0.6, held);
+  b.CalcInitialState(0.05, 0.0, 0.6, {}, FilterInit::kSteadyState, x);
+  ThresholdSample s = b.OnSample(x, 0.05, 0.0, 0.6, {}, held);
   EXPECT_NEAR(s.th_d, 0.0, kHandTol);
   EXPECT_NEAR(s.tolerance, 0.02 + 0.6 * 0.05, kHandTol);
   Eigen::Vector2d xdot;
   b.CalcDerivatives(x, held, xdot);
   EXPECT_LT(xdot.norm(), 1e-12);  // at rest: no start-up transient
-  b.CalcInitialState(0.05, 0.0, 0.6, FilterInit::kZero, x);
+  b.CalcInitialState(0.05, 0.0, 0.6, {}, FilterInit::kZero, x);
   held = ThresholdHeld{};
-  s = b.OnSample(x, 0.05, 0.0, 0.6, held);
+  s = b.OnSample(x, 0.05, 0.0, 0.6, {}, held);
   EXPECT_EQ(s.tolerance, 0.0);
   EXPECT_NEAR(s.th_d, 0.05, kHandTol);
   EXPECT_TRUE(s.alarm);
@@ -206,6 +206,67 @@ TEST(ThresholdParams, ValidateNamesTheField) {
   p = ThresholdParams::HeadingDefaults();
   p.hpf.cutoff_hz = 0.0;
   EXPECT_THROW(ThresholdBlock{p}, std::invalid_argument);
+}
+
+// CUSUM (Basseville & Nikiforov 1993, §2.2): with th_d = 0 (demand gain 0) and no terrain the
+// scale is c, so z = R / c; ν = 0.5, h = 2. By hand:
+//   k  R     z     g⁺                      g⁻                     G     alarm
+//   0  0.2   1.0   max(0, 0 + 1 − .5) = .5  max(0, 0 − 1 − .5) = 0  0.5   no
+//   1  0.3   1.5   .5 + 1.5 − .5 = 1.5      0                      1.5   no
+//   2  0.04  0.2   1.5 + .2 − .5 = 1.2      0                      1.2   no
+//   3  0.4   2.0   1.2 + 2 − .5 = 2.7       0                      2.7   yes → both restart at 0
+//   4  −0.6  −3.0  0                        0 + 3 − .5 = 2.5       2.5   yes → restart
+//   5  0.08  0.4   0 (0.4 − .5 < 0)         0                      0     no
+TEST(ThresholdBlock, CusumStatisticAndRestartByHand) {
+  ThresholdParams p = Params(0.2, 0.0);
+  p.demand_gain = 0.0;
+  p.cusum = {0.5, 2.0};
+  const ThresholdBlock b(p);
+  Eigen::Vector2d x(0.0, 0.2);
+  ThresholdHeld held;
+  const double R[] = {0.2, 0.3, 0.04, 0.4, -0.6, 0.08};
+  const double z[] = {1.0, 1.5, 0.2, 2.0, -3.0, 0.4};
+  const double G[] = {0.5, 1.5, 1.2, 2.7, 2.5, 0.0};
+  const bool alarm[] = {false, false, false, true, true, false};
+  for (int k = 0; k < 6; ++k) {
+    const ThresholdSample s = b.OnSample(x, R[k], 0.0, 1.0, {}, held);
+    EXPECT_NEAR(s.normalised, z[k], kHandTol) << "k = " << k;
+    EXPECT_NEAR(s.cusum, G[k], kHandTol) << "k = " << k;
+    EXPECT_EQ(s.cusum_alarm, alarm[k]) << "k = " << k;
+  }
+  EXPECT_EQ(held.cusum_up, 0.0);
+  EXPECT_EQ(held.cusum_down, 0.0);
+  // The recursion alone (no restart) keeps accumulating past h: after k = 3 it continues from 2.7.
+  double up = 0.0, down = 0.0, g = 0.0;
+  for (int k = 0; k < 5; ++k) g = CusumUpdate(z[k], 0.5, up, down);
+  EXPECT_NEAR(up, 0.0, kHandTol);            // 2.7 − 3 − .5 < 0
+  EXPECT_NEAR(down, 2.5, kHandTol);          // 0 + 3 − .5
+  EXPECT_NEAR(g, 2.5, kHandTol);
+  // A zero scale: z = ±∞ under a nonzero residual (an immediate alarm), 0 under a zero one.
+  ThresholdParams zero = p;
+  zero.c = 0.0;
+  const ThresholdBlock bz(zero);
+  ThresholdHeld hz;
+  EXPECT_EQ(bz.OnSample(x, 0.0, 0.0, 1.0, {}, hz).normalised, 0.0);
+  const ThresholdSample inf = bz.OnSample(x, -1e-9, 0.0, 1.0, {}, hz);
+  EXPECT_TRUE(std::isinf(inf.normalised) && inf.normalised < 0);
+  EXPECT_TRUE(inf.cusum_alarm);
+}
+
+// Terrain factor: th_c = c (1 + β_s S + β_q Q) at the sample's map features.
+TEST(ThresholdBlock, TerrainFactorScalesTheConstant) {
+  ThresholdParams p = Params(0.02, 0.0);
+  p.terrain_slope_gain = 4.0;
+  p.terrain_roughness_gain_per_m = 50.0;
+  const ThresholdBlock b(p);
+  Eigen::Vector2d x(0.0, 0.0);
+  ThresholdHeld held;
+  const ThresholdSample s = b.OnSample(x, 0.0, 0.0, 1.0, MapFeatures{0.1, 0.004}, held);
+  EXPECT_NEAR(s.th_c, 0.02 * (1 + 4.0 * 0.1 + 50.0 * 0.004), kHandTol);  // 0.02 · 1.6
+  EXPECT_NEAR(held.lpf_input, 0.032, kHandTol);
+  // The steady-state start holds the terrain-scaled level.
+  b.CalcInitialState(0.0, 0.0, 1.0, MapFeatures{0.1, 0.004}, FilterInit::kSteadyState, x);
+  EXPECT_NEAR(b.OnSample(x, 0.0, 0.0, 1.0, MapFeatures{0.1, 0.004}, held).tolerance, 0.032, kHandTol);
 }
 
 }  // namespace

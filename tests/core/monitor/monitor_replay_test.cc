@@ -22,6 +22,10 @@
 namespace roverhm {
 namespace {
 
+// Empty and one-sample columns for ChannelSeries (an empty command or map column is allowed).
+const std::vector<double> kNone;
+const std::vector<double> kOne{1.0};
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kRounding = 1e-13;  // closed forms vs Padé-13 expm, O(1) values
 constexpr double kRk4 = 1e-11;       // RK4 with 40 steps per sample: truncation ~(hλ)⁴/120 per
@@ -171,14 +175,14 @@ TEST(HealthAndThresholdReplay, ReproduceTheWholeMonitorFromLoggedSignals) {
       u_v.push_back(in[k].velocity_command_m_s);
     }
     std::vector<double> tol_psi, tol_v;
-    heading.CalcTolerances(r_psi, {}, h_f, tol_psi);
-    velocity.CalcTolerances(r_v, u_v, h_f, tol_v);
+    heading.CalcSeries({r_psi, kNone, h_f, kNone, kNone}, tol_psi);
+    velocity.CalcSeries({r_v, u_v, h_f, kNone, kNone}, tol_v);
     for (size_t k = 0; k < t.size(); ++k) {
       EXPECT_NEAR(tol_psi[k], ref[k].heading.adaptive.tolerance, kRounding) << "k = " << k;
       EXPECT_NEAR(tol_v[k], ref[k].velocity.adaptive.tolerance, kRounding) << "k = " << k;
     }
-    EXPECT_THROW(velocity.CalcTolerances(r_v, {}, h_f, tol_v), std::invalid_argument);
-    EXPECT_THROW(heading.CalcTolerances(r_psi, {}, {1.0}, tol_psi), std::invalid_argument);
+    EXPECT_THROW(velocity.CalcSeries({r_v, kNone, h_f, kNone, kNone}, tol_v), std::invalid_argument);
+    EXPECT_THROW(heading.CalcSeries({r_psi, kNone, kOne, kNone, kNone}, tol_psi), std::invalid_argument);
   }
 }
 
@@ -207,7 +211,7 @@ TEST(ThresholdReplay, EqualsThresholdBlockDrivenWithFilterZoh) {
     const ThresholdSample a =
         block.OnSample(x, in.heading_residual_rad, in.heading_command_rad, h, held);
     const ThresholdSample b =
-        replay.Step(in.heading_residual_rad, in.heading_command_rad, h, state);
+        replay.Step(in.heading_residual_rad, in.heading_command_rad, h, {}, state);
     ASSERT_NEAR(a.tolerance, b.tolerance, kRounding) << "k = " << k;
     ASSERT_NEAR(a.th_d, b.th_d, kRounding) << "k = " << k;
     ASSERT_EQ(a.alarm, b.alarm) << "k = " << k;
@@ -233,13 +237,13 @@ TEST(ThresholdReplay, ConstantComponentAddsExactly) {
     if (input == ThresholdInput::kResidual) u.clear();  // the command may be absent
     std::vector<double> tol0, tolc;
     p.c = 0.0;
-    ThresholdReplay(p, 0.02).CalcTolerances(r, u, h, tol0);
+    ThresholdReplay(p, 0.02).CalcSeries({r, u, h, kNone, kNone}, tol0);
     p.c = 0.037;
-    ThresholdReplay(p, 0.02).CalcTolerances(r, u, h, tolc);
+    ThresholdReplay(p, 0.02).CalcSeries({r, u, h, kNone, kNone}, tolc);
     for (size_t k = 0; k < r.size(); ++k)
       EXPECT_NEAR(tolc[k] - tol0[k], 0.037, kRounding) << ToString(input) << " " << k;
     std::vector<double> tolz;
-    ThresholdReplay(p, 0.02, FilterInit::kZero).CalcTolerances(r, u, h, tolz);
+    ThresholdReplay(p, 0.02, FilterInit::kZero).CalcSeries({r, u, h, kNone, kNone}, tolz);
     // kZero: the identity does not hold (so the test can fail).
     EXPECT_GT(std::abs(tolz[1] - tolc[1]), 1e-3) << ToString(input);
   }

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   roverhm::AddDetectabilityCommand(app);
   roverhm::AddCalibrateCommand(app);
   roverhm::AddTuneCommand(app);
+  roverhm::AddDetectorsCommand(app);
   roverhm::AddIdentifyCommand(app);
   roverhm::AddAccuracyCommand(app);
   roverhm::AddBenchCommand(app);

@@ -239,7 +239,9 @@ void Calibrate(CalibrateOptions o) {
   // Calibration file: a run-config overlay with the monitor section (the old values where an
   // estimate was not written).
   std::ostringstream y;
-  y << "# roverhm calibrate " << study_path << (quick ? " --quick" : "") << (o.accept_bounded ? " --accept-bounded" : "")
+  y << "# roverhm calibrate " << study_path << (quick ? " --quick" : "")
+    << (o.study.runs > 0 ? " --runs " + std::to_string(o.study.runs) : std::string())
+    << (o.fit != "all" ? " --fit " + o.fit : std::string()) << (o.accept_bounded ? " --accept-bounded" : "")
     << ": " << e.traces.size() << " runs (" << nominal_runs << " fault-free, " << faulty_runs << " faulty)\n"
     << "# Targets: " << o.quantile * 100 << "% of nominal samples with each Gaussian vital <= " << o.nominal_vital
     << "; detector: " << o.false_alarms_per_hour << " false alarms per hour of nominal driving (fitted: " << o.fit

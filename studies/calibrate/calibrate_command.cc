@@ -39,6 +39,7 @@ struct CalibrateOptions {
   bool fit_vitals = true, fit_detector = true;  // --fit
   std::string fit = "all";
   double false_alarms_per_hour = DetectorFitOptions{}.false_alarms_per_hour;
+  bool terrain_blind = false;  // --terrain-blind: β_s = β_q = 0 (the comparison of docs/model.md 7.8)
   int bootstrap = 200;
   int logistic_stride = 10;
 };
@@ -193,6 +194,7 @@ void Calibrate(CalibrateOptions o) {
     dfo.false_alarms_per_hour = o.false_alarms_per_hour;
     dfo.bootstrap_replicates = o.bootstrap;
     dfo.seed = spec.seed;
+    if (o.terrain_blind) dfo.terrain_share_grid = {0.0};
     const DetectorFit df = FitDetectors(e.traces, cal, dfo);
     std::fprintf(stderr, "calibrate: detector fit on %ld runs, %.3f h of nominal driving, budget %g false alarms/h\n",
                  df.runs, df.exposure_h, o.false_alarms_per_hour);
@@ -241,7 +243,8 @@ void Calibrate(CalibrateOptions o) {
   std::ostringstream y;
   y << "# roverhm calibrate " << study_path << (quick ? " --quick" : "")
     << (o.study.runs > 0 ? " --runs " + std::to_string(o.study.runs) : std::string())
-    << (o.fit != "all" ? " --fit " + o.fit : std::string()) << (o.accept_bounded ? " --accept-bounded" : "")
+    << (o.fit != "all" ? " --fit " + o.fit : std::string()) << (o.terrain_blind ? " --terrain-blind" : "")
+    << (o.accept_bounded ? " --accept-bounded" : "")
     << ": " << e.traces.size() << " runs (" << nominal_runs << " fault-free, " << faulty_runs << " faulty)\n"
     << "# Targets: " << o.quantile * 100 << "% of nominal samples with each Gaussian vital <= " << o.nominal_vital
     << "; detector: " << o.false_alarms_per_hour << " false alarms per hour of nominal driving (fitted: " << o.fit
@@ -339,6 +342,9 @@ void AddCalibrateCommand(CLI::App& app) {
                   "B: the detector's false-alarm budget per hour of nominal driving, for the whole monitor, split "
                   "across the channels in proportion to their number (calibration/detector_fit.h)")
       ->capture_default_str()->check(CLI::Range(1e-6, 1e3));
+  cmd->add_flag("--terrain-blind", o->terrain_blind,
+                "Fit the detector without the terrain factor (terrain gains 0): the terrain-blind threshold the "
+                "terrain-aware one is compared with");
   cmd->add_option("--bootstrap", o->bootstrap, "bootstrap replicates for the intervals (0 = none)")
       ->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_option("--logistic-stride", o->logistic_stride, "use every n-th sample in the logistic fit")

@@ -1,7 +1,8 @@
 // `roverhm calibrate` and `roverhm tune` end to end on a small study: the files they write are
 // accepted by `run`, the tuned point meets its false-alarm bound on the training runs, the
-// held-out replay of the tuned point agrees with its re-simulation; estimates at a bound are
-// flagged and kept out of the calibration file; an unattainable alpha is refused up front.
+// held-out replay of the tuned point agrees with its re-simulation; estimates without the
+// interval their fit promises are flagged and kept out of the calibration file; an unattainable
+// alpha is refused up front.
 #include <sys/wait.h>
 
 #include <unistd.h>
@@ -82,7 +83,10 @@ TEST(CalibrateTuneCli, CalibrationAndTuningFilesAreWrittenAndAccepted) {
   EXPECT_GT(c.monitor.vitals.sigma_accel, 0);
   EXPECT_NE(c.monitor.heading_threshold.c, RunConfig().monitor.heading_threshold.c);
   const nlohmann::json cj = nlohmann::json::parse(std::ifstream(d / "cal" / "summary.json"));
-  EXPECT_EQ(cj["parameters"].size(), 7u);
+  // 5 vital parameters, and 9 detector constants of each of the 5 residual families.
+  EXPECT_EQ(cj["parameters"].size(), 5u + 5u * 9u);
+  EXPECT_NE(Parameter(cj, "effort_threshold.cusum.threshold"), nullptr);
+  EXPECT_NE(Parameter(cj, "static_thresholds.motor_current_A"), nullptr);
   // Without --force an existing calibration file is kept.
   EXPECT_EQ(RunRoverhm("calibrate " + study + " --out " + cal + " --quiet"), kExitRefused);
 
@@ -117,35 +121,35 @@ TEST(CalibrateTuneCli, CalibrationAndTuningFilesAreWrittenAndAccepted) {
   EXPECT_TRUE(fs::exists(d / "tune" / "pareto.svg") || std::system("command -v gnuplot > /dev/null") != 0);
 }
 
-// --c-quantile 0.5 with no margin: the median nominal sample is already under the threshold
-// without c, so both c estimates are the clamp 0 — at their bound. Calibrate flags them and
-// keeps the old value unless --accept-bounded.
-TEST(CalibrateTuneCli, EstimatesAtABoundAreFlaggedAndKeptUnlessAccepted) {
+// One nominal run: the detector fit's bootstrap over runs needs at least two, so every detector
+// estimate has no interval although --bootstrap asked for one. Calibrate flags them and keeps the
+// old values unless --accept-bounded.
+TEST(CalibrateTuneCli, EstimatesWithoutTheirIntervalAreFlaggedAndKeptUnlessAccepted) {
   const fs::path d = fs::temp_directory_path() / ("roverhm_cli_bound_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   const std::string study = (d / "study.yaml").string();
-  std::ofstream(study) << kStudy;
-  const std::string args = "calibrate " + study + " --runs 1 --bootstrap 0 --c-quantile 0.5 --margin 0 --force";
+  std::ofstream(study) << "seed: 3\nconfig:\n  mission: {duration_s: 8}\ngroups:\n  - {name: nominal, runs: 1}\n";
+  const std::string args = "calibrate " + study + " --fit detector --bootstrap 10 --force";
   const double old_c = RunConfig().monitor.heading_threshold.c;
   std::string out;
   ASSERT_EQ(RunRoverhm(args + " --out " + (d / "kept.yaml").string() + " --report " + (d / "kept").string(), out), 0)
       << out;
   // On screen: old → new for every parameter, the flagged one kept, and a warning.
   EXPECT_THAT(out, HasSubstr("old (built-in defaults)"));
-  EXPECT_THAT(out, HasSubstr("vitals.sigma_accel"));
-  EXPECT_THAT(out, HasSubstr("heading_threshold.c: old kept: estimate 0 at bound (c)"));
+  EXPECT_THAT(out, HasSubstr("heading_threshold.c: old kept: estimate"));
+  EXPECT_THAT(out, HasSubstr("no covariance"));
   const nlohmann::json kept = nlohmann::json::parse(std::ifstream(d / "kept" / "summary.json"));
   const nlohmann::json* c = Parameter(kept, "heading_threshold.c");
   ASSERT_NE(c, nullptr);
-  EXPECT_EQ((*c)["flags"]["at_bound"], nlohmann::json::array({"c"}));
+  EXPECT_TRUE((*c)["flags"]["no_covariance"].get<bool>());
   EXPECT_FALSE((*c)["written"].get<bool>());
-  EXPECT_EQ((*c)["estimate"].get<double>(), 0.0);
   EXPECT_EQ((*c)["new"].get<double>(), old_c);
+  const double estimate = (*c)["estimate"].get<double>();
   EXPECT_EQ(LoadRunConfig((d / "kept.yaml").string()).monitor.heading_threshold.c, old_c);
   std::ifstream md(d / "kept" / "summary.md");
   const std::string md_text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  EXPECT_THAT(md_text, HasSubstr("**at bound (c)**"));
+  EXPECT_THAT(md_text, HasSubstr("**no covariance**"));
   EXPECT_THAT(md_text, HasSubstr("(old kept)"));
 
   ASSERT_EQ(RunRoverhm(args + " --accept-bounded --quiet --out " + (d / "accepted.yaml").string() + " --report " +
@@ -153,7 +157,7 @@ TEST(CalibrateTuneCli, EstimatesAtABoundAreFlaggedAndKeptUnlessAccepted) {
             0);
   const nlohmann::json accepted = nlohmann::json::parse(std::ifstream(d / "accepted" / "summary.json"));
   EXPECT_TRUE((*Parameter(accepted, "heading_threshold.c"))["written"].get<bool>());
-  EXPECT_EQ(LoadRunConfig((d / "accepted.yaml").string()).monitor.heading_threshold.c, 0.0);
+  EXPECT_EQ(LoadRunConfig((d / "accepted.yaml").string()).monitor.heading_threshold.c, estimate);
 }
 
 // α = 0.05 needs 73 runs (W⁺(0, n) = z²/(n + z²) ≤ 0.05); 12 are refused before anything runs.

@@ -17,20 +17,25 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The candidate's threshold replays, one per family, rebuilt only when the sample period changes
-// between runs.
+// Threshold replays, one per family, rebuilt only when the family's parameters, the initial
+// state or the sample period change: one per candidate, never per run (building one allocates
+// its ZOH matrices). ForEachTest keeps one per thread, so that consecutive runs of a Score reuse
+// it.
 class FamilyReplays {
  public:
-  explicit FamilyReplays(const HealthMonitorParams& p) : p_(p) {}
-  const ThresholdReplay& At(ResidualFamily f, double T) {
-    std::optional<ThresholdReplay>& r = replay_[static_cast<int>(f)];
-    if (!r || r->period_s() != T) r.emplace(p_.Threshold(f), T, p_.initial_state);
+  const ThresholdReplay& At(ResidualFamily f, const HealthMonitorParams& p, double T) {
+    const int i = static_cast<int>(f);
+    std::optional<ThresholdReplay>& r = replay_[i];
+    if (!r || r->period_s() != T || init_[i] != p.initial_state || !(r->block().params() == p.Threshold(f))) {
+      r.emplace(p.Threshold(f), T, p.initial_state);
+      init_[i] = p.initial_state;
+    }
     return *r;
   }
 
  private:
-  const HealthMonitorParams& p_;
   std::array<std::optional<ThresholdReplay>, kResidualFamilyCount> replay_;
+  std::array<FilterInit, kResidualFamilyCount> init_{};
 };
 
 // A run's outcome over the detector's tests: the largest s*, the earliest first alarm at or
@@ -139,14 +144,14 @@ template <class Visit>
 void TraceScorer::ForEachTest(long i, const HealthMonitorParams& candidate, DetectorKind detector,
                               ScoringWorkspace& ws, Visit&& visit) const {
   const RunTrace& run = (*runs_)[i];
-  FamilyReplays replay(candidate);
+  thread_local FamilyReplays replay;
   const int channels = std::min(candidate.ChannelsUsed(), run.ChannelCount());
   const size_t n = run.t_s.size();
   for (int c = 0; c < channels; ++c) {
     const ResidualFamily f = ChannelAt(c).family;
     const ChannelSeries series = run.Channel(c, health_[i]);
     if (UsesAdaptive(detector)) {
-      replay.At(f, run.sample_period_s).CalcSeries(series, ws.level);
+      replay.At(f, candidate, run.sample_period_s).CalcSeries(series, ws.level);
       visit(run.residual[c], ws.level);
     }
     if (UsesStatic(detector)) {
@@ -154,7 +159,7 @@ void TraceScorer::ForEachTest(long i, const HealthMonitorParams& candidate, Dete
       visit(run.residual[c], ws.level);
     }
     if (detector == DetectorKind::kCusum) {
-      replay.At(f, run.sample_period_s).CalcSeries(series, ws.statistic, &ws.cusum);
+      replay.At(f, candidate, run.sample_period_s).CalcSeries(series, ws.statistic, &ws.cusum);
       ws.level.assign(n, candidate.Threshold(f).cusum.threshold);
       visit(ws.cusum, ws.level);
     }

@@ -206,10 +206,10 @@ TEST(ThresholdReplay, EqualsThresholdBlockDrivenWithFilterZoh) {
     const MonitorInputs in = Inputs(k * T);
     const double h = 0.6 + 0.3 * std::cos(0.8 * k * T);
     if (k == 0)
-      block.CalcInitialState(in.heading_residual_rad, in.heading_command_rad, h,
+      block.CalcInitialState(in.heading_residual_rad, in.heading_command_rad, h, {},
                              FilterInit::kSteadyState, x);
     const ThresholdSample a =
-        block.OnSample(x, in.heading_residual_rad, in.heading_command_rad, h, held);
+        block.OnSample(x, in.heading_residual_rad, in.heading_command_rad, h, {}, held);
     const ThresholdSample b =
         replay.Step(in.heading_residual_rad, in.heading_command_rad, h, {}, state);
     ASSERT_NEAR(a.tolerance, b.tolerance, kRounding) << "k = " << k;

@@ -107,6 +107,35 @@ TEST(HealthMonitor, StateLayoutAndNames) {
   EXPECT_EQ(names[7], "velocity_threshold.lpf.x2");
 }
 
+// monitor.detector chooses which test's alarm the verdicts read (docs/model.md 7.9); every test
+// is computed at every sample. R_ψ = 0.1 rad at a steady-state start: the adaptive tolerance is
+// c + κ H |R| ≤ 0.01745 + 0.03 < 0.1 (alarm), the static level 1 rad is not reached, and the
+// CUSUM's G = R/c − ν = 5.73 − 0.5 = 5.23 alarms for h = 1 and not for h = 100.
+TEST(HealthMonitor, DetectorChoosesWhichTestAlarms) {
+  MonitorInputs in = Nominal(0.0);
+  in.heading_residual_rad = 0.1;
+  for (Detector d : {Detector::kAdaptive, Detector::kStatic, Detector::kCusum})
+    for (double h : {100.0, 1.0}) {
+      SCOPED_TRACE(std::string(ToString(d)) + ", h = " + std::to_string(h));
+      HealthMonitorParams p;
+      p.detector = d;
+      p.heading_static.level = 1.0;
+      p.heading_threshold.c = DegToRad(1.0);
+      p.heading_threshold.kappa = 0.3;
+      p.heading_threshold.cusum = {0.5, h};
+      const HealthMonitor m{p};
+      HealthMonitorData data;
+      Eigen::VectorXd x(m.StateSize());
+      m.CalcInitialState(in, x);
+      const MonitorSample s = m.OnSample(data, 0, 0.0, x, in);
+      EXPECT_TRUE(s.heading.adaptive.alarm);
+      EXPECT_FALSE(s.heading.static_alarm);
+      EXPECT_EQ(s.heading.adaptive.cusum_alarm, h == 1.0);
+      const bool expected = d == Detector::kAdaptive ? true : d == Detector::kStatic ? false : h == 1.0;
+      EXPECT_EQ(s.heading.alarm, expected);
+    }
+}
+
 TEST(HealthMonitor, SteadyStateInitialisationHasNoTransient) {
   // ΔR_tol,0 = c + κ H_0 |R_0| for both the default (command input: c = 1°, κ = 0.3) and the
   // paper preset (residual input: c = 2°, κ = 1), and every filter at rest.

@@ -12,6 +12,7 @@
 #include "studies/accuracy_command.h"
 #include "studies/bench/bench_command.h"
 #include "studies/calibrate/calibrate_command.h"
+#include "studies/calibrate/detectors_command.h"
 #include "studies/calibrate/identify_command.h"
 #include "studies/calibrate/tune_command.h"
 #include "studies/detectability/detectability_command.h"
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   roverhm::AddDetectabilityCommand(app);
   roverhm::AddCalibrateCommand(app);
   roverhm::AddTuneCommand(app);
+  roverhm::AddDetectorsCommand(app);
   roverhm::AddIdentifyCommand(app);
   roverhm::AddAccuracyCommand(app);
   roverhm::AddBenchCommand(app);

@@ -613,7 +613,7 @@ const FieldTable<RunConfig>& RunConfigFields() {
     t.push_back(Choice<C>("integrator.restart", [](auto& c) -> auto& { return c.restart.policy; },
                           {"every-sample", "on-jump"}, ParseRestartPolicy,
                           "restart the integrator at every sample, or only where the held-input jump J exceeds the bound"));
-    t.push_back(Number<C>("integrator.restart_jump_bound", [](auto& c) -> auto& { return c.restart.jump_bound; }, "",
+    t.push_back(Number<C>("integrator.restart_jump_bound", [](auto& c) -> auto& { return c.restart.jump_bound; }, "1",
                           kNonNegative, "on-jump: restart when J = h |df|_W (tolerance units) exceeds this"));
     return t;
   }();

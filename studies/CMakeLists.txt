@@ -3,6 +3,20 @@ file(GLOB_RECURSE _study_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/studies/*.
 list(FILTER _study_srcs EXCLUDE REGEX ".*/studies/main\\.cc$")
 add_library(roverhm_studies ${_study_srcs})
 add_library(roverhm::roverhm_studies ALIAS roverhm_studies)
+# Provenance of every output (studies/io/provenance.h): the version and the commit of the source
+# tree at configure time; "unknown" outside a git checkout (a source tarball still builds).
+find_package(Git QUIET)
+set(ROVERHM_GIT_COMMIT unknown)
+if(GIT_EXECUTABLE)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} RESULT_VARIABLE _git_status
+    OUTPUT_VARIABLE _git_describe OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(_git_status EQUAL 0 AND NOT _git_describe STREQUAL "")
+    set(ROVERHM_GIT_COMMIT ${_git_describe})
+  endif()
+endif()
+set_source_files_properties(io/provenance.cc PROPERTIES COMPILE_DEFINITIONS
+  "ROVERHM_VERSION=\"${PROJECT_VERSION}\";ROVERHM_GIT_COMMIT=\"${ROVERHM_GIT_COMMIT}\"")
 target_include_directories(roverhm_studies PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/roverhm>)

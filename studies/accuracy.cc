@@ -16,6 +16,7 @@
 #include "integrators/test_problems/accuracy_run.h"
 #include "integrators/test_problems/registry.h"
 #include "studies/io/atomic_file.h"
+#include "studies/io/finite_output.h"
 #include "studies/plot/gnuplot.h"
 
 namespace roverhm {
@@ -357,8 +358,11 @@ AccuracyReport RunAccuracyStudy(const AccuracyOptions& options) {
         }
       }
       // Last, so that it lists every file including itself.
+      WriteJsonAtomically((dir / "accuracy_provenance.json").string(), options.provenance.ToJson());
+      report.files.push_back((dir / "accuracy_provenance.json").string());
       report.files.push_back((dir / "accuracy_report.txt").string());
-      WriteFileAtomically((dir / "accuracy_report.txt").string(), report.FullReport());
+      WriteFileAtomically((dir / "accuracy_report.txt").string(),
+                          report.FullReport() + "\n" + options.provenance.ToMarkdown());
     } catch (const std::exception& e) {
       set_verdict(false, std::string("writing results failed: ") + e.what());
     }

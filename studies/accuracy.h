@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "integrators/integrator.h"
+#include "studies/io/provenance.h"
 
 namespace roverhm {
 
@@ -51,6 +52,7 @@ struct AccuracyOptions {
   JacobianKind jacobian = JacobianKind::kAuto;                // CVODE's Jacobian
   int repetitions = 3;                          // wall time = best of this many runs, >= 1
   std::string output_dir = "results/accuracy";  // "" = write no files
+  Provenance provenance;  // ends accuracy_report.txt; also written as accuracy_provenance.json
   bool write_plot = true;                       // work-precision figure (needs gnuplot)
   bool run_checks = true;
   double check_rtol = 1e-8;              // tolerance of the two checks, 1e-15..<1

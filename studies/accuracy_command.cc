@@ -94,13 +94,15 @@ CLI::App* AddAccuracyCommand(CLI::App& app) {
   cmd->add_flag("--no-plot", args->no_plot, "Do not render the work-precision plot (gnuplot).");
   cmd->add_flag("--no-checks", args->no_checks,
                 "Skip the restart-vs-once and explicit-vs-CVODE checks.");
-  cmd->callback([args]() {
+  cmd->callback([args, cmd]() {
     AccuracyOptions options;
     try {
       options = ToOptions(*args);
     } catch (const std::invalid_argument& e) {
       throw CLI::ValidationError(e.what());
     }
+    options.provenance.command = cmd->get_name();
+    options.provenance.AddFlags(*cmd);
     const AccuracyReport report = RunAccuracyStudy(options);
     std::cout << report.FullReport() << std::flush;
     if (!report.ok) throw CLI::RuntimeError(report.BriefReport(), 1);

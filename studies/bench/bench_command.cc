@@ -15,6 +15,8 @@
 #include "studies/montecarlo/result_store.h"
 #include "studies/montecarlo/study_runner.h"
 #include "studies/io/atomic_file.h"
+#include "studies/io/finite_output.h"
+#include "studies/io/provenance.h"
 
 namespace roverhm {
 
@@ -34,7 +36,7 @@ struct BenchOptions {
   std::vector<std::string> restarts;  // empty: the study's (every-sample, on-jump)
 };
 
-void RunBench(const BenchOptions& bo_in) {
+void RunBench(const BenchOptions& bo_in, const Provenance& provenance) {
   BenchOptions bo = bo_in;
   if (bo.quick) {
     bo.duration_s = std::min(bo.duration_s, 5.0);
@@ -104,11 +106,13 @@ void RunBench(const BenchOptions& bo_in) {
   char line[96];
   std::snprintf(line, sizeof line, "runs,samples,seconds\n%d,3000,%.6g\n", score_runs, score_s);
   WriteFileAtomically(bo.out_dir + "/bench_scoring.csv", line);
-  std::printf("wrote %s/bench_montecarlo.csv, %s/bench_scoring.csv\n", bo.out_dir.c_str(), bo.out_dir.c_str());
+  WriteJsonAtomically(bo.out_dir + "/bench_provenance.json", provenance.ToJson());
+  std::printf("wrote %s/bench_montecarlo.csv, %s/bench_scoring.csv, %s/bench_provenance.json\n", bo.out_dir.c_str(),
+              bo.out_dir.c_str(), bo.out_dir.c_str());
 }
 
 // `bench --tolerance`: the study, its table on stdout, tolerance.csv and the README section.
-void RunToleranceBench(const BenchOptions& bo) {
+void RunToleranceBench(const BenchOptions& bo, const Provenance& provenance) {
   ToleranceStudyOptions o;
   o.runs_per_group = bo.quick ? 1 : bo.runs;
   o.duration_s = bo.duration_given ? bo.duration_s : (bo.quick ? 20.0 : ToleranceStudyOptions{}.duration_s);
@@ -127,6 +131,7 @@ void RunToleranceBench(const BenchOptions& bo) {
   std::printf("%s", ToleranceTable(rep).c_str());
   std::filesystem::create_directories(bo.out_dir);
   WriteFileAtomically(bo.out_dir + "/tolerance.csv", ToleranceCsv(rep));
+  WriteJsonAtomically(bo.out_dir + "/tolerance_provenance.json", provenance.ToJson());
   const std::string readme_path = bo.out_dir + "/README.md";
   std::string readme;
   if (std::filesystem::exists(readme_path)) {
@@ -135,8 +140,8 @@ void RunToleranceBench(const BenchOptions& bo) {
     if (!in.good() && !in.eof()) throw std::runtime_error("cannot read " + readme_path);
   }
   WriteFileAtomically(readme_path, ReplaceToleranceSection(readme, ToleranceReadmeSection(rep)));
-  std::printf("wrote %s/tolerance.csv and the tolerance section of %s\n", bo.out_dir.c_str(),
-              readme_path.c_str());
+  std::printf("wrote %s/tolerance.csv, %s/tolerance_provenance.json and the tolerance section of %s\n",
+              bo.out_dir.c_str(), bo.out_dir.c_str(), readme_path.c_str());
 }
 
 }  // namespace
@@ -170,11 +175,13 @@ void AddBenchCommand(CLI::App& app) {
                   "on-jump (default bound) or on-jump:BOUND (default every-sample,on-jump)")
       ->delimiter(',')->needs(tol);
   cmd->callback([opts, cmd]() {
+    Provenance provenance{cmd->get_name(), {}};
+    provenance.AddFlags(*cmd);
     if (opts->tolerance) {
       opts->duration_given = cmd->count("--duration") > 0;
-      RunToleranceBench(*opts);
+      RunToleranceBench(*opts, provenance);
     } else {
-      RunBench(*opts);
+      RunBench(*opts, provenance);
     }
   });
 }

@@ -18,6 +18,7 @@
 #include "studies/montecarlo/study_options.h"
 #include "studies/io/finite_output.h"
 #include "studies/io/atomic_file.h"
+#include "studies/io/provenance.h"
 #include "studies/io/number_format.h"
 #include "studies/run/run_outputs.h"
 
@@ -78,8 +79,9 @@ std::string IntervalText(const Uncertainty& u) {
          (u.replicates ? ", " + std::to_string(u.replicates) + " replicates" : std::string()) + ")";
 }
 
-void Calibrate(CalibrateOptions o) {
+void Calibrate(CalibrateOptions o, const CLI::App& cmd) {
   StudySpec spec = o.study.Load();
+  const Provenance provenance = o.study.ProvenanceOf(spec, cmd);
   const int threads = o.study.Threads();
   const bool quiet = o.study.quiet, quick = o.study.quick;
   const std::string& study_path = o.study.study_path;
@@ -209,6 +211,7 @@ void Calibrate(CalibrateOptions o) {
     y << "#   " << r.name << ": " << FormatNumber(r.old_value) << " -> " << FormatNumber(r.new_value) << " " << r.unit
       << "  95% " << IntervalText(r.uncertainty) << "  " << r.Decision() << "\n";
   y << "# Use: roverhm run FILE | roverhm reproduce FILE | roverhm montecarlo STUDY --config FILE\n";
+  y << "# " << provenance.ToLine() << "\n";
   y << WriteMonitorConfig(cal);
   if (fs::path(o.out_path).has_parent_path()) fs::create_directories(fs::path(o.out_path).parent_path());
   WriteFileAtomically(o.out_path, y.str());
@@ -257,6 +260,8 @@ void Calibrate(CalibrateOptions o) {
   }
   md << "\nold: the value in force before calibration (" << old_source << "); new: the value " << o.out_path
      << " holds. Gaussian vitals use the normalised form V = 1 − exp(−x²/2σ²) once a σ is written.\n";
+  md << "\n" << provenance.ToMarkdown();
+  js["provenance"] = provenance.ToJson();
   WriteFileAtomically(o.report_dir + "/summary.md", md.str());
   WriteJsonAtomically(o.report_dir + "/summary.json", js);
   if (!quiet) {
@@ -297,7 +302,7 @@ void AddCalibrateCommand(CLI::App& app) {
                "Write estimates that ended on a bound of their fit or have no covariance/interval to the "
                "calibration file (default: flag them and keep the old value)");
   cmd->add_flag("--force", o->force, "Overwrite an existing calibration file / report directory");
-  cmd->callback([o]() { Calibrate(*o); });
+  cmd->callback([o, cmd]() { Calibrate(*o, *cmd); });
 }
 
 }  // namespace roverhm

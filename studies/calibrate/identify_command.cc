@@ -14,6 +14,7 @@
 #include "calibration/observer_identification.h"
 #include "studies/io/finite_output.h"
 #include "studies/io/atomic_file.h"
+#include "studies/io/provenance.h"
 #include "studies/io/exit_codes.h"
 #include "studies/io/number_format.h"
 #include "studies/monitor/monitor_command.h"
@@ -34,12 +35,17 @@ struct IdentifyOptions {
 };
 
 
-void Identify(IdentifyOptions o) {
+void Identify(IdentifyOptions o, const CLI::App& cmd) {
   // The config's `log:` section (column names, units, gap limits) is read as `monitor` reads it.
   LogSection section;
   const RunConfig config =
       ResolveMonitorConfig(o.config_path.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.config_path},
                            section);
+  Provenance provenance{cmd.get_name(), {}};
+  provenance.AddPresets(config);
+  provenance.Add("log", o.log_path);
+  provenance.Add("file", o.config_path);
+  provenance.AddFlags(cmd);
   // Output paths first: a wrong --out must not wait for the fit.
   CheckOutputFile("--out", o.out_path, o.force);
   if (!o.report_path.empty()) CheckOutputDirectory("--report", o.report_path);
@@ -104,7 +110,8 @@ void Identify(IdentifyOptions o) {
   js["verdict"] = id.verdict;
 
   std::ostringstream y;
-  y << "# roverhm identify " << o.log_path << (o.config_path.empty() ? "" : " " + o.config_path) << "\n";
+  y << "# roverhm identify " << o.log_path << (o.config_path.empty() ? "" : " " + o.config_path) << "\n"
+    << "# " << provenance.ToLine() << "\n";
   for (const IdentifiedFactor& f : id.factors)
     if (f.fitted && std::isfinite(f.uncertainty.lower) && std::isfinite(f.uncertainty.upper))
       y << "#   " << f.name << " x " << FormatNumber(f.value) << "  95% [" << FormatNumber(f.uncertainty.lower) << ", "
@@ -118,7 +125,8 @@ void Identify(IdentifyOptions o) {
   WriteFileAtomically(o.out_path, y.str());
   if (!o.report_path.empty()) {
     fs::create_directories(o.report_path);
-    WriteFileAtomically(o.report_path + "/summary.md", md.str());
+    js["provenance"] = provenance.ToJson();
+    WriteFileAtomically(o.report_path + "/summary.md", md.str() + "\n" + provenance.ToMarkdown());
     WriteJsonAtomically(o.report_path + "/summary.json", js);
   }
   std::cout << md.str() << "identify: wrote " << o.out_path << "\n";
@@ -154,7 +162,7 @@ void AddIdentifyCommand(CLI::App& app) {
   cmd->add_option("--max-iterations", o->id.max_iterations, "Ceres iterations")->capture_default_str();
   cmd->add_flag("--force", o->force, "Overwrite an existing output file");
   cmd->add_flag("--quiet", o->quiet, "No progress output");
-  cmd->callback([o]() { Identify(*o); });
+  cmd->callback([o, cmd]() { Identify(*o, *cmd); });
 }
 
 }  // namespace roverhm

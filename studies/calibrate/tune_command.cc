@@ -16,6 +16,7 @@
 #include "studies/montecarlo/study_options.h"
 #include "studies/io/finite_output.h"
 #include "studies/io/atomic_file.h"
+#include "studies/io/provenance.h"
 #include "studies/io/cli_number.h"
 #include "studies/io/number_format.h"
 #include "studies/montecarlo/study_report.h"
@@ -133,8 +134,9 @@ std::string ValuesText(const std::vector<TunedValue>& values) {
   return s;
 }
 
-void Tune(TuneOptions o) {
+void Tune(TuneOptions o, const CLI::App& cmd) {
   StudySpec spec = o.study.Load();
+  const Provenance provenance = o.study.ProvenanceOf(spec, cmd);
   const int threads = o.study.Threads();
   const bool quiet = o.study.quiet, quick = o.study.quick;
   const std::string& study_path = o.study.study_path;
@@ -235,6 +237,7 @@ void Tune(TuneOptions o) {
   for (const TunedValue& v : chosen->values)
     y << "#   " << ToString(v.parameter) << ": " << FormatNumber(TunedParameterValue(start, v.parameter)) << " -> "
       << FormatNumber(v.value) << " " << Unit(v.parameter) << "\n";
+  y << "# " << provenance.ToLine() << "\n";
   y << WriteMonitorConfig(tuned);
   if (fs::path(o.out_path).has_parent_path()) fs::create_directories(fs::path(o.out_path).parent_path());
   WriteFileAtomically(o.out_path, y.str());
@@ -291,6 +294,8 @@ void Tune(TuneOptions o) {
         "are not tuned). Replay and simulation of the tuned point then differ only where CVODE's integration "
         "of the threshold filters (rtol) and the exact ZOH replay put a sample on different sides of a "
         "threshold.\n";
+  md << "\n" << provenance.ToMarkdown();
+  js["provenance"] = provenance.ToJson();
   WriteFileAtomically(o.report_dir + "/summary.md", md.str());
   WriteJsonAtomically(o.report_dir + "/summary.json", js);
 
@@ -363,7 +368,7 @@ void AddTuneCommand(CLI::App& app) {
   AddUint64Option(cmd, "--seed", o->seed, "NLopt seed (stochastic algorithms)");
   AddUint64Option(cmd, "--holdout-seed", o->holdout_seed, "Study seed of the held-out ensemble (default: study seed + 1)");
   cmd->add_flag("--force", o->force, "Overwrite an existing output file / report directory");
-  cmd->callback([o]() { Tune(*o); });
+  cmd->callback([o, cmd]() { Tune(*o, *cmd); });
 }
 
 }  // namespace roverhm

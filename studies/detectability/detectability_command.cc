@@ -32,12 +32,17 @@ struct DetectabilityOptions {
   bool quick = false, quiet = false, resume = false, force = false, report_only = false;
 };
 
-void Detectability(DetectabilityOptions o) {
+void Detectability(DetectabilityOptions o, const CLI::App& cmd) {
   if (o.resume && o.force)
     throw std::invalid_argument("--resume and --force contradict each other: --resume continues the "
                                 "study stored in --out, --force discards it; give one");
   DetectabilitySpec spec = LoadDetectabilitySpec(o.study_path);
   ResizeDetectabilityStudy(spec, o.runs, o.quick);
+  Provenance provenance{cmd.get_name(), {}};
+  for (const StudyGroup& g : spec.nuisance.groups) provenance.AddPresets(g.config);
+  provenance.Add("base", spec.nuisance.base_path);
+  provenance.Add("study", o.study_path);
+  provenance.AddFlags(cmd);
   if (o.out_dir.empty()) o.out_dir = "results/detectability/" + fs::path(o.study_path).stem().string();
   const int threads =
       o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -70,7 +75,7 @@ void Detectability(DetectabilityOptions o) {
   if (result.executed > 0)
     std::fprintf(stderr, "detectability: %ld runs in %.1f s on %d thread(s): %.1f runs/min\n", result.executed,
                  result.wall_s, threads, 60.0 * static_cast<double>(result.executed) / result.wall_s);
-  WriteDetectabilityReport(spec, result, o.out_dir, title);
+  WriteDetectabilityReport(spec, result, provenance, o.out_dir, title);
   if (!o.quiet)
     for (const std::string& line : DetectabilityAnswers(spec, result)) std::cout << line << "\n";
   std::cout << "detectability: map in " << o.out_dir << "/ (summary.md, summary.csv, summary.json, map_<fault>.png); "
@@ -107,7 +112,7 @@ void AddDetectabilityCommand(CLI::App& app) {
   cmd->add_flag("--report-only", o->report_only,
                 "Only (re)write the map from the runs stored in --out (same study definition); runs not stored "
                 "count as missing");
-  cmd->callback([o]() { Detectability(*o); });
+  cmd->callback([o, cmd]() { Detectability(*o, *cmd); });
 }
 
 }  // namespace roverhm

@@ -300,11 +300,13 @@ nlohmann::json DetectabilityJson(const DetectabilitySpec& spec, const Detectabil
   return j;
 }
 
-void WriteDetectabilityReport(const DetectabilitySpec& spec, const DetectabilityResult& r, const std::string& dir,
-                              const std::string& title) {
-  WriteFileAtomically(dir + "/summary.md", DetectabilityMarkdown(spec, r, title));
+void WriteDetectabilityReport(const DetectabilitySpec& spec, const DetectabilityResult& r,
+                              const Provenance& provenance, const std::string& dir, const std::string& title) {
+  WriteFileAtomically(dir + "/summary.md", DetectabilityMarkdown(spec, r, title) + "\n" + provenance.ToMarkdown());
   WriteFileAtomically(dir + "/summary.csv", DetectabilityCsv(spec, r));
-  WriteJsonAtomically(dir + "/summary.json", DetectabilityJson(spec, r));
+  nlohmann::json js = DetectabilityJson(spec, r);
+  js["provenance"] = provenance.ToJson();
+  WriteJsonAtomically(dir + "/summary.json", js);
   const size_t no = spec.onsets_s.size(), nr = spec.roughness_m.size();
   for (size_t fi = 0; fi < spec.faults.size(); ++fi) {
     const FaultSweep& f = spec.faults[fi];

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "studies/detectability/detectability_study.h"
+#include "studies/io/provenance.h"
 
 namespace roverhm {
 
@@ -30,8 +31,9 @@ std::string DetectabilityMarkdown(const DetectabilitySpec& spec, const Detectabi
 std::string DetectabilityCsv(const DetectabilitySpec& spec, const DetectabilityResult& result);
 nlohmann::json DetectabilityJson(const DetectabilitySpec& spec, const DetectabilityResult& result);
 
-// Writes every file above into `dir`. A missing gnuplot is reported on stderr, not fatal.
+// Writes every file above into `dir`, summary.json with "provenance" and summary.md ending with
+// its section (studies/io/provenance.h). A missing gnuplot is reported on stderr, not fatal.
 void WriteDetectabilityReport(const DetectabilitySpec& spec, const DetectabilityResult& result,
-                              const std::string& dir, const std::string& title);
+                              const Provenance& provenance, const std::string& dir, const std::string& title);
 
 }  // namespace roverhm

@@ -223,6 +223,7 @@ DetectabilitySpec ParseDetectabilitySpec(const std::string& yaml_text, const std
   spec.nuisance.source = source_name;
   spec.nuisance.seed = spec.seed;
   spec.nuisance.quick_runs = spec.quick_runs;
+  spec.nuisance.base_path = layers.base_path;
   spec.nuisance.roc_scales = {};
   const double tail_s = spec.MaxWindow() + kTailSamples * layers.config.sample_period_s;
   for (double onset : spec.onsets_s)

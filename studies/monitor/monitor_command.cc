@@ -15,6 +15,7 @@
 #include "studies/io/exit_codes.h"
 #include "studies/io/number_format.h"
 #include "studies/io/progress.h"
+#include "studies/io/provenance.h"
 #include "studies/plot/gnuplot.h"
 #include "studies/run/run_outputs.h"
 #include "studies/run/run_report.h"
@@ -196,7 +197,7 @@ nlohmann::json LogJson(const TelemetryLog& log, const TelemetryRunResult& tr, co
   return j;
 }
 
-void Execute(const MonitorFlags& flags) {
+void Execute(const MonitorFlags& flags, const CLI::App& cmd) {
   LogSection section;
   RunConfig config = ResolveMonitorConfig(flags.config_paths, section);
   if (flags.observer) config.observer = ParseObserverMode(*flags.observer, "--observer");
@@ -221,7 +222,12 @@ void Execute(const MonitorFlags& flags) {
 
   // Checked before anything is written (the rover block keeps its NaN for unlogged columns).
   RequireFiniteComputedColumns(r.series, "monitor");
-  nlohmann::json summary = SummaryJson(r, config);
+  Provenance provenance{"monitor", {}};
+  provenance.AddPresets(config);
+  provenance.Add("log", flags.log_path);
+  for (const std::string& path : flags.config_paths) provenance.Add("file", path);
+  provenance.AddFlags(cmd);
+  nlohmann::json summary = SummaryJson(r, config, provenance);
   summary["log"] = LogJson(log, tr, config, section);
   RequireFiniteJson(summary, flags.out_dir + "/summary.json");
   WriteFileAtomically(flags.out_dir + "/timeseries.csv", r.series.ToCsv());
@@ -294,7 +300,7 @@ void AddMonitorCommand(CLI::App& app) {
   cmd->add_option("--out", flags->out_dir, "Output directory")->capture_default_str();
   cmd->add_flag("--force", flags->force, "Overwrite a non-empty output directory");
   cmd->add_flag("--quiet", flags->quiet, "No progress output");
-  cmd->callback([flags]() { Execute(*flags); });
+  cmd->callback([flags, cmd]() { Execute(*flags, *cmd); });
 }
 
 }  // namespace roverhm

@@ -58,13 +58,13 @@ std::unique_ptr<ResultStore> PrepareStore(const MonteCarloOptions& o, const Stud
 }
 
 // Writes the report; then a study none of whose stored runs is ok did not do its work (exit 2).
-void WriteReport(const ResultStore& store, const StudySpec& spec, const std::string& dir,
-                 bool quiet) {
+void WriteReport(const ResultStore& store, const StudySpec& spec, const Provenance& provenance,
+                 const std::string& dir, bool quiet) {
   const std::vector<RunRecord> runs = store.LoadAll();
   store.ExportCsv(dir + "/runs.csv");
   StudyReport report = MakeStudyReport(runs, spec.roc_scales, spec.targets);
   report.planned_runs = spec.TotalRuns();
-  WriteStudyReport(report, dir, "roverhm montecarlo " + fs::path(spec.source).filename().string());
+  WriteStudyReport(report, provenance, dir, "roverhm montecarlo " + fs::path(spec.source).filename().string());
   if (!quiet) std::cout << report.ToMarkdown();
   if (report.Incomplete())
     std::fprintf(stderr, "montecarlo: the report is incomplete: %ld of %ld planned runs are stored (--resume runs the rest)\n",
@@ -85,11 +85,12 @@ void WriteReport(const ResultStore& store, const StudySpec& spec, const std::str
                         "/runs.csv for each run's reason");
 }
 
-void MonteCarlo(MonteCarloOptions o) {
+void MonteCarlo(MonteCarloOptions o, const CLI::App& cmd) {
   if (o.resume && o.force)
     throw std::invalid_argument("--resume and --force contradict each other: --resume continues the "
                                 "study stored in --out, --force discards it; give one");
   const StudySpec spec = o.study.Load();
+  const Provenance provenance = o.study.ProvenanceOf(spec, cmd);
   if (o.config_of) {
     std::cout << WriteRunConfig(MakeStudyRun(spec, *o.config_of).config);
     return;
@@ -103,7 +104,7 @@ void MonteCarlo(MonteCarloOptions o) {
     RemoveStaleTemporaries(o.out_dir);
     ResultStore store(StorePath(o.out_dir));
     CheckFingerprint(store, spec, "--report-only");
-    WriteReport(store, spec, o.out_dir, quiet);
+    WriteReport(store, spec, provenance, o.out_dir, quiet);
     return;
   }
 
@@ -167,7 +168,7 @@ void MonteCarlo(MonteCarloOptions o) {
                  "montecarlo: %.0f runs (%.0f failed) in %.1f s: %.1f runs/min, %.0f simulated s per wall s\n",
                  executed, failed, wall, 60.0 * executed / wall, simulated / wall);
   }
-  WriteReport(*main_store, spec, o.out_dir, quiet);
+  WriteReport(*main_store, spec, provenance, o.out_dir, quiet);
 }
 
 }  // namespace
@@ -191,7 +192,7 @@ void AddMonteCarloCommand(CLI::App& app) {
                 "Only (re)write the report from the runs stored in --out (same study definition)");
   AddUint64Option(cmd, "--config-of", o->config_of,
                   "Print the resolved run configuration of run INDEX (YAML for `roverhm run`) and exit");
-  cmd->callback([o]() { MonteCarlo(*o); });
+  cmd->callback([o, cmd]() { MonteCarlo(*o, *cmd); });
 }
 
 }  // namespace roverhm

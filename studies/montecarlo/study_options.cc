@@ -16,6 +16,18 @@ int StudySelection::Threads() const {
   return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
+Provenance StudySelection::ProvenanceOf(const StudySpec& spec, const CLI::App& cmd) const {
+  Provenance p;
+  p.command = cmd.get_name();
+  for (const StudyGroup& g : spec.groups) p.AddPresets(g.config);
+  // defaults < base < the study's config and groups < --config overlay (study_spec.h)
+  p.Add("base", spec.base_path);
+  p.Add("study", study_path);
+  p.Add("overlay", config_path);
+  p.AddFlags(cmd);
+  return p;
+}
+
 void AddStudySelectionOptions(CLI::App* cmd, StudySelection& s, const std::string& study_help) {
   cmd->add_option("study", s.study_path, study_help)->required()->check(CLI::ExistingFile);
   cmd->add_option("--config", s.config_path,

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "studies/io/provenance.h"
 #include "studies/montecarlo/study_spec.h"
 
 namespace roverhm {
@@ -23,6 +24,9 @@ struct StudySelection {
   StudySpec Load() const;
   // --threads, or the number of cores.
   int Threads() const;
+  // The provenance of outputs of `spec` (= Load()) made by `cmd`: the groups' presets, the study
+  // file, its base, the --config overlay and the flags given (studies/io/provenance.h).
+  Provenance ProvenanceOf(const StudySpec& spec, const CLI::App& cmd) const;
 };
 
 // Adds `study` (help text `study_help`), --config, --runs, --threads, --quick and --quiet.

@@ -558,9 +558,13 @@ std::string StudyReport::ToCsv() const {
   return os.str();
 }
 
-void WriteStudyReport(const StudyReport& report, const std::string& dir, const std::string& title) {
-  WriteJsonAtomically(dir + "/summary.json", report.ToJson());
-  WriteFileAtomically(dir + "/summary.md", "# " + title + "\n\n" + report.ToMarkdown());
+void WriteStudyReport(const StudyReport& report, const Provenance& provenance, const std::string& dir,
+                      const std::string& title) {
+  nlohmann::json js = report.ToJson();
+  js["provenance"] = provenance.ToJson();
+  WriteJsonAtomically(dir + "/summary.json", js);
+  WriteFileAtomically(dir + "/summary.md",
+                      "# " + title + "\n\n" + report.ToMarkdown() + "\n" + provenance.ToMarkdown());
   WriteFileAtomically(dir + "/summary.csv", report.ToCsv());
   if (report.ok_runs == 0) return;
   const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};

@@ -46,6 +46,7 @@
 
 #include "core/monitor/detection_metrics.h"
 #include "studies/montecarlo/run_record.h"
+#include "studies/io/provenance.h"
 #include "studies/montecarlo/study_targets.h"
 
 namespace roverhm {
@@ -148,6 +149,8 @@ StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vecto
 
 // summary.json, summary.md, summary.csv, roc.{png,svg}, health.{png,svg}, delay.{png,svg} in
 // `dir`. A missing gnuplot is reported on stderr, not fatal.
-void WriteStudyReport(const StudyReport& report, const std::string& dir, const std::string& title);
+// summary.json carries "provenance" and summary.md ends with its section (studies/io/provenance.h).
+void WriteStudyReport(const StudyReport& report, const Provenance& provenance, const std::string& dir,
+                      const std::string& title);
 
 }  // namespace roverhm

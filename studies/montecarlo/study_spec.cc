@@ -309,6 +309,7 @@ StudyLayers ReadStudyLayers(YamlMap& root, const std::string& base_dir) {
     }
     YamlMap base_map = YamlMap::LoadString(text, p.string());
     ReadRunConfig(base_map, base, /*complete=*/false);
+    layers.base_path = p.string();
   }
   ReadConfigOverrides(root, base);
   layers.vary = ParseVary(root, base);
@@ -479,6 +480,7 @@ StudySpec ParseStudySpec(const std::string& yaml_text, const std::string& source
   root.Read("seed", spec.seed);
   root.Read("quick_runs", spec.quick_runs, 1, 1000000);
   StudyLayers layers = ReadStudyLayers(root, base_dir);
+  spec.base_path = layers.base_path;
   RunConfig& base = layers.config;
   if (root.Has("roc_scales")) {
     if (root.Raw("roc_scales").IsSequence() && root.Raw("roc_scales").size() > kMaxRocScales)

@@ -124,6 +124,7 @@ constexpr size_t kMaxRocScales = 1000;
 
 struct StudySpec {
   std::string source;                 // study file path (or a name)
+  std::string base_path;              // the `base:` file as opened (empty: none); provenance only
   uint64_t seed = 1;
   long quick_runs = 3;
   std::vector<double> roc_scales;
@@ -154,6 +155,7 @@ const std::vector<RenamedKey>& StudyVaryRenamedKeys();
 struct StudyLayers {
   RunConfig config;                            // defaults < base < config
   std::map<std::string, Distribution> vary;
+  std::string base_path;                       // the `base:` file as opened (empty: none)
 };
 StudyLayers ReadStudyLayers(YamlMap& root, const std::string& base_dir);
 

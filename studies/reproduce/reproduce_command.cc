@@ -223,7 +223,7 @@ std::string Fmt(double v, const char* f = "%.2f") {
   return b;
 }
 
-void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
+void WriteTables(const std::vector<Case>& cases, const Provenance& provenance, const std::string& out_dir) {
   std::string md =
       "Detection window " + Fmt(cases.front().config.scoring.detection.window_s, "%.3g") +
       " s after the onset.\n\n"
@@ -280,11 +280,11 @@ void WriteTables(const std::vector<Case>& cases, const std::string& out_dir) {
         "false alarm = an alarm before the onset, or any alarm in a fault-free run — never a detection, and "
         "its isolation is scored wrong; detected = no alarm before the onset and the first alarm within the "
         "detection window after it; missed otherwise (the delay of a later alarm is shown).\n";
-  WriteFileAtomically(out_dir + "/summary.md", md);
+  WriteFileAtomically(out_dir + "/summary.md", md + "\n" + provenance.ToMarkdown());
   WriteFileAtomically(out_dir + "/summary.csv", csv);
 }
 
-void Reproduce(const ReproduceOptions& o) {
+void Reproduce(const ReproduceOptions& o, const CLI::App& cmd) {
   // The paper's observer is an idealised copy of the rover that shares its world (docs/model.md,
   // "What the onboard model knows"): the six runs start from the oracle, which a config may change.
   RunConfig base;
@@ -293,6 +293,11 @@ void Reproduce(const ReproduceOptions& o) {
     YamlMap root = YamlMap::LoadFile(o.config_path);
     ReadRunConfig(root, base);
   }
+  // Layers: the paper's oracle observer, then the config file, then each case's own settings.
+  Provenance provenance{"reproduce", {{"built-in", "observer.knowledge: oracle"}}};
+  provenance.AddPresets(base);
+  provenance.Add("file", o.config_path);
+  provenance.AddFlags(cmd);
   std::vector<Case> cases = MakeCases(base);
   PrepareOutputDirectory(o.out_dir, o.force);
   for (const Case& c : cases) std::filesystem::create_directories(o.out_dir + "/" + c.mission + "/" + c.name);
@@ -307,7 +312,7 @@ void Reproduce(const ReproduceOptions& o) {
       try {
         cases[i].result = RunMission(cases[i].config, ro);
         RequireFiniteComputedColumns(cases[i].result.series, "reproduce");
-        WriteRunOutputs(cases[i].result, cases[i].config,
+        WriteRunOutputs(cases[i].result, cases[i].config, provenance,
                         o.out_dir + "/" + cases[i].mission + "/" + cases[i].name);
         if (!o.quiet) {
           std::lock_guard<std::mutex> lock(io);
@@ -327,7 +332,7 @@ void Reproduce(const ReproduceOptions& o) {
     if (errors[i]) RethrowWithContext(errors[i], "reproduce: " + cases[i].mission + " " + cases[i].name + ": ");
   RenderMissionFigure(cases, "straight", o.out_dir);
   RenderMissionFigure(cases, "serpentine", o.out_dir);
-  WriteTables(cases, o.out_dir);
+  WriteTables(cases, provenance, o.out_dir);
   for (const Case& c : cases) {
     const RunResult& r = c.result;
     std::printf("%-10s %-36s %s\n  heading (adaptive): %s; velocity (adaptive): %s; min H %.3f\n",
@@ -351,7 +356,7 @@ void AddReproduceCommand(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "Runs in parallel")->capture_default_str()->check(CLI::Range(1, 64));
   cmd->add_flag("--force", o->force, "Overwrite a non-empty output directory");
   cmd->add_flag("--quiet", o->quiet, "No per-run progress lines");
-  cmd->callback([o]() { Reproduce(*o); });
+  cmd->callback([o, cmd]() { Reproduce(*o, *cmd); });
 }
 
 }  // namespace roverhm

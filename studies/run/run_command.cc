@@ -140,8 +140,9 @@ void AddRunCommand(CLI::App& app) {
     const auto lock = LockOutputDirectory(*flags);
     RunResult r = Execute(config, flags->quiet, nullptr);
     RequireFiniteComputedColumns(r.series, "run");
-    RequireFiniteJson(SummaryJson(r, config), flags->out_dir + "/summary.json");
-    WriteRunOutputs(r, config, flags->out_dir);
+    const Provenance provenance = flags->ProvenanceOf(config);
+    RequireFiniteJson(SummaryJson(r, config, provenance), flags->out_dir + "/summary.json");
+    WriteRunOutputs(r, config, provenance, flags->out_dir);
     Report(r, config, flags->out_dir);
     ThrowIfWorkFailed("run", r, flags->out_dir);
   });
@@ -158,7 +159,8 @@ void AddSimulateCommand(CLI::App& app) {
     const auto lock = LockOutputDirectory(*flags);
     const std::shared_ptr<const Terrain> terrain = BuildTerrain(config.terrain);
     RunResult r = Execute(config, flags->quiet, terrain);
-    WriteRunOutputs(r, config, flags->out_dir);
+    const Provenance provenance = flags->ProvenanceOf(config);
+    WriteRunOutputs(r, config, provenance, flags->out_dir);
     RenderPathPlot(r, config, *terrain, flags->out_dir + "/path");
     Report(r, config, flags->out_dir);
     std::printf("wrote %s/path.png and %s/path.svg\n", flags->out_dir.c_str(), flags->out_dir.c_str());

@@ -39,6 +39,7 @@ std::string Flag(const std::string& name, const std::optional<double>& v) {
 }  // namespace
 
 void RunFlags::Register(CLI::App* cmd) {
+  cmd_ = cmd;
   cmd->add_option("config", config_paths,
                   "YAML configuration files, applied in order: each changes only the keys it names "
                   "(key list: --list-keys)")
@@ -79,6 +80,15 @@ void RunFlags::Register(CLI::App* cmd) {
   cmd->add_option("--out", out_dir, "Output directory")->capture_default_str();
   cmd->add_flag("--force", force, "Overwrite a non-empty output directory");
   cmd->add_flag("--quiet", quiet, "No progress output");
+}
+
+Provenance RunFlags::ProvenanceOf(const RunConfig& resolved) const {
+  Provenance p;
+  p.command = cmd_ ? cmd_->get_name() : "";
+  p.AddPresets(resolved);
+  for (const std::string& path : config_paths) p.Add("file", path);
+  if (cmd_) p.AddFlags(*cmd_);
+  return p;
 }
 
 RunConfig RunFlags::Resolve() const {

@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include "mission/run_config.h"
+#include "studies/io/provenance.h"
 
 namespace roverhm {
 
@@ -33,6 +34,12 @@ struct RunFlags {
   // config files (in order) + flags → resolved, validated configuration. Throws ConfigError
   // (file:line:col) or std::invalid_argument naming the flag.
   RunConfig Resolve() const;
+  // The provenance of outputs made from `resolved` (= Resolve()): its presets, the config files
+  // in order, and the flags given on the command line of the subcommand Register() was given.
+  Provenance ProvenanceOf(const RunConfig& resolved) const;
+
+ private:
+  const CLI::App* cmd_ = nullptr;  // set by Register
 };
 
 }  // namespace roverhm

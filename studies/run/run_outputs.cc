@@ -27,7 +27,7 @@ nlohmann::json DetectionJson(const DetectionResult& d) {
 }
 }  // namespace
 
-nlohmann::json SummaryJson(const RunResult& r, const RunConfig& c) {
+nlohmann::json SummaryJson(const RunResult& r, const RunConfig& c, const Provenance& provenance) {
   nlohmann::json j;
   j["status"] = ToString(r.status);
   j["message"] = r.report.message;
@@ -75,12 +75,14 @@ nlohmann::json SummaryJson(const RunResult& r, const RunConfig& c) {
   j["solver"]["real_time_factor"] = r.report.wall_s > 0 ? r.report.t_end_s / r.report.wall_s : 0.0;
   j["terrain"] = r.terrain_description;
   j["config"] = YamlToJson(WriteRunConfig(c));
+  j["provenance"] = provenance.ToJson();
   return j;
 }
 
-void WriteRunOutputs(const RunResult& r, const RunConfig& c, const std::string& dir) {
+void WriteRunOutputs(const RunResult& r, const RunConfig& c, const Provenance& provenance,
+                     const std::string& dir) {
   WriteFileAtomically(dir + "/timeseries.csv", r.series.ToCsv());
-  WriteFileAtomically(dir + "/summary.json", SummaryJson(r, c).dump(2) + "\n");
+  WriteFileAtomically(dir + "/summary.json", SummaryJson(r, c, provenance).dump(2) + "\n");
 }
 
 void PrepareOutputDirectory(const std::string& dir, bool force) {

@@ -8,11 +8,14 @@
 #include <nlohmann/json.hpp>
 
 #include "mission/mission_runner.h"
+#include "studies/io/provenance.h"
 
 namespace roverhm {
 
-nlohmann::json SummaryJson(const RunResult& result, const RunConfig& config);
-void WriteRunOutputs(const RunResult& result, const RunConfig& config, const std::string& dir);
+// summary.json["provenance"] = provenance.ToJson() (studies/io/provenance.h).
+nlohmann::json SummaryJson(const RunResult& result, const RunConfig& config, const Provenance& provenance);
+void WriteRunOutputs(const RunResult& result, const RunConfig& config, const Provenance& provenance,
+                     const std::string& dir);
 
 // Prepares an output directory: creates it, refuses a non-empty existing one unless `force`,
 // and checks that it is writable. Throws std::runtime_error with a clear message.

@@ -18,6 +18,7 @@
 
 #include "mission/run_config.h"
 #include "studies/io/exit_codes.h"
+#include "tests/cli/provenance_expect.h"
 
 namespace roverhm {
 namespace {
@@ -83,6 +84,8 @@ TEST(CalibrateTuneCli, CalibrationAndTuningFilesAreWrittenAndAccepted) {
   EXPECT_NE(c.monitor.heading_threshold.c, RunConfig().monitor.heading_threshold.c);
   const nlohmann::json cj = nlohmann::json::parse(std::ifstream(d / "cal" / "summary.json"));
   EXPECT_EQ(cj["parameters"].size(), 7u);
+  ExpectProvenance(cj["provenance"], "calibrate", {{"study", "study.yaml"}, {"flags", "--bootstrap 20 --quiet"}},
+                   "calibrate summary.json");
   // Without --force an existing calibration file is kept.
   EXPECT_EQ(RunRoverhm("calibrate " + study + " --out " + cal + " --quiet"), kExitRefused);
 
@@ -91,6 +94,9 @@ TEST(CalibrateTuneCli, CalibrationAndTuningFilesAreWrittenAndAccepted) {
                 tuned + " --report " + (d / "tune").string() + " --quiet"), 0);
   const nlohmann::json tj = nlohmann::json::parse(std::ifstream(d / "tune" / "summary.json"));
   ASSERT_EQ(tj["pareto"].size(), 2u);
+  // The Monte Carlo format's layers: the study, then the --config overlay.
+  ExpectProvenance(tj["provenance"], "tune", {{"study", "study.yaml"}, {"overlay", "calibration.yaml"}},
+                   "tune summary.json");
   // The held-out table names its defaults: the built-in ones and the start (the --config file).
   EXPECT_EQ(tj["holdout"][0]["parameters"], "built-in defaults");
   EXPECT_EQ(tj["holdout"][1]["parameters"], "start (--config calibration.yaml)");
@@ -98,6 +104,7 @@ TEST(CalibrateTuneCli, CalibrationAndTuningFilesAreWrittenAndAccepted) {
   std::ifstream tuned_in(tuned);
   const std::string tuned_text((std::istreambuf_iterator<char>(tuned_in)), std::istreambuf_iterator<char>());
   EXPECT_THAT(tuned_text, HasSubstr("# old = --config calibration.yaml"));
+  EXPECT_THAT(tuned_text, HasSubstr(std::string("# roverhm ") + RoverhmVersion() + ", commit " + RoverhmGitCommit()));
   EXPECT_THAT(tuned_text, HasSubstr("a run not detected counts as the 10 s window"));
   for (const auto& p : tj["pareto"]) {
     EXPECT_TRUE(p["feasible"].get<bool>());

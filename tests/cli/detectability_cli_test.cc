@@ -12,8 +12,10 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "studies/io/exit_codes.h"
+#include "tests/cli/provenance_expect.h"
 #include "tests/scratch_dir.h"
 
 namespace roverhm {
@@ -82,6 +84,9 @@ TEST_F(DetectabilityCli, QuickRunWritesTheMapRefusesOverwriteAndResumes) {
     EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
   const std::string md = Read(fs::path(out) / "summary.md");
   EXPECT_NE(md.find("* gyro-offset (adaptive alarms"), std::string::npos) << md;
+  EXPECT_NE(md.find("## Provenance"), std::string::npos) << md;
+  ExpectProvenance(nlohmann::json::parse(Read(fs::path(out) / "summary.json"))["provenance"], "detectability",
+                   {{"study", "tiny.yaml"}, {"flags", "--quick --threads 2 --out " + out}}, "detectability");
   EXPECT_NE(md.find("* motor-failure (static alarms, rear-right wheel"), std::string::npos) << md;
   EXPECT_NE(md.find("within 0.5 s:"), std::string::npos);
   EXPECT_NE(first.out.find("gyro-offset (adaptive alarms"), std::string::npos) << first.out;

@@ -27,6 +27,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/cli/provenance_expect.h"
 #include "tests/scratch_dir.h"
 #include "studies/io/directory_lock.h"
 #include "studies/io/exit_codes.h"
@@ -321,6 +322,9 @@ TEST_F(HardeningCli, IdentifyNamesTheColumnAndCause) {
   EXPECT_THAT(bound.err, HasSubstr("every fitted factor ended at a bound"));
   EXPECT_TRUE(fs::exists(Path("idrep") + "/summary.json")) << "the report is written all the same";
   EXPECT_THAT(Slurp(Path("idrep") + "/summary.json"), HasSubstr("\"identified\": false"));
+  ExpectProvenance(nlohmann::json::parse(Slurp(Path("idrep") + "/summary.json"))["provenance"], "identify",
+                   {{"log", log}, {"file", "wrong.yaml"}, {"flags", "--fit mass,resistance --lower 0.8"}},
+                   "identify summary.json");
 }
 
 // A 4 s straight mission with a fault at 2 s, run once per test: its timeseries.csv is a log.

@@ -127,7 +127,7 @@ TEST(Summary, CarriesTheRequiredFields) {
   f.magnitude = DegToRad(10.0);
   c.faults = {f};
   const RunResult r = RunMission(c);
-  const nlohmann::json j = SummaryJson(r, c);
+  const nlohmann::json j = SummaryJson(r, c, Provenance{});
   EXPECT_FALSE(j["mission"]["completed"].get<bool>());
   EXPECT_NEAR(j["mission"]["time_s"].get<double>(), 6.0, 1e-9);
   const auto& h = j["detection"]["heading"]["adaptive"];

@@ -64,7 +64,7 @@ StudyReport Report(double median) {
 
 TEST(StudyReportPlots, RocMarksScaleOneAndDelayNamesTheFaultTypes) {
   const fs::path dir = TempDir("data");
-  WriteStudyReport(Report(0.4), dir.string(), "t");
+  WriteStudyReport(Report(0.4), Provenance{}, dir.string(), "t");
   const std::string roc = Read(dir / "roc.gp");
   EXPECT_NE(roc.find("title 'adaptive at scale 1 (default)'"), std::string::npos) << roc;
   EXPECT_NE(roc.find("title 'static at scale 1 (default)'"), std::string::npos) << roc;
@@ -95,7 +95,7 @@ TEST(StudyReportRoc, BestWithinBudgetTakesTheHighestDetectionAtOrBelowTheBudget)
 
 TEST(StudyReportPlots, DelayWithoutDetectionsSaysWhyInItsTitle) {
   const fs::path dir = TempDir("nodetect");
-  WriteStudyReport(Report(NAN), dir.string(), "t");
+  WriteStudyReport(Report(NAN), Provenance{}, dir.string(), "t");
   const std::string delay = Read(dir / "delay.gp");
   EXPECT_NE(delay.find("no data: no faulty run was detected"), std::string::npos) << delay;
   fs::remove_all(dir);
@@ -104,7 +104,7 @@ TEST(StudyReportPlots, DelayWithoutDetectionsSaysWhyInItsTitle) {
   StudyReport only_nominal;
   only_nominal.total_runs = only_nominal.ok_runs = 4;
   only_nominal.rows.push_back(Row("none", "adaptive", NAN, NAN));
-  WriteStudyReport(only_nominal, nominal.string(), "t");
+  WriteStudyReport(only_nominal, Provenance{}, nominal.string(), "t");
   EXPECT_NE(Read(nominal / "delay.gp").find("no data: the study has no faulty runs"), std::string::npos);
   fs::remove_all(nominal);
 }

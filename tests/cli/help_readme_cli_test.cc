@@ -6,6 +6,7 @@
 //  * the example of "## Using roverhm from another CMake project" is, byte for byte, the
 //    consumer project that tests/consumer/check.sh compiles (main.cc and CMakeLists.txt).
 // A failure lists every missing flag with the subcommand and the README place.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -193,12 +194,15 @@ TEST(HelpReadme, EveryHelpOptionIsInTheReadmeAndEveryReadmeFlagInTheHelp) {
                                 << report;
 }
 
-// The first fenced block of `language` in the README section `heading`.
+// The first fenced block of `language` in the README section `heading` ("## ..." or "### ..."),
+// which ends at the next heading of the same or a higher level.
 std::string ReadmeBlock(const std::string& heading, const std::string& language) {
   const std::string readme = ReadFile(kReadme);
   const size_t section = readme.find("\n" + heading + "\n");
   if (section == std::string::npos) return "<no section " + heading + ">";
-  const size_t next = readme.find("\n## ", section + 1);
+  const std::string level = heading.substr(0, heading.find(' '));  // "##" or "###"
+  size_t next = readme.find("\n## ", section + 1);
+  if (level == "###") next = std::min(next, readme.find("\n### ", section + 1));
   const std::string fence = "\n```" + language + "\n";
   const size_t open = readme.find(fence, section);
   if (open == std::string::npos || open > next) return "<no ```" + language + " block>";
@@ -209,12 +213,16 @@ std::string ReadmeBlock(const std::string& heading, const std::string& language)
 }
 
 TEST(ConsumerReadme, ExampleBlocksAreTheCompiledConsumerFiles) {
-  const std::string heading = "## Using roverhm from another CMake project";
   const std::string dir = std::string(ROVERHM_SOURCE_DIR) + "/tests/consumer/";
-  EXPECT_EQ(ReadmeBlock(heading, "cpp"), ReadFile(dir + "main.cc"))
-      << "the ```cpp block of README \"" << heading << "\" must be tests/consumer/main.cc verbatim";
-  EXPECT_EQ(ReadmeBlock(heading, "cmake"), ReadFile(dir + "CMakeLists.txt"))
-      << "the ```cmake block of README \"" << heading << "\" must be tests/consumer/CMakeLists.txt verbatim";
+  const struct {
+    std::string heading, language, file;
+  } blocks[] = {{"### Every result of a run", "cpp", "run_results.cc"},
+                {"### The smallest program", "cpp", "main.cc"},
+                {"### The smallest program", "cmake", "CMakeLists.txt"}};
+  for (const auto& b : blocks)
+    EXPECT_EQ(ReadmeBlock(b.heading, b.language), ReadFile(dir + b.file))
+        << "the ```" << b.language << " block of README \"" << b.heading << "\" must be tests/consumer/"
+        << b.file << " verbatim";
 }
 
 }  // namespace

@@ -3,8 +3,9 @@
 //    ("* `SUB ...`:" in "## The command line"), and every `--flag` the README attributes to SUB
 //    — in that bullet, in SUB's row of the command table, or on a `build/roverhm SUB ...` line
 //    of a ```sh block anywhere in the README — exists in `roverhm SUB --help`;
-//  * the example of "## Using roverhm from another CMake project" is, byte for byte, the
-//    consumer project that tests/consumer/check.sh compiles (main.cc and CMakeLists.txt).
+//  * the examples of "## Using roverhm from another CMake project" are, byte for byte, the
+//    consumer project that tests/consumer/check.sh compiles and runs (run_results.cc, main.cc
+//    and CMakeLists.txt).
 // A failure lists every missing flag with the subcommand and the README place.
 #include <algorithm>
 #include <cstdio>

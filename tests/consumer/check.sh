@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds tests/consumer against the roverhm build tree and against an install tree made from
-# it, and runs it on a good config (expects "first alarm at") and on a config with a misspelt
-# key (expects exit 1 and "config error: ... magnitud_deg"). Registered as the ctest test
+# it, and runs first_alarm on a good config (expects "first alarm at") and on a config with a
+# misspelt key (expects exit 1 and "config error: ... magnitud_deg"), and run_results on a
+# motor failure (expects every result, the wheel detected and isolated). Registered as the ctest test
 # roverhm_consumer (tests/CMakeLists.txt, label cli).
 #   usage: check.sh BUILD_DIR   (the configured and built roverhm build tree)
 set -euo pipefail
@@ -28,6 +29,22 @@ run_consumer() {  # $1 = tree label, $2 = prefix path
   [ "$status" -eq 1 ] || { echo "FAIL: bad config gave exit status $status, expected 1"; exit 1; }
   grep -q "config error: .*magnitud_deg" <<< "$err" \
     || { echo "FAIL: expected 'config error: ...magnitud_deg...'"; exit 1; }
+  # The README's "Every result of a run" example on a motor failure: every channel printed,
+  # the failed wheel's residuals detected, isolation right on class, wheel and side.
+  out="$("$dir/run_results" "$here/motor_failure.yaml")"
+  echo "$out"
+  local expect
+  for expect in "^  wheel_speed.middle-right \[rad/s\] +adaptive detected" \
+                "^  motor_current.middle-right \[A\] +adaptive detected" \
+                "^  effort.left \[V\] +static" "^  any +adaptive detected" \
+                "^isolated: motor-failure, wheel middle-right, side right, decided at 4.00 s" \
+                "^health: min " "^last sample t = 10.00 s: vital_accel" \
+                "^scoring \(W = 10 s\): any adaptive detected" \
+                "^isolation against the injected motor-failure: class right, wheel right, side right"; do
+    grep -Eq "$expect" <<< "$out" || { echo "FAIL: run_results: expected a line matching '$expect'"; exit 1; }
+  done
+  [ "$(grep -Ec '^  [a-z_.-]+( \[[^]]+\])? +(adaptive|static) ' <<< "$out")" -eq 40 ] \
+    || { echo "FAIL: run_results: expected 40 detection lines (16 channels, 3 families, any; 2 thresholds)"; exit 1; }
 }
 
 run_consumer build "$build"

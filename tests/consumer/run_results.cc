@@ -19,7 +19,7 @@ namespace {
 
 void PrintDetection(const char* name, const roverhm::ResidualDetection& d) {
   for (const auto& [kind, r] : {std::pair{"adaptive", &d.adaptive}, std::pair{"static", &d.fixed}}) {
-    std::printf("  %-28s %-8s %-11s", name, kind, roverhm::ToString(r->verdict));
+    std::printf("  %-32s %-8s %-11s", name, kind, roverhm::ToString(r->verdict));
     if (r->any_alarm) std::printf(" first alarm %6.2f s", r->first_alarm_s);  // NaN without alarm
     if (r->detected) std::printf(" delay %.2f s", r->detection_delay_s);
     std::printf("\n");

@@ -8,9 +8,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -71,7 +73,8 @@ TEST(Provenance, JsonAndMarkdownHoldEveryFieldAndTheLayersInOrder) {
   EXPECT_THAT(md, HasSubstr(std::string("roverhm ") + RoverhmVersion() + ", commit " + RoverhmGitCommit()));
   EXPECT_THAT(md, HasSubstr("1. base: `base.yaml`\n2. study: `study.yaml`\n3. overlay: `tuned.yaml`\n"));
   EXPECT_THAT(p.ToLine(), HasSubstr("layers: base base.yaml; study study.yaml; overlay tuned.yaml"));
-  EXPECT_THAT(Provenance{"bench", {}}.ToMarkdown(), HasSubstr("(none: the built-in defaults)"));
+  const Provenance bare{"bench", {}};
+  EXPECT_THAT(bare.ToMarkdown(), HasSubstr("(none: the built-in defaults)"));
 }
 
 TEST(Provenance, PresetsOfAResolvedConfigAreListedOncePerName) {

@@ -186,7 +186,9 @@ TEST(MonitorFields, BadFamilyValuesNameFileLineAndKey) {
 // nature (a gain, a fraction, a choice), a range for numbers, and a meaning.
 TEST(MonitorFields, EveryKeyIsDocumented) {
   const std::vector<ConfigKey> keys = KeysOf(HealthMonitorFields(), HealthMonitorParams{});
-  EXPECT_EQ(keys.size(), 1u + 13u + 4u + 5u * 11u + 5u + 1u);  // actuator, vitals, health, thresholds, static, init
+  // actuator, detector, vitals, health, thresholds (11 + terrain gains 2 + CUSUM 2 each), static,
+  // init, terrain patch
+  EXPECT_EQ(keys.size(), 1u + 1u + 13u + 4u + 5u * 15u + 5u + 1u + 1u);
   for (const ConfigKey& k : keys) {
     EXPECT_FALSE(k.doc.empty()) << k.path;
     EXPECT_EQ(k.doc.find("see "), std::string::npos) << k.path << ": " << k.doc;

@@ -3,8 +3,8 @@
 # dependency order, with the commands each results/*/README.md gives. Run it after a change that
 # alters the simulations, the reports or the figures, then read each README against the new
 # numbers. It needs the Release build (bash scripts/main.sh builds it). On the 2-core
-# development machine it takes about 45 minutes (plus 20-45 for bench --tolerance and ~10-20
-# for detectability); `--only NAME[,NAME...]` runs a subset: paper, accuracy, calibration,
+# development machine it takes about an hour and a half (the Monte Carlo step about 40 min of it,
+# plus 20-45 for bench --tolerance and ~10-20 for detectability); `--only NAME[,NAME...]` runs a subset: paper, accuracy, calibration,
 # tuning, identification, monitor, montecarlo, detectability, bench.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -58,11 +58,17 @@ if want montecarlo; then
   step montecarlo
   # The evaluation (docs/evaluation.md): the held-out set is the headline, the development set
   # the generalisation gap beside it, each with the realistic observer and the oracle ablation.
-  for set in development evaluation; do
-    "$R" montecarlo "studies/evaluation/$set.yaml" --force --quiet --out "results/montecarlo/$set"
-    "$R" montecarlo "studies/evaluation/$set.yaml" --force --quiet --config studies/evaluation/oracle.yaml \
-        --out "results/montecarlo/$set-oracle"
-  done
+  # The committed sizes (first N runs of every group, results/montecarlo/README.md); the full
+  # sets (2040 and 1220 runs, ~35 and ~15 min per observer on 2 idle cores) without --runs.
+  mc() {  # set runs out [overlay]
+    "$R" montecarlo "studies/evaluation/$1.yaml" --runs "$2" --force --quiet --out "results/montecarlo/$3" \
+        ${4:+--config "$4"}
+  }
+  mc evaluation 20 evaluation
+  mc development 15 development
+  mc evaluation 8 evaluation-oracle studies/evaluation/oracle.yaml
+  mc development 8 development-oracle studies/evaluation/oracle.yaml
+  python3 scripts/evaluation_table.py --out results/montecarlo/evaluation_table.md
   rm -f results/montecarlo/*/study.sqlite*
 fi
 if want detectability; then

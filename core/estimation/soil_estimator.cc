@@ -24,7 +24,7 @@ bool SoilEstimatorParams::operator==(const SoilEstimatorParams& o) const {
   return time_constant_s == o.time_constant_s && slip_gate == o.slip_gate &&
          prior_peak_friction_sd == o.prior_peak_friction_sd &&
          prior_rolling_resistance_sd == o.prior_rolling_resistance_sd && equation_noise == o.equation_noise &&
-         speed_bandwidth_rad_s == o.speed_bandwidth_rad_s;
+         speed_bandwidth_rad_s == o.speed_bandwidth_rad_s && min_speed_m_s == o.min_speed_m_s;
 }
 
 const FieldTable<SoilEstimatorParams>& SoilEstimatorFields() {
@@ -51,6 +51,10 @@ const FieldTable<SoilEstimatorParams>& SoilEstimatorFields() {
                           "rad/s", Between(0, 1e6, true),
                           "bandwidth of the ground-speed filter (speed sensor corrected by the integrated "
                           "accelerometer) the slips are computed from"));
+    t.push_back(Number<P>("min_speed_m_s", [](auto& p) -> auto& { return p.min_speed_m_s; }, "m/s",
+                          Between(0, 100),
+                          "ground speed below which the soil estimate is held (no update, no forgetting): the "
+                          "start from rest and stops, where the wheel equations are not the steady ones"));
     return t;
   }();
   return table;
@@ -126,7 +130,8 @@ void SoilEstimator::Update(SoilEstimatorData& data, const SoilSample& sample) co
   }
 
   data.used_wheel = {-1, -1};
-  if (data.samples > 0) {
+  const bool moving = std::abs(data.speed_m_s) >= params_.min_speed_m_s;
+  if (data.samples > 0 && moving) {
     const double min_load = kMinLoadFraction * rover_.Weight_N() / kWheelCount;
     SoilEquation equations[2];
     int count = 0;

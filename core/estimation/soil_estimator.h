@@ -51,6 +51,15 @@
 // observer's nominal soil θ₀ with Λ = Λ₀, so the first turns move it quickly. θ is clipped to
 // [kMinPeakFriction, kMaxPeakFriction] × [0, kMaxRollingResistance] (a model the plant accepts).
 //
+// Low speed. Starting from rest (and stopping) the equations are not the steady ones the noise σ
+// describes: the slip s = (rω − v)/max(|rω|, |v|, ε) is regularised at near-zero speeds and swings
+// with the encoder and speed noise, tanh(rω/v_rr) crosses zero, and the J ω̇ term of the launch
+// (one encoder difference) dominates y. Fed to the estimator, the first samples of a start moved
+// μ̂ from 0.6 to 0.40 and Ĉ_rr from 0.05 to 0.18 within 0.2 s (serpentine, true μ = 0.5), and the
+// observer's soil jumped with them. So the estimator does nothing — no equation, no forgetting —
+// while the filtered ground speed |v̂| is below `min_speed_m_s` (default 0.05 m/s, a third of the
+// default cruise speed): it holds θ and Λ, and starts with the first interval above it.
+//
 // Model/Data: SoilEstimator is immutable (parameters and the observer's rover constants);
 // its per-run state is a SoilEstimatorData, updated at samples (discrete: the observer holds
 // the estimate over the sample interval, so CVODE's state and Jacobian are unchanged).
@@ -75,6 +84,7 @@ struct SoilEstimatorParams {
   double prior_rolling_resistance_sd = 0.05;  // σ_C of Λ₀
   double equation_noise = 0.01;            // σ of y (current and encoder noise: ≈ 0.008)
   double speed_bandwidth_rad_s = 4.0;      // ω_v of the ground-speed complementary filter
+  double min_speed_m_s = 0.05;             // v_min: no update while |v̂| < v_min (start, stops)
   // Throws std::invalid_argument naming "<name>.<field>" and its value.
   void Validate(const std::string& name = "observer.soil") const;
   bool operator==(const SoilEstimatorParams& o) const;

@@ -23,13 +23,12 @@ struct Calibrated {
 };
 
 // BEGIN CALIBRATION (scripts/calibration_defaults.py)
-// Not yet regenerated: the hand-set values of docs/model.md §7.4 and §7.7, terrain-blind, with
-// the CUSUM at its unfitted start point.
-constexpr Calibrated kHeading{0.017453292519943295, 0.3, 0.5, 1.0, 0.0, 0.0, 0.5, 5.0, 0.087266462599716474};
-constexpr Calibrated kVelocity{0.025, 0.3, 0.5, 1.0, 0.0, 0.0, 0.5, 5.0, 0.05};
-constexpr Calibrated kWheelSpeed{0.3, 0.3, 0.5, 1.0, 0.0, 0.0, 0.5, 5.0, 0.5};
-constexpr Calibrated kMotorCurrent{0.1, 0.3, 0.5, 1.0, 0.0, 0.0, 0.5, 5.0, 0.15};
-constexpr Calibrated kEffort{0.4, 0.3, 0.5, 1.0, 0.0, 0.0, 0.5, 5.0, 0.8};
+// From results/calibration/calibration.yaml: roverhm calibrate studies/evaluation/development.yaml --fit detector: 1220 runs (400 fault-free, 820 faulty).
+constexpr Calibrated kHeading{0.025299941240311943, 0.2, 0.5, 1.0, 5.548143263846957, 45.504271151663964, 0.5, 24.179750252800552, 0.2709962273733383};
+constexpr Calibrated kVelocity{0.05293495125091684, 0.0, 0.5, 0.5, 22.19257305538783, 22.752135575831982, 0.1, 30.478273597860074, 0.18232592556956215};
+constexpr Calibrated kWheelSpeed{0.11187914016514885, 0.0, 0.5, 1.0, 22.19257305538783, 22.752135575831982, 0.1, 52.994715492441685, 1.1865532600673006};
+constexpr Calibrated kMotorCurrent{0.06901309522853838, 0.0, 0.5, 1.0, 0.0, 45.504271151663964, 0.1, 34.06103755059729, 0.2912133258347217};
+constexpr Calibrated kEffort{0.2529194531739972, 0.0, 0.5, 0.5, 0.0, 91.00854230332793, 0.5, 28.20442783906182, 1.7777343639853271};
 // END CALIBRATION
 
 const Calibrated& Of(ResidualFamily f) {

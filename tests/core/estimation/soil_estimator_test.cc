@@ -221,6 +221,31 @@ TEST(SoilEstimator, OnAStraightLegOnlyTheRollingResistanceMoves) {
   EXPECT_NEAR(data.theta(1), 0.08, 1e-6);
 }
 
+TEST(SoilEstimator, HoldsItsEstimateBelowTheMinimumSpeedAndStartsAboveIt) {
+  // A run at 0.04 m/s, under the default v_min = 0.05 m/s, on a soil other than the nominal:
+  // nothing moves, not even the information (no forgetting). The same run at 0.1 m/s learns it.
+  SoilEstimatorParams p;
+  ConstructedRun run;
+  run.soil = {0.5, 0.08};
+  run.speed_m_s = 0.04;
+  const SoilEstimator est(p, run.rover, SoilContact{0.6, 0.05});
+  SoilEstimatorData data;
+  est.Initialise(data);
+  const Eigen::Matrix2d start = data.information;
+  double t = Drive(est, data, run, 0.0, 10.0, [](double) {});
+  EXPECT_EQ(data.friction_equations + data.resistance_equations, 0);
+  EXPECT_DOUBLE_EQ(data.theta(0), 0.6);
+  EXPECT_DOUBLE_EQ(data.theta(1), 0.05);
+  EXPECT_EQ(data.information, start);
+  run.speed_m_s = 0.1;
+  Drive(est, data, run, t, 5.0 * p.time_constant_s, [](double) {});
+  EXPECT_GT(data.friction_equations, 0);
+  // Exact equations once the speed filter has followed the step to 0.1 m/s (its lag biases the
+  // first slips; that bias is forgotten with τ): after 5τ the estimate is at the run's soil.
+  EXPECT_NEAR(data.theta(0), 0.5, 1e-3);
+  EXPECT_NEAR(data.theta(1), 0.08, 1e-3);
+}
+
 TEST(SoilEstimatorParams, ValidateNamesTheField) {
   SoilEstimatorParams p;
   p.time_constant_s = 0.0;

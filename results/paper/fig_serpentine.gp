@@ -42,21 +42,21 @@ set key on below center horizontal Left reverse noautotitle samplen 3 nobox noop
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
 set arrow 2 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+set arrow 3 from 14.7, graph 0 to 14.7, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
 plot 'results/paper/fig_serpentine.dat' index 4 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_serpentine.dat' index 5 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_serpentine.dat' index 6 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
      keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.00 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 5.00 s'
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 14.70 s'
 unset logscale
 unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.05]
-set ytics 0.005
-set format y '%.3f'
+set yrange [0:0.2]
+set ytics 0.02
+set format y '%.2f'
 set xrange [0:112.04]
 set xtics 10
 set format x '%.0f'
@@ -67,12 +67,11 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 40.74, graph 0 to 40.74, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 plot 'results/paper/fig_serpentine.dat' index 7 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_serpentine.dat' index 8 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_serpentine.dat' index 9 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 40.74 s', \
+     keyentry with lines linecolor bgnd title 'no adaptive alarm', \
      keyentry with lines linecolor bgnd title 'no static alarm'
 unset logscale
 unset label
@@ -101,8 +100,8 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:40]
-set ytics 5
+set yrange [0:124.21552074]
+set ytics 20
 set format y '%.0f'
 set xrange [0:130]
 set xtics 10
@@ -114,16 +113,16 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 5.56, graph 0 to 5.56, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 15, graph 0 to 15, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+set arrow 2 from 40.58, graph 0 to 40.58, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 3 from 40.72, graph 0 to 40.72, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
 plot 'results/paper/fig_serpentine.dat' index 13 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 180)', \
      'results/paper/fig_serpentine.dat' index 14 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
      'results/paper/fig_serpentine.dat' index 15 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
      'results/paper/fig_serpentine.dat' index 16 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_serpentine.dat' index 17 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.56 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 15.00 s'
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 40.58 s', \
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 40.72 s'
 unset logscale
 unset label
 unset arrow
@@ -142,14 +141,14 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 5.28, graph 0 to 5.28, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 40.38, graph 0 to 40.38, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+set arrow 2 from 40.52, graph 0 to 40.52, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 3 from 40.6, graph 0 to 40.6, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
 plot 'results/paper/fig_serpentine.dat' index 18 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_serpentine.dat' index 19 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_serpentine.dat' index 20 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.28 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 40.38 s'
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 40.52 s', \
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 40.60 s'
 unset multiplot
 set terminal svg size 1800,1000 noenhanced dynamic font 'Sans,10'
 set output 'results/paper/fig_serpentine.svg'
@@ -194,21 +193,21 @@ set key on below center horizontal Left reverse noautotitle samplen 3 nobox noop
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
 set arrow 2 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+set arrow 3 from 14.7, graph 0 to 14.7, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
 plot 'results/paper/fig_serpentine.dat' index 4 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_serpentine.dat' index 5 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_serpentine.dat' index 6 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
      keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.00 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 5.00 s'
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 14.70 s'
 unset logscale
 unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.05]
-set ytics 0.005
-set format y '%.3f'
+set yrange [0:0.2]
+set ytics 0.02
+set format y '%.2f'
 set xrange [0:112.04]
 set xtics 10
 set format x '%.0f'
@@ -219,12 +218,11 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 40.74, graph 0 to 40.74, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 plot 'results/paper/fig_serpentine.dat' index 7 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_serpentine.dat' index 8 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_serpentine.dat' index 9 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 40.74 s', \
+     keyentry with lines linecolor bgnd title 'no adaptive alarm', \
      keyentry with lines linecolor bgnd title 'no static alarm'
 unset logscale
 unset label
@@ -253,8 +251,8 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:40]
-set ytics 5
+set yrange [0:124.21552074]
+set ytics 20
 set format y '%.0f'
 set xrange [0:130]
 set xtics 10
@@ -266,16 +264,16 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 5.56, graph 0 to 5.56, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 15, graph 0 to 15, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+set arrow 2 from 40.58, graph 0 to 40.58, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 3 from 40.72, graph 0 to 40.72, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
 plot 'results/paper/fig_serpentine.dat' index 13 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R| (clipped; peak 180)', \
      'results/paper/fig_serpentine.dat' index 14 using 1:2 with lines linewidth 4 linecolor rgb '#1f77b4' notitle, \
      'results/paper/fig_serpentine.dat' index 15 using 1:2 with points pointtype 9 pointsize 1.4 linecolor rgb '#1f77b4' notitle, \
      'results/paper/fig_serpentine.dat' index 16 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_serpentine.dat' index 17 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.56 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 15.00 s'
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 40.58 s', \
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 40.72 s'
 unset logscale
 unset label
 unset arrow
@@ -294,13 +292,13 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 5.28, graph 0 to 5.28, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 40.38, graph 0 to 40.38, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+set arrow 2 from 40.52, graph 0 to 40.52, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 3 from 40.6, graph 0 to 40.6, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
 plot 'results/paper/fig_serpentine.dat' index 18 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_serpentine.dat' index 19 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_serpentine.dat' index 20 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.28 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 40.38 s'
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 40.52 s', \
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 40.60 s'
 unset multiplot
 unset output

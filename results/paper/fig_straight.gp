@@ -42,21 +42,21 @@ set key on below center horizontal Left reverse noautotitle samplen 3 nobox noop
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
 set arrow 2 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+set arrow 3 from 41.24, graph 0 to 41.24, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
 plot 'results/paper/fig_straight.dat' index 4 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_straight.dat' index 5 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_straight.dat' index 6 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
      keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.00 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 5.00 s'
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 41.24 s'
 unset logscale
 unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.05]
-set ytics 0.005
-set format y '%.3f'
+set yrange [0:0.2]
+set ytics 0.02
+set format y '%.2f'
 set xrange [0:50.06]
 set xtics 5
 set format x '%.0f'
@@ -100,9 +100,9 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:5]
-set ytics 0.5
-set format y '%.1f'
+set yrange [0:16]
+set ytics 2
+set format y '%.0f'
 set xrange [0:49.24]
 set xtics 5
 set format x '%.0f'
@@ -113,21 +113,21 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 5.56, graph 0 to 5.56, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 2 from 9.36, graph 0 to 9.36, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 plot 'results/paper/fig_straight.dat' index 13 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_straight.dat' index 14 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_straight.dat' index 15 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.56 s', \
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 9.36 s', \
      keyentry with lines linecolor bgnd title 'no static alarm'
 unset logscale
 unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.05]
-set ytics 0.005
-set format y '%.3f'
+set yrange [0:0.2]
+set ytics 0.02
+set format y '%.2f'
 set xrange [0:49.24]
 set xtics 5
 set format x '%.0f'
@@ -138,12 +138,11 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 5.28, graph 0 to 5.28, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 plot 'results/paper/fig_straight.dat' index 16 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_straight.dat' index 17 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_straight.dat' index 18 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.28 s', \
+     keyentry with lines linecolor bgnd title 'no adaptive alarm', \
      keyentry with lines linecolor bgnd title 'no static alarm'
 unset multiplot
 set terminal svg size 1800,1000 noenhanced dynamic font 'Sans,10'
@@ -189,21 +188,21 @@ set key on below center horizontal Left reverse noautotitle samplen 3 nobox noop
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
 set arrow 2 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
-set arrow 3 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
+set arrow 3 from 41.24, graph 0 to 41.24, graph 1 nohead front linecolor rgb '#555555' dashtype 4 linewidth 1.5
 plot 'results/paper/fig_straight.dat' index 4 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_straight.dat' index 5 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_straight.dat' index 6 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
      keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.00 s', \
-     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 5.00 s'
+     keyentry with lines linecolor rgb '#555555' dashtype 4 linewidth 1.5 title 'first static alarm 41.24 s'
 unset logscale
 unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.05]
-set ytics 0.005
-set format y '%.3f'
+set yrange [0:0.2]
+set ytics 0.02
+set format y '%.2f'
 set xrange [0:50.06]
 set xtics 5
 set format x '%.0f'
@@ -247,9 +246,9 @@ unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:5]
-set ytics 0.5
-set format y '%.1f'
+set yrange [0:16]
+set ytics 2
+set format y '%.0f'
 set xrange [0:49.24]
 set xtics 5
 set format x '%.0f'
@@ -260,21 +259,21 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 5.56, graph 0 to 5.56, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
+set arrow 2 from 9.36, graph 0 to 9.36, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 plot 'results/paper/fig_straight.dat' index 13 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_straight.dat' index 14 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_straight.dat' index 15 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.56 s', \
+     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 9.36 s', \
      keyentry with lines linecolor bgnd title 'no static alarm'
 unset logscale
 unset label
 unset arrow
 set xrange [*:*]
 set yrange [*:*]
-set yrange [0:0.05]
-set ytics 0.005
-set format y '%.3f'
+set yrange [0:0.2]
+set ytics 0.02
+set format y '%.2f'
 set xrange [0:49.24]
 set xtics 5
 set format x '%.0f'
@@ -285,12 +284,11 @@ set grid
 set key on below center horizontal Left reverse noautotitle samplen 3 nobox noopaque height 1
 set size noratio
 set arrow 1 from 5, graph 0 to 5, graph 1 nohead front linecolor rgb '#000000' dashtype 2 linewidth 1.5
-set arrow 2 from 5.28, graph 0 to 5.28, graph 1 nohead front linecolor rgb '#d62728' dashtype 3 linewidth 1.5
 plot 'results/paper/fig_straight.dat' index 16 using 1:2 with lines linecolor rgb '#1f77b4' dashtype 1 title '|R|', \
      'results/paper/fig_straight.dat' index 17 using 1:2 with lines linecolor rgb '#d62728' dashtype 1 title 'adaptive threshold', \
      'results/paper/fig_straight.dat' index 18 using 1:2 with lines linecolor rgb '#7f7f7f' dashtype 2 title 'static threshold', \
      keyentry with lines linecolor rgb '#000000' dashtype 2 linewidth 1.5 title 'fault onset 5.00 s', \
-     keyentry with lines linecolor rgb '#d62728' dashtype 3 linewidth 1.5 title 'first adaptive alarm 5.28 s', \
+     keyentry with lines linecolor bgnd title 'no adaptive alarm', \
      keyentry with lines linecolor bgnd title 'no static alarm'
 unset multiplot
 unset output

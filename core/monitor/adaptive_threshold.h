@@ -120,8 +120,9 @@ struct ThresholdParams {
   void Validate(const std::string& name) const;
   bool operator==(const ThresholdParams& o) const;
 
-  // Defaults (docs/model.md §7): U = the command of the residual's quantity, with c and κ from
-  // the project's calibrate/tune runs on the paper study (results/calibration, results/tuning).
+  // Defaults (docs/model.md §7): U = the command of the residual's quantity; c, κ, the cut-offs,
+  // the terrain gains, the CUSUM and the static levels are the development-set calibration
+  // (core/monitor/calibrated_defaults.cc, results/calibration).
   // Heading: U = commanded heading, unwrap_angle on, demand_gain 0.25 (docs/model.md §7.2).
   static ThresholdParams HeadingDefaults();
   // Velocity: U = the guidance speed reference.

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/guidance/angles.h"
+
 namespace roverhm {
 
 const char* ToString(Detector d) {
@@ -117,6 +119,11 @@ HealthMonitorParams MonitorPreset(const std::string& name) {
     throw std::invalid_argument("preset: unknown preset '" + name + "' (allowed: default|paper)");
   p.heading_threshold = ThresholdParams::PaperFigureHeading();
   p.velocity_threshold = ThresholdParams::PaperFigureVelocity();
+  // The paper draws its static threshold "for comparison" without a value; the preset keeps the
+  // interpretation of docs/model.md §7.7 (5°, half the gyro-offset test case; 0.05 m/s, 20 % of
+  // the cruise speed), not the built-in calibrated levels.
+  p.heading_static.level = DegToRad(5.0);
+  p.velocity_static.level = 0.05;
   p.actuator_residuals = false;
   p.vitals = VitalParams::Paper();  // the raw vitals with the paper's σ, k, x0
   return p;

@@ -176,11 +176,10 @@ TEST(StaticThreshold, StrictlyGreater) {
 }
 
 TEST(ThresholdParams, ValidateNamesTheField) {
-  // Defaults (docs/model.md §7): command input, c_ψ = 1°, κ = 0.3; the paper figure's
+  // Defaults (docs/model.md §7): command input, with c and κ from the committed calibration
+  // (their values: tests/studies/calibrate/committed_calibration_test.cc); the paper figure's
   // wiring keeps the residual input, κ = 1 and the original c_ψ = 2°, c_V = 0.02 m/s.
   ThresholdParams p = ThresholdParams::HeadingDefaults();
-  EXPECT_NEAR(p.c, 1.0 * M_PI / 180.0, 1e-15);
-  EXPECT_EQ(p.kappa, 0.3);
   EXPECT_EQ(p.input, ThresholdInput::kCommand);
   EXPECT_TRUE(p.unwrap_angle);
   EXPECT_FALSE(ThresholdParams::VelocityDefaults().unwrap_angle);

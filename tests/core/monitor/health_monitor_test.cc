@@ -137,8 +137,9 @@ TEST(HealthMonitor, DetectorChoosesWhichTestAlarms) {
 }
 
 TEST(HealthMonitor, SteadyStateInitialisationHasNoTransient) {
-  // ΔR_tol,0 = c + κ H_0 |R_0| for both the default (command input: c = 1°, κ = 0.3) and the
-  // paper preset (residual input: c = 2°, κ = 1), and every filter at rest.
+  // ΔR_tol,0 = c + κ H_0 |R_0| for both the default (command input, the calibrated c and κ) and
+  // the paper preset (residual input: c = 2°, κ = 1), and every filter at rest (the nominal
+  // inputs carry no map slope or roughness: terrain factor 1).
   for (const char* preset : {"default", "paper"}) {
     const HealthMonitorParams p = MonitorPreset(preset);
     const HealthMonitor m{p};
@@ -149,8 +150,8 @@ TEST(HealthMonitor, SteadyStateInitialisationHasNoTransient) {
     const MonitorSample s = m.OnSample(data, 0, 0.0, x, in0);
     EXPECT_NEAR(s.health_filtered, s.health_raw, kTight) << preset;
     EXPECT_NEAR(s.heading.adaptive.th_d, 0.0, kTight) << preset;
-    const double c = std::string(preset) == "paper" ? DegToRad(2.0) : DegToRad(1.0);
-    const double kappa = std::string(preset) == "paper" ? 1.0 : 0.3;
+    const double c = std::string(preset) == "paper" ? DegToRad(2.0) : p.heading_threshold.c;
+    const double kappa = std::string(preset) == "paper" ? 1.0 : p.heading_threshold.kappa;
     EXPECT_NEAR(s.heading.adaptive.tolerance, c + kappa * s.health_filtered * 0.001, kTight) << preset;
     EXPECT_FALSE(s.heading.adaptive.alarm) << preset;
     EXPECT_FALSE(s.velocity.adaptive.alarm) << preset;
@@ -177,6 +178,7 @@ TEST(HealthMonitor, HeadingStepRaisesAlarmAndHealthFilterLags) {
   raw.vitals = VitalParams::Paper();  // the raw-signal form this test was written for
   raw.vitals.accel_smoothing_s = raw.vitals.distance_rate_smoothing_s = 0.0;
   raw.vitals.heading_rate_smoothing_s = raw.vitals.voltage_rate_smoothing_s = 0.0;
+  raw.heading_static.level = DegToRad(5.0);  // the paper preset's static level (§7.7), under the 10° step
   const HealthMonitor m{raw};
   HealthMonitorData data;
   const double T = 0.02;

@@ -13,11 +13,26 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(ROVERHM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ROVERHM_UNITY_TESTS "Compile the GoogleTest files eight to a translation unit (tests/CMakeLists.txt)" ON)
 option(ROVERHM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(ROVERHM_WERROR "Treat compiler warnings as errors" ON)
 option(ROVERHM_FUZZ "Build the libFuzzer targets tests/fuzz/*_fuzzer.cc (clang only)" OFF)
 option(ROVERHM_ROSBAG "Read ROS 1 bags in monitor and identify (Debian librosbag-storage-dev and the message packages; without them the build configures and the reader is unavailable)" ON)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+# Link with lld where the compiler can use it (Debian package lld, in scripts/install_deps.sh):
+# every test executable links the whole static stack, and GNU ld spends most of a link reading
+# it. Without lld the default linker is used; the objects and results are the same.
+option(ROVERHM_LLD "Link with lld (-fuse-ld=lld) when the compiler accepts it" ON)
+if(ROVERHM_LLD)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=lld ROVERHM_HAVE_LLD)
+  if(ROVERHM_HAVE_LLD)
+    add_link_options(-fuse-ld=lld)
+  else()
+    message(STATUS "roverhm: lld not found, linking with the default linker")
+  endif()
+endif()
 
 if(ROVERHM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -4,6 +4,7 @@
 set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config git
+  lld                      # faster links of the test executables (optional: CMake falls back)
   libsundials-dev          # CVODE (BDF + Newton), dense/band/KLU linear solvers
   libeigen3-dev            # dense linear algebra in the physics kernels
   libceres-dev             # calibration fits

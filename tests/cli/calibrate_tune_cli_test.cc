@@ -20,6 +20,7 @@
 #include "mission/run_config.h"
 #include "studies/io/exit_codes.h"
 #include "tests/cli/provenance_expect.h"
+#include "tests/cli/roverhm_path.h"
 
 namespace roverhm {
 namespace {
@@ -27,11 +28,11 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const std::string kRoverhm = std::string(ROVERHM_BINARY_DIR) + "/roverhm";
+using cli_test::kRoverhm;
 
 // 8 s missions, 4 fault-free and 8 faulty runs (gyro offsets are detected at once, motor
 // failures rarely): enough samples for every fit, small enough for CI (~15 s on 2 cores).
-const char* kStudy = R"(seed: 3
+const char* kCalibrationStudy = R"(seed: 3
 config:
   mission: {duration_s: 8}
 vary:
@@ -74,7 +75,7 @@ TEST(CalibrateTuneCli, CalibrationAndTuningFilesAreWrittenAndAccepted) {
   fs::remove_all(d);
   fs::create_directories(d);
   const std::string study = (d / "study.yaml").string();
-  std::ofstream(study) << kStudy;
+  std::ofstream(study) << kCalibrationStudy;
   const std::string cal = (d / "calibration.yaml").string(), tuned = (d / "tuned.yaml").string();
   ASSERT_EQ(RunRoverhm("calibrate " + study + " --out " + cal + " --report " + (d / "cal").string() +
                 " --bootstrap 20 --quiet"), 0);
@@ -173,7 +174,7 @@ TEST(CalibrateTuneCli, UnattainableAlphaIsRefusedBeforeSimulating) {
   fs::remove_all(d);
   fs::create_directories(d);
   const std::string study = (d / "study.yaml").string();
-  std::ofstream(study) << kStudy;
+  std::ofstream(study) << kCalibrationStudy;
   std::string out;
   EXPECT_NE(RunRoverhm("tune " + study + " --alpha 0.05 --out " + (d / "t.yaml").string() + " --report " +
                            (d / "t").string(),
@@ -200,7 +201,7 @@ TEST(CalibrateTuneCli, BadInputIsRejectedWithAMessage) {
   EXPECT_THAT(msg, HasSubstr("bad bounds"));
   // An unknown algorithm is rejected before any run is simulated, listing the valid ones.
   const std::string good = (d / "good.yaml").string();
-  std::ofstream(good) << kStudy;
+  std::ofstream(good) << kCalibrationStudy;
   std::system((kRoverhm + " tune " + good + " --algorithm SIMPLEX --out " + (d / "t.yaml").string() +
                " --report " + (d / "t").string() + " 2> " + err).c_str());
   std::ifstream in2(err);

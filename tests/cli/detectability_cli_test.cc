@@ -16,6 +16,7 @@
 
 #include "studies/io/exit_codes.h"
 #include "tests/cli/provenance_expect.h"
+#include "tests/cli/roverhm_path.h"
 #include "tests/scratch_dir.h"
 
 namespace roverhm {
@@ -23,11 +24,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kRoverhm = std::string(ROVERHM_BINARY_DIR) + "/roverhm";
+using cli_test::kRoverhm;
 
 // One setting, one fault with a magnitude and motor failure; --quick: 1 run per evaluation
 // and 1 bisection step, so a handful of 4.2 s missions.
-const char* kStudy = R"(seed: 11
+const char* kDetectabilityStudy = R"(seed: 11
 runs: 3
 quick_runs: 1
 quick_bisection_steps: 1
@@ -40,13 +41,13 @@ faults:
   - {type: motor-failure, wheel: rear-right}
 )";
 
-struct Outcome {
+struct DetectabilityOutcome {
   int code = -1;
   std::string out;  // stdout and stderr
 };
 
-Outcome Roverhm(const std::string& args) {
-  Outcome o;
+DetectabilityOutcome Roverhm(const std::string& args) {
+  DetectabilityOutcome o;
   FILE* pipe = ::popen((kRoverhm + " " + args + " 2>&1").c_str(), "r");
   if (!pipe) return o;
   char buffer[4096];
@@ -74,10 +75,10 @@ class DetectabilityCli : public ScratchDirTest {
 
 TEST_F(DetectabilityCli, QuickRunWritesTheMapRefusesOverwriteAndResumes) {
   const std::string study = Path("tiny.yaml");
-  std::ofstream(study) << kStudy;
+  std::ofstream(study) << kDetectabilityStudy;
   const std::string out = Path("map");
   const std::string args = "detectability " + study + " --quick --threads 2 --out " + out;
-  const Outcome first = Roverhm(args);
+  const DetectabilityOutcome first = Roverhm(args);
   ASSERT_EQ(first.code, kExitDone) << first.out;
   for (const char* f : {"study.sqlite", "summary.md", "summary.csv", "summary.json", "map_gyro-offset.gp",
                         "map_gyro-offset.dat", "map_motor-failure.gp"})
@@ -95,28 +96,28 @@ TEST_F(DetectabilityCli, QuickRunWritesTheMapRefusesOverwriteAndResumes) {
   // 2 faults x 1 setting x 2 families x 2 windows rows + the header.
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 9);
 
-  const Outcome refused = Roverhm(args);
+  const DetectabilityOutcome refused = Roverhm(args);
   EXPECT_EQ(refused.code, kExitRefused) << refused.out;
   EXPECT_NE(refused.out.find("already holds a study"), std::string::npos) << refused.out;
 
-  const Outcome resumed = Roverhm(args + " --resume --quiet");
+  const DetectabilityOutcome resumed = Roverhm(args + " --resume --quiet");
   ASSERT_EQ(resumed.code, kExitDone) << resumed.out;
   EXPECT_EQ(resumed.out.find("runs in "), std::string::npos) << "a complete store re-ran runs:\n" << resumed.out;
   EXPECT_EQ(Read(fs::path(out) / "summary.csv"), csv);
 
-  const Outcome both = Roverhm(args + " --resume --force");
+  const DetectabilityOutcome both = Roverhm(args + " --resume --force");
   EXPECT_EQ(both.code, kExitBadInput) << both.out;
-  const Outcome report = Roverhm(args + " --report-only --quiet");
+  const DetectabilityOutcome report = Roverhm(args + " --report-only --quiet");
   EXPECT_EQ(report.code, kExitDone) << report.out;
   EXPECT_EQ(Read(fs::path(out) / "summary.csv"), csv);
 }
 
 TEST_F(DetectabilityCli, BadStudyIsBadInputNamingFileAndKey) {
   const std::string study = Path("bad.yaml");
-  std::string text = kStudy;
+  std::string text = kDetectabilityStudy;
   text.replace(text.find("[0.5, 30]"), 9, "[30, 0.5]");
   std::ofstream(study) << text;
-  const Outcome o = Roverhm("detectability " + study + " --quick --out " + Path("never"));
+  const DetectabilityOutcome o = Roverhm("detectability " + study + " --quick --out " + Path("never"));
   EXPECT_EQ(o.code, kExitBadInput) << o.out;
   EXPECT_NE(o.out.find("bad.yaml:"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("faults[0].bracket"), std::string::npos) << o.out;

@@ -28,10 +28,12 @@
 #include <nlohmann/json.hpp>
 
 #include "core/sim/time_series.h"
-#include "tests/cli/provenance_expect.h"
-#include "tests/scratch_dir.h"
 #include "studies/io/directory_lock.h"
 #include "studies/io/exit_codes.h"
+#include "tests/cli/provenance_expect.h"
+#include "tests/cli/roverhm_path.h"
+#include "tests/read_text.h"
+#include "tests/scratch_dir.h"
 
 namespace roverhm {
 namespace {
@@ -40,19 +42,12 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-const std::string kRoverhm = std::string(ROVERHM_BINARY_DIR) + "/roverhm";
+using cli_test::kRoverhm;
 
 struct Outcome {
   int code = -1;
   std::string out, err;
 };
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 class HardeningCli : public ScratchDirTest {
  protected:
@@ -70,8 +65,8 @@ class HardeningCli : public ScratchDirTest {
     const int rc = std::system((kRoverhm + " " + args + " > " + o + " 2> " + e).c_str());
     Outcome r;
     r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = Slurp(o);
-    r.err = Slurp(e);
+    r.out = ReadText(o);
+    r.err = ReadText(e);
     return r;
   }
 
@@ -128,7 +123,7 @@ TEST_F(HardeningCli, ExistingOutputIsThreeAndLockedOutputNamesTheHolder) {
 }
 
 // 6 runs of 10 s missions (~2 s of work): long enough for a second process to meet the lock.
-const char* kStudy = R"(seed: 5
+const char* kHardeningStudy = R"(seed: 5
 config:
   mission: {duration_s: 10}
 groups:
@@ -136,7 +131,7 @@ groups:
 )";
 
 TEST_F(HardeningCli, SecondMonteCarloWriterRefusesWhileTheFirstRuns) {
-  const std::string study = Write("study.yaml", kStudy), out = Path("mc");
+  const std::string study = Write("study.yaml", kHardeningStudy), out = Path("mc");
   const pid_t first = fork();
   if (first == 0) {
     execl(kRoverhm.c_str(), kRoverhm.c_str(), "montecarlo", study.c_str(), "--out", out.c_str(),
@@ -170,7 +165,7 @@ TEST_F(HardeningCli, MonteCarloProtectsDirectoriesAndStudies) {
   EXPECT_EQ(refused.code, kExitRefused);
   EXPECT_THAT(refused.err, HasSubstr("holds no study"));
   EXPECT_FALSE(fs::exists(foreign + "/study.sqlite"));
-  EXPECT_EQ(Slurp(foreign + "/notes.txt"), "mine\n");
+  EXPECT_EQ(ReadText(foreign + "/notes.txt"), "mine\n");
   // --resume with --force is a contradiction.
   const Outcome both = Roverhm("montecarlo " + study + " --out " + Path("mc") + " --resume --force --quiet");
   EXPECT_EQ(both.code, kExitBadInput);
@@ -322,8 +317,8 @@ TEST_F(HardeningCli, IdentifyNamesTheColumnAndCause) {
   EXPECT_EQ(bound.code, kExitWorkFailed) << bound.err;
   EXPECT_THAT(bound.err, HasSubstr("every fitted factor ended at a bound"));
   EXPECT_TRUE(fs::exists(Path("idrep") + "/summary.json")) << "the report is written all the same";
-  EXPECT_THAT(Slurp(Path("idrep") + "/summary.json"), HasSubstr("\"identified\": false"));
-  ExpectProvenance(nlohmann::json::parse(Slurp(Path("idrep") + "/summary.json"))["provenance"], "identify",
+  EXPECT_THAT(ReadText(Path("idrep") + "/summary.json"), HasSubstr("\"identified\": false"));
+  ExpectProvenance(nlohmann::json::parse(ReadText(Path("idrep") + "/summary.json"))["provenance"], "identify",
                    {{"log", log}, {"file", "wrong.yaml"}, {"flags", "--fit mass,resistance --lower 0.8"}},
                    "identify summary.json");
 }
@@ -333,7 +328,7 @@ const char* kLogRun = "mission: {kind: straight, duration_s: 4}\nfaults:\n  - {t
 
 // The lines of `path`, and a copy of them with every data row passed through `edit(row
 // number from 0, fields)` (a false return drops the row), written to `name`.
-std::vector<std::string> Lines(const std::string& path) {
+std::vector<std::string> FileLines(const std::string& path) {
   std::vector<std::string> lines;
   std::ifstream in(path);
   for (std::string l; std::getline(in, l);) lines.push_back(l);
@@ -352,7 +347,7 @@ class UntidyLogCli : public HardeningCli {
     HardeningCli::SetUp();
     cfg_ = Write("rover.yaml", RunYaml());
     ASSERT_EQ(Roverhm("run " + cfg_ + " --out " + Path("run") + " --quiet").code, kExitDone);
-    lines_ = Lines(Path("run") + "/timeseries.csv");
+    lines_ = FileLines(Path("run") + "/timeseries.csv");
     ASSERT_GT(lines_.size(), 150u);
     const std::vector<std::string> header = Fields(lines_[0]);
     for (size_t i = 0; i < header.size(); ++i) column_[header[i].substr(0, header[i].find(" ["))] = i;
@@ -425,7 +420,7 @@ TEST_F(UntidyLogCli, JitterDropsGapsAndAnEpochClockAreAccepted) {
                                                    "{type: motor-degradation, wheel: middle-left, magnitude: 0.6, onset_s: 1700000002}\n");
   const Outcome o = Monitor(log, at_epoch, "m");
   ASSERT_EQ(o.code, kExitDone) << o.err;
-  const nlohmann::json j = nlohmann::json::parse(Slurp(Path("m") + "/summary.json"));
+  const nlohmann::json j = nlohmann::json::parse(ReadText(Path("m") + "/summary.json"));
   EXPECT_DOUBLE_EQ(j["log"]["t0_s"].get<double>(), epoch);
   EXPECT_DOUBLE_EQ(j["log"]["period_s"].get<double>(), 0.02);
   ASSERT_EQ(j["log"]["gaps"].size(), 1u);
@@ -464,7 +459,7 @@ class GapLogCli : public UntidyLogCli {
     const Outcome o = Monitor(log, cfg, out);
     EXPECT_EQ(o.code, kExitDone) << o.err;
     last_out_ = o.out;
-    return nlohmann::json::parse(Slurp(Path(out) + "/summary.json"));
+    return nlohmann::json::parse(ReadText(Path(out) + "/summary.json"));
   }
   double switch_t_ = -1;
   mutable std::string last_out_;
@@ -606,12 +601,12 @@ TEST_F(HardeningCli, SixtyFourBitSeedsSurviveEveryOutput) {
   const std::string max = "18446744073709551615";
   const std::string cfg = Write("c.yaml", "seed: " + max + "\nmission: {duration_s: 1}\n");
   ASSERT_EQ(Roverhm("run " + cfg + " --out " + Path("r") + " --quiet").code, kExitDone);
-  const nlohmann::json j = nlohmann::json::parse(Slurp(Path("r") + "/summary.json"));
+  const nlohmann::json j = nlohmann::json::parse(ReadText(Path("r") + "/summary.json"));
   ASSERT_TRUE(j["config"]["seed"].is_number_unsigned()) << j["config"]["seed"];
   EXPECT_EQ(j["config"]["seed"].get<uint64_t>(), 18446744073709551615ull);
   const std::string study = Write("s.yaml", "seed: " + max + "\nconfig: {mission: {duration_s: 1}}\ngroups:\n  - {name: a, runs: 1}\n");
   ASSERT_EQ(Roverhm("montecarlo " + study + " --out " + Path("mc") + " --quiet").code, kExitDone);
-  const std::vector<std::string> csv = Lines(Path("mc") + "/runs.csv");
+  const std::vector<std::string> csv = FileLines(Path("mc") + "/runs.csv");
   ASSERT_GE(csv.size(), 2u);
   EXPECT_THAT(csv[1], HasSubstr("," + max + ","));
   const Outcome replay = Roverhm("montecarlo " + study + " --config-of 0");
@@ -639,14 +634,14 @@ TEST_F(HardeningCli, ReportsAreWrittenOrTheCommandFails) {
   const int rc = std::system(("trap '' XFSZ; ulimit -f 8; " + kRoverhm + " run " + cfg + " --out " + Path("full") +
                               " --quiet > " + Path("o.txt") + " 2> " + Path("e.txt")).c_str());
   ASSERT_TRUE(WIFEXITED(rc));
-  EXPECT_EQ(WEXITSTATUS(rc), kExitWorkFailed) << Slurp(Path("e.txt"));
-  EXPECT_THAT(Slurp(Path("e.txt")), HasSubstr("cannot write"));
+  EXPECT_EQ(WEXITSTATUS(rc), kExitWorkFailed) << ReadText(Path("e.txt"));
+  EXPECT_THAT(ReadText(Path("e.txt")), HasSubstr("cannot write"));
   // --report-only on a study with fewer stored runs than it plans says so in the headline.
   const std::string study = Write("s.yaml", "seed: 1\nconfig: {mission: {duration_s: 1}}\ngroups:\n  - {name: a, runs: 2}\n");
   ASSERT_EQ(Roverhm("montecarlo " + study + " --runs 1 --out " + Path("mc") + " --quiet").code, kExitDone);
   const Outcome report = Roverhm("montecarlo " + study + " --report-only --out " + Path("mc") + " --quiet");
   EXPECT_EQ(report.code, kExitDone) << report.err;
-  EXPECT_THAT(Slurp(Path("mc") + "/summary.md"), HasSubstr("**Incomplete: 1 of 2 planned runs are stored**"));
+  EXPECT_THAT(ReadText(Path("mc") + "/summary.md"), HasSubstr("**Incomplete: 1 of 2 planned runs are stored**"));
   EXPECT_THAT(report.err, HasSubstr("incomplete"));
 }
 

@@ -19,10 +19,12 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli/roverhm_path.h"
+
 namespace roverhm {
 namespace {
 
-const std::string kRoverhm = std::string(ROVERHM_BINARY_DIR) + "/roverhm";
+using cli_test::kRoverhm;
 const std::string kReadme = std::string(ROVERHM_SOURCE_DIR) + "/README.md";
 
 std::string ReadFile(const std::string& path) {
@@ -45,7 +47,7 @@ std::string Capture(const std::string& command) {
   return out;
 }
 
-std::vector<std::string> Lines(const std::string& text) {
+std::vector<std::string> TextLines(const std::string& text) {
   std::vector<std::string> lines;
   std::stringstream ss(text);
   for (std::string line; std::getline(ss, line);) lines.push_back(line);
@@ -57,7 +59,7 @@ std::vector<std::string> Subcommands() {
   std::vector<std::string> names;
   bool in_list = false;
   static const std::regex kEntry(R"(^  ([a-z][a-z0-9-]*)\s)");
-  for (const std::string& line : Lines(Capture(kRoverhm + " --help"))) {
+  for (const std::string& line : TextLines(Capture(kRoverhm + " --help"))) {
     if (line.rfind("Subcommands:", 0) == 0) {
       in_list = true;
       continue;
@@ -74,7 +76,7 @@ std::set<std::string> HelpFlags(const std::string& sub) {
   std::set<std::string> flags;
   static const std::regex kOption(R"(^\s+(-[^\s]+))");
   static const std::regex kLong(R"(--[a-z][a-z0-9-]*)");
-  for (const std::string& line : Lines(Capture(kRoverhm + " " + sub + " --help"))) {
+  for (const std::string& line : TextLines(Capture(kRoverhm + " " + sub + " --help"))) {
     std::smatch m;
     if (!std::regex_search(line, m, kOption)) continue;
     const std::string column = m[1];
@@ -171,7 +173,7 @@ TEST(HelpReadme, EveryHelpOptionIsInTheReadmeAndEveryReadmeFlagInTheHelp) {
   for (const std::string& sub : subs) help[sub] = HelpFlags(sub);
   std::map<std::string, std::string> bullets;
   std::vector<std::string> problems;
-  const auto attributions = ReadmeAttributions(Lines(ReadFile(kReadme)), known, bullets, problems);
+  const auto attributions = ReadmeAttributions(TextLines(ReadFile(kReadme)), known, bullets, problems);
   for (const std::string& sub : subs) {
     if (!bullets.count(sub)) {
       problems.push_back("README.md \"## The command line\" has no option bullet \"* `" + sub +

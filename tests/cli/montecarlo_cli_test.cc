@@ -18,16 +18,17 @@
 #include "studies/montecarlo/result_store.h"
 #include "studies/montecarlo/study_runner.h"
 #include "studies/montecarlo/study_spec.h"
+#include "tests/cli/roverhm_path.h"
 
 namespace roverhm {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kRoverhm = std::string(ROVERHM_BINARY_DIR) + "/roverhm";
+using cli_test::kRoverhm;
 
 // 8 runs of 10 s missions: long enough (≈0.3 s per run) to kill the process between runs.
-const char* kStudy = R"(seed: 5
+const char* kMonteCarloStudy = R"(seed: 5
 config:
   mission: {duration_s: 10}
 vary:
@@ -51,7 +52,7 @@ fs::path TempDir(const std::string& name) {
 
 fs::path WriteStudy(const fs::path& dir) {
   const fs::path p = dir / "study.yaml";
-  std::ofstream(p) << kStudy;
+  std::ofstream(p) << kMonteCarloStudy;
   return p;
 }
 

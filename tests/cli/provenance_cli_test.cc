@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/cli/provenance_expect.h"
+#include "tests/cli/roverhm_path.h"
 #include "tests/scratch_dir.h"
 
 namespace roverhm {
@@ -29,7 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const std::string kRoverhm = std::string(ROVERHM_BINARY_DIR) + "/roverhm";
+using cli_test::kRoverhm;
 
 class ProvenanceCli : public ScratchDirTest {
  protected:

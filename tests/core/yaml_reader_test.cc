@@ -7,18 +7,10 @@
 #include <limits>
 
 #include "core/config/number_text.h"
+#include "tests/config_error_of.h"
 
 namespace roverhm {
 namespace {
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(YamlMap, ReadsValuesAndChecksRanges) {
   YamlMap m = YamlMap::LoadString("a: 1.5\nsub:\n  n: 3\n  name: x\n", "cfg.yaml");
@@ -34,7 +26,7 @@ TEST(YamlMap, ReadsValuesAndChecksRanges) {
   EXPECT_EQ(name, "x");
   sub.Finish();
   m.Finish();
-  const std::string e = ErrorOf([&] {
+  const std::string e = ConfigErrorOf([&] {
     YamlMap q = YamlMap::LoadString("a: 1.5\nsub:\n  n: 9\n", "cfg.yaml");
     int v = 0;
     q.Child("sub").Read("n", v, 1, 5);
@@ -45,7 +37,7 @@ TEST(YamlMap, ReadsValuesAndChecksRanges) {
 }
 
 TEST(YamlMap, UnknownKeyListsValidOnes) {
-  const std::string e = ErrorOf([] {
+  const std::string e = ConfigErrorOf([] {
     YamlMap m = YamlMap::LoadString("alpha: 1\nbetta: 2\n", "s.yaml");
     double a = 0, b = 0;
     m.Read("alpha", a);
@@ -58,13 +50,13 @@ TEST(YamlMap, UnknownKeyListsValidOnes) {
 }
 
 TEST(YamlMap, SyntaxErrorHasLineAndColumn) {
-  const std::string e = ErrorOf([] { YamlMap::LoadString("a: [1, 2\nb: 3\n", "bad.yaml"); });
+  const std::string e = ConfigErrorOf([] { YamlMap::LoadString("a: [1, 2\nb: 3\n", "bad.yaml"); });
   EXPECT_NE(e.find("bad.yaml:"), std::string::npos) << e;
   EXPECT_NE(e.find("syntax"), std::string::npos) << e;
 }
 
 TEST(YamlMap, TypeErrorsNameTheKey) {
-  const std::string e = ErrorOf([] {
+  const std::string e = ConfigErrorOf([] {
     YamlMap m = YamlMap::LoadString("rtol: fast\n", "c.yaml");
     double r = 0;
     m.Read("rtol", r, 0, 1, true);
@@ -84,7 +76,7 @@ TEST(YamlMap, Uint64ReaderAndKeyLocations) {
   uint64_t v = 0;
   m.Read("seed", v);
   EXPECT_EQ(v, std::numeric_limits<uint64_t>::max());
-  EXPECT_EQ(ErrorOf([&] { m.Read("bad", v); }),
+  EXPECT_EQ(ConfigErrorOf([&] { m.Read("bad", v); }),
             "u.yaml:2:6: bad: expected an integer in 0 .. 18446744073709551615, got '-4'");
   EXPECT_EQ(m.WhereKey("list[1].y"), "u.yaml:5:15");
   EXPECT_EQ(m.WhereKey("list[1].z"), "u.yaml:5:5");  // deepest present prefix
@@ -93,18 +85,18 @@ TEST(YamlMap, Uint64ReaderAndKeyLocations) {
 
 TEST(YamlMap, DuplicateKeysAndSecondDocumentsAreErrors) {
   // yaml-cpp keeps both pairs and reads the first: the second value would be dropped.
-  EXPECT_EQ(ErrorOf([] { YamlMap::LoadString("a: 1\nsub:\n  n: 2\n  n: 3\n", "d.yaml"); }),
+  EXPECT_EQ(ConfigErrorOf([] { YamlMap::LoadString("a: 1\nsub:\n  n: 2\n  n: 3\n", "d.yaml"); }),
             "d.yaml:4:3: sub.n: duplicate key (first at line 3); a key may appear once in a mapping");
-  EXPECT_EQ(ErrorOf([] { YamlMap::LoadString("sub: {n: 1}\nx: 2\nsub: {m: 1}\n", "s.yaml"); }),
+  EXPECT_EQ(ConfigErrorOf([] { YamlMap::LoadString("sub: {n: 1}\nx: 2\nsub: {m: 1}\n", "s.yaml"); }),
             "s.yaml:3:1: sub: duplicate key (first at line 1); a key may appear once in a mapping");
-  EXPECT_NE(ErrorOf([] { YamlMap::LoadString("l:\n  - {x: 1, x: 2}\n", "l.yaml"); }).find("l[0].x: duplicate key"),
+  EXPECT_NE(ConfigErrorOf([] { YamlMap::LoadString("l:\n  - {x: 1, x: 2}\n", "l.yaml"); }).find("l[0].x: duplicate key"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { YamlMap::LoadString("# c\na: 1\n---\nb: 2\n", "t.yaml"); }).find("t.yaml:3:1: a second YAML document"),
+  EXPECT_NE(ConfigErrorOf([] { YamlMap::LoadString("# c\na: 1\n---\nb: 2\n", "t.yaml"); }).find("t.yaml:3:1: a second YAML document"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { YamlMap::LoadString("---\na: 1\n---\nb: 2\n", "e.yaml"); }).find("e.yaml:3:1: a second YAML document"),
+  EXPECT_NE(ConfigErrorOf([] { YamlMap::LoadString("---\na: 1\n---\nb: 2\n", "e.yaml"); }).find("e.yaml:3:1: a second YAML document"),
             std::string::npos);
   // One explicit document, and equal values under different parents, are fine.
-  EXPECT_EQ(ErrorOf([] { YamlMap::LoadString("---\na: {n: 1}\nb: {n: 1}\n", "ok.yaml"); }), "");
+  EXPECT_EQ(ConfigErrorOf([] { YamlMap::LoadString("---\na: {n: 1}\nb: {n: 1}\n", "ok.yaml"); }), "");
   // ConfigError is an input error (exit code 1, studies/io/exit_codes.h).
   EXPECT_THROW(YamlMap::LoadString("a: 1\na: 2\n", "x.yaml"), std::invalid_argument);
 }

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/fuzz/reader_inputs.h"
+#include "tests/read_text.h"
 #include "tests/terrain/pds3_test_file.h"
 
 namespace roverhm {
@@ -31,19 +32,12 @@ struct Seed {
   std::string dir;  // base_dir of the file it came from
 };
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // Every shipped study and run-config YAML, plus inline run configs touching each section.
 std::vector<Seed> YamlCorpus() {
   std::vector<Seed> out;
   for (const char* dir : {"studies/montecarlo", "studies/calibrate"})
     for (const auto& e : fs::directory_iterator(fs::path(ROVERHM_SOURCE_DIR) / dir))
-      if (e.path().extension() == ".yaml") out.push_back({ReadFile(e.path()), e.path().parent_path().string()});
+      if (e.path().extension() == ".yaml") out.push_back({ReadText(e.path()), e.path().parent_path().string()});
   const std::string here = fs::temp_directory_path().string();
   out.push_back({"mission: {kind: waypoints, waypoints: [[5, 0], [5, 5]], duration_s: 20}\n"
                  "faults:\n  - {type: motor-degradation, onset_s: 12, magnitude: 0.4, wheel: middle-left}\n"

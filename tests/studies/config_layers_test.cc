@@ -32,7 +32,7 @@ fs::path Dir() {
   return d;
 }
 
-std::string WriteFile(const std::string& name, const std::string& text) {
+std::string WriteLayerFile(const std::string& name, const std::string& text) {
   const fs::path p = Dir() / name;
   std::ofstream(p) << text;
   return p.string();
@@ -57,7 +57,7 @@ const char* kRoverFile =
 
 TEST(RunFlagsLayers, AFlagChangesOnlyTheFieldItNames) {
   RunFlags flags;
-  flags.config_paths = {WriteFile("rover.yaml", kRoverFile)};
+  flags.config_paths = {WriteLayerFile("rover.yaml", kRoverFile)};
   flags.fault = "motor-degradation";
   flags.fault_magnitude = 0.7;
   RunConfig c = flags.Resolve();
@@ -96,8 +96,8 @@ TEST(RunFlagsLayers, AFlagChangesOnlyTheFieldItNames) {
 
 TEST(RunFlagsLayers, SeveralConfigFilesApplyInOrder) {
   RunFlags flags;
-  flags.config_paths = {WriteFile("a.yaml", "seed: 3\n" + std::string(kRoverFile)),
-                        WriteFile("b.yaml", "seed: 4\nmonitor: {velocity_threshold: {c: 0.015}}\n"
+  flags.config_paths = {WriteLayerFile("a.yaml", "seed: 3\n" + std::string(kRoverFile)),
+                        WriteLayerFile("b.yaml", "seed: 4\nmonitor: {velocity_threshold: {c: 0.015}}\n"
                                             "faults: [{type: gyro-drift, onset_s: 30}]\n")};
   flags.duration_s = 40;
   RunConfig c = flags.Resolve();
@@ -113,7 +113,7 @@ TEST(RunFlagsLayers, SeveralConfigFilesApplyInOrder) {
   EXPECT_EQ(c.seed, 3u);
   EXPECT_EQ(c.faults[0].type, FaultType::kMotorDegradation);
   // An intermediate file may leave the configuration incomplete; the result is checked.
-  flags.config_paths = {WriteFile("short.yaml", "mission: {duration_s: 10}\nfaults: [{type: gyro-offset, onset_s: 20}]\n")};
+  flags.config_paths = {WriteLayerFile("short.yaml", "mission: {duration_s: 10}\nfaults: [{type: gyro-offset, onset_s: 20}]\n")};
   flags.duration_s.reset();
   EXPECT_THAT(ErrorOf([&] { flags.Resolve(); }), HasSubstr("faults[0].onset_s = 20 is at or after the end"));
   flags.duration_s = 30;
@@ -143,7 +143,7 @@ TEST(RunFlagsLayers, ContradictoryFlagsAreRefused) {
   EXPECT_THAT(error(f), HasSubstr("--fault-magnitude 1.5: faults[0].magnitude = 1.5 is invalid"));
   // The file's gyro fault counts too.
   f = RunFlags{};
-  f.config_paths = {WriteFile("gyro.yaml", "faults: [{type: gyro-offset, magnitude_deg: 5}]\n")};
+  f.config_paths = {WriteLayerFile("gyro.yaml", "faults: [{type: gyro-offset, magnitude_deg: 5}]\n")};
   f.fault_wheel = "rear-left";
   EXPECT_THAT(error(f), HasSubstr("gyro-offset is a sensor fault"));
   f = RunFlags{};
@@ -177,7 +177,7 @@ TEST(RunFlagsLayers, CommandLineValuesAreChecked) {
   EXPECT_EQ(ParseError({"--seed", "18446744073709551615"}, ok), "");
   EXPECT_EQ(ok.Resolve().seed, std::numeric_limits<uint64_t>::max());
   RunFlags files;
-  const std::string a = WriteFile("pa.yaml", "seed: 5\n"), b = WriteFile("pb.yaml", "seed: 6\n");
+  const std::string a = WriteLayerFile("pa.yaml", "seed: 5\n"), b = WriteLayerFile("pb.yaml", "seed: 6\n");
   EXPECT_EQ(ParseError({a, b}, files), "");
   EXPECT_EQ(files.config_paths, (std::vector<std::string>{a, b}));
   EXPECT_EQ(files.Resolve().seed, 6u);
@@ -189,19 +189,19 @@ TEST(RunFlagsLayers, CommandLineValuesAreChecked) {
 // --- studies -----------------------------------------------------------------------------------
 
 StudySpec Study(const std::string& name, const std::string& text) {
-  const std::string path = WriteFile(name, text);
+  const std::string path = WriteLayerFile(name, text);
   return LoadStudySpec(path);
 }
 
 TEST(StudyLayers, OverlaysOverAWaypointBaseKeepItsMission) {
-  WriteFile("my_rover.yaml", kRoverFile);
+  WriteLayerFile("my_rover.yaml", kRoverFile);
   const StudySpec s = Study("wp_study.yaml",
                             "base: my_rover.yaml\ngroups:\n  - {name: nominal, runs: 1, config: {}}\n"
                             "  - {name: faulty, runs: 1, config: {faults: [{type: gyro-offset}]}}\n");
   ASSERT_EQ(s.groups[0].config.mission.waypoints.size(), 2u);
   EXPECT_EQ(s.groups[0].config.mission.kind, MissionKind::kWaypoints);
   StudySpec t = s;
-  ApplyConfigFile(t, WriteFile("calibration.yaml", "monitor: {velocity_threshold: {c: 0.015}}\n"));
+  ApplyConfigFile(t, WriteLayerFile("calibration.yaml", "monitor: {velocity_threshold: {c: 0.015}}\n"));
   for (const StudyGroup& g : t.groups) {
     EXPECT_EQ(g.config.mission.kind, MissionKind::kWaypoints) << g.name;
     EXPECT_EQ(g.config.mission.waypoints.size(), 2u) << g.name;
@@ -212,7 +212,7 @@ TEST(StudyLayers, OverlaysOverAWaypointBaseKeepItsMission) {
 
 // Precedence: base < top-level config < group config < --config overlay < vary.
 TEST(StudyLayers, PrecedenceOfBaseTopGroupOverlayAndVary) {
-  WriteFile("prec_base.yaml", "seed: 1\nmission: {kind: waypoints, waypoints: [[4, 0]], duration_s: 50}\n"
+  WriteLayerFile("prec_base.yaml", "seed: 1\nmission: {kind: waypoints, waypoints: [[4, 0]], duration_s: 50}\n"
                               "guidance: {cruise_speed_m_s: 0.2}\nrover: {mass_kg: 10}\n");
   StudySpec s = Study("prec.yaml",
                       "seed: 9\nbase: prec_base.yaml\n"
@@ -220,7 +220,7 @@ TEST(StudyLayers, PrecedenceOfBaseTopGroupOverlayAndVary) {
                       "groups:\n  - name: g\n    runs: 2\n"
                       "    config: {guidance: {cruise_speed_m_s: 0.22}, rover: {mass_kg: 12}}\n"
                       "    vary: {rover.peak_friction_coefficient: 0.55}\n");
-  ApplyConfigFile(s, WriteFile("prec_overlay.yaml", "rover: {mass_kg: 13, peak_friction_coefficient: 0.4}\n"));
+  ApplyConfigFile(s, WriteLayerFile("prec_overlay.yaml", "rover: {mass_kg: 13, peak_friction_coefficient: 0.4}\n"));
   const StudyRun r = MakeStudyRun(s, 1);
   EXPECT_EQ(r.config.mission.waypoints.size(), 1u);                // base
   EXPECT_EQ(r.config.guidance.lookahead_m, 2);                     // top-level config over base
@@ -241,7 +241,7 @@ TEST(StudyLayers, FaultFreeGroupsStayFaultFreeUnderAFaultyOverlay) {
   EXPECT_TRUE(s.groups[1].FaultFree());
   EXPECT_FALSE(s.groups[2].FaultFree());
   EXPECT_FALSE(s.groups[3].FaultFree());
-  ApplyConfigFile(s, WriteFile("faulty_rover.yaml", kRoverFile));
+  ApplyConfigFile(s, WriteLayerFile("faulty_rover.yaml", kRoverFile));
   for (uint64_t g : {0, 1}) {
     const StudyRun r = MakeStudyRun(s, g * kRunsPerGroupStride);
     EXPECT_EQ(r.config.FirstFault(), nullptr) << r.group;
@@ -258,7 +258,7 @@ TEST(StudyLayers, FaultFreeGroupsStayFaultFreeUnderAFaultyOverlay) {
 
 TEST(StudyLayers, AnOverlayThatMakesAGroupInvalidNamesItsKeyAndTheGroup) {
   StudySpec s = Study("ov.yaml", "seed: 3\ngroups:\n  - {name: g, runs: 1, config: {faults: [{type: gyro-offset}]}}\n");
-  const std::string overlay = WriteFile("short_overlay.yaml", "seed: 1\nmission:\n  duration_s: 4\n");
+  const std::string overlay = WriteLayerFile("short_overlay.yaml", "seed: 1\nmission:\n  duration_s: 4\n");
   EXPECT_THAT(ErrorOf([&] { ApplyConfigFile(s, overlay); }),
               HasSubstr("short_overlay.yaml:1:1: faults[0].onset_s = 5 is at or after the end of the mission"));
   EXPECT_THAT(ErrorOf([&] { ApplyConfigFile(s, overlay); }), HasSubstr("group 'g'"));
@@ -266,8 +266,8 @@ TEST(StudyLayers, AnOverlayThatMakesAGroupInvalidNamesItsKeyAndTheGroup) {
 
 TEST(StudyLayers, StudySelectionAppliesTheOverlay) {
   StudySelection sel;
-  sel.study_path = WriteFile("sel.yaml", "seed: 3\ngroups:\n  - {name: none, runs: 4}\n");
-  sel.config_path = WriteFile("sel_rover.yaml", kRoverFile);
+  sel.study_path = WriteLayerFile("sel.yaml", "seed: 3\ngroups:\n  - {name: none, runs: 4}\n");
+  sel.config_path = WriteLayerFile("sel_rover.yaml", kRoverFile);
   sel.quick = true;
   const StudySpec s = sel.Load();
   EXPECT_EQ(s.groups[0].runs, 3);

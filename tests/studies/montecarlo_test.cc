@@ -23,7 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-fs::path TempDir(const std::string& name) {
+fs::path MonteCarloTempDir(const std::string& name) {
   fs::path d = fs::temp_directory_path() / ("roverhm_mc_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
@@ -322,7 +322,7 @@ RunRecord SampleRecord() {
 }
 
 TEST(ResultStore, RoundTripsRecordsIncludingNaNAndRejectsDuplicates) {
-  const fs::path d = TempDir("store");
+  const fs::path d = MonteCarloTempDir("store");
   ResultStore store((d / "s.sqlite").string());
   const RunRecord r = SampleRecord();
   store.Insert(r);
@@ -363,7 +363,7 @@ TEST(ResultStore, RoundTripsRecordsIncludingNaNAndRejectsDuplicates) {
 }
 
 TEST(ResultStore, StoresEveryRunStatusAsItsText) {
-  const fs::path d = TempDir("status");
+  const fs::path d = MonteCarloTempDir("status");
   {
     ResultStore store((d / "s.sqlite").string());
     RunRecord r = SampleRecord();
@@ -397,7 +397,7 @@ void ExpectSameResults(const ResultStore& a, const ResultStore& b) {
 
 TEST(StudyRunner, OneAndTwoThreadsGiveBitIdenticalResults) {
   const StudySpec s = ParseStudySpec(kSmallStudy, "small.yaml", ".");
-  const fs::path d = TempDir("threads");
+  const fs::path d = MonteCarloTempDir("threads");
   ResultStore one((d / "one.sqlite").string()), two((d / "two.sqlite").string());
   ExecuteRuns(s, s.RunIndices(), one, Quiet(1));
   ExecuteRuns(s, s.RunIndices(), two, Quiet(2));
@@ -416,7 +416,7 @@ TEST(StudyRunner, OneAndTwoThreadsGiveBitIdenticalResults) {
 
 TEST(StudyRunner, ResumeAfterAnInterruptionEqualsAnUninterruptedStudy) {
   const StudySpec s = ParseStudySpec(kSmallStudy, "small.yaml", ".");
-  const fs::path d = TempDir("resume");
+  const fs::path d = MonteCarloTempDir("resume");
   ResultStore full((d / "full.sqlite").string()), part((d / "part.sqlite").string());
   ExecuteRuns(s, s.RunIndices(), full, Quiet(2));
   ExecuteRuns(s, s.RunIndices(), part, Quiet(1, 2));  // "killed" after 2 stored runs
@@ -452,7 +452,7 @@ groups:
     vary:
       mission.start.x_m: 500
 )", "fail.yaml", ".");
-  const fs::path d = TempDir("fail");
+  const fs::path d = MonteCarloTempDir("fail");
   ResultStore store((d / "s.sqlite").string());
   const StudyExecution ex = ExecuteRuns(s, s.RunIndices(), store, Quiet(2));
   EXPECT_EQ(ex.executed, 2);

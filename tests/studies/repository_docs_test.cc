@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/read_text.h"
+
 namespace roverhm {
 namespace {
 
@@ -36,13 +38,6 @@ const std::vector<std::string>& ForbiddenCitations() {
       std::string("MODEL") + ".md", std::string("NUMERICS") + ".md",
       std::string("..") + "/shared", std::string("/work") + "/shared"};
   return forbidden;
-}
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
 }
 
 int LineOf(const std::string& text, size_t pos) {
@@ -171,11 +166,11 @@ TEST(RepositoryDocs, ScannersFindWhatTheyLookFor) {
 }
 
 TEST(RepositoryDocs, TheDocumentsExistAndTheReadmePointsToThem) {
-  const std::string readme = ReadFile(kSourceDir / "README.md");
+  const std::string readme = ReadText(kSourceDir / "README.md");
   for (const std::string& doc : CitableDocuments()) {
     const fs::path p = kSourceDir / "docs" / doc;
     ASSERT_TRUE(fs::is_regular_file(p)) << p;
-    EXPECT_FALSE(NumberedHeadings(ReadFile(p)).empty()) << p << " has no numbered sections";
+    EXPECT_FALSE(NumberedHeadings(ReadText(p)).empty()) << p << " has no numbered sections";
     EXPECT_NE(readme.find("docs/" + doc), std::string::npos)
         << "README.md does not mention docs/" << doc;
   }
@@ -187,7 +182,7 @@ TEST(RepositoryDocs, NoFileOutsideDocsCitesOutOfTreeNotes) {
   for (const fs::path& f : TreeFiles()) {
     if (UnderDocs(f)) continue;
     ++scanned;
-    for (const std::string& h : FindForbiddenCitations(ReadFile(kSourceDir / f)))
+    for (const std::string& h : FindForbiddenCitations(ReadText(kSourceDir / f)))
       hits.push_back(f.generic_string() + ":" + h);
   }
   EXPECT_GT(scanned, 100) << "the source tree was not found at " << kSourceDir;
@@ -199,11 +194,11 @@ TEST(RepositoryDocs, NoFileOutsideDocsCitesOutOfTreeNotes) {
 TEST(RepositoryDocs, EveryCitedSectionIsAHeadingOfItsDocument) {
   std::map<std::string, std::set<std::string>> headings;
   for (const std::string& doc : CitableDocuments())
-    headings[doc] = NumberedHeadings(ReadFile(kSourceDir / "docs" / doc));
+    headings[doc] = NumberedHeadings(ReadText(kSourceDir / "docs" / doc));
   std::vector<std::string> missing;
   int citations = 0;
   for (const fs::path& f : TreeFiles()) {
-    for (const SectionCitation& c : FindSectionCitations(ReadFile(kSourceDir / f))) {
+    for (const SectionCitation& c : FindSectionCitations(ReadText(kSourceDir / f))) {
       ++citations;
       if (!headings[c.document].count(c.section))
         missing.push_back(f.generic_string() + ":" + std::to_string(c.line) + ": docs/" +

@@ -24,14 +24,14 @@ std::string TempPath(const std::string& name) {
   return p.string();
 }
 
-std::string WriteFile(const std::string& name, const std::string& text) {
+std::string WriteRunFile(const std::string& name, const std::string& text) {
   const std::string p = TempPath(name);
   std::ofstream(p) << text;
   return p;
 }
 
 std::string ConfigError(const std::string& yaml) {
-  const std::string path = WriteFile("cfg.yaml", yaml);
+  const std::string path = WriteRunFile("cfg.yaml", yaml);
   try {
     LoadRunConfig(path);
   } catch (const std::exception& e) {
@@ -72,7 +72,7 @@ TEST(RunConfigFile, ResolvedConfigurationRoundTrips) {
   c.monitor.heading_threshold.c = 0.05;
   c.integrator.rtol = 3e-5;
   const std::string text = WriteRunConfig(c);
-  const RunConfig back = LoadRunConfig(WriteFile("roundtrip.yaml", text));
+  const RunConfig back = LoadRunConfig(WriteRunFile("roundtrip.yaml", text));
   EXPECT_EQ(WriteRunConfig(back), text);
   EXPECT_EQ(back.faults.size(), 1u);
   EXPECT_EQ(back.faults[0].wheel, Wheel::kMiddleRight);
@@ -81,7 +81,7 @@ TEST(RunConfigFile, ResolvedConfigurationRoundTrips) {
 
 TEST(RunFlags, FlagsOverrideTheConfigFile) {
   RunFlags flags;
-  flags.config_paths = {WriteFile("base.yaml", "seed: 3\nmission: {kind: serpentine}\n")};
+  flags.config_paths = {WriteRunFile("base.yaml", "seed: 3\nmission: {kind: serpentine}\n")};
   flags.fault = "gyro-offset";
   flags.fault_magnitude = 12.0;  // degrees on the command line
   flags.fault_onset_s = 7.0;
@@ -113,7 +113,7 @@ TEST(OutputDirectory, RefusesNonEmptyWithoutForceAndUnwritablePaths) {
     EXPECT_NE(std::string(e.what()).find("--force"), std::string::npos) << e.what();
   }
   EXPECT_NO_THROW(PrepareOutputDirectory(dir, true));
-  const std::string file = WriteFile("a_file", "x");
+  const std::string file = WriteRunFile("a_file", "x");
   EXPECT_THROW(PrepareOutputDirectory(file + "/sub", false), std::invalid_argument);  // a bad --out: exit 1
   EXPECT_THROW(PrepareOutputDirectory("/proc/roverhm_cannot_write_here", false), std::invalid_argument);
 }

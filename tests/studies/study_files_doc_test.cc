@@ -20,19 +20,13 @@
 
 #include "studies/detectability/detectability_spec.h"
 #include "studies/montecarlo/study_spec.h"
+#include "tests/read_text.h"
 
 namespace roverhm {
 namespace {
 
 namespace fs = std::filesystem;
 const fs::path kSource = ROVERHM_SOURCE_DIR;
-
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
 
 // The text of the "## heading" section of docs/study_files.md, up to the next "## ".
 std::string Section(const std::string& heading) {

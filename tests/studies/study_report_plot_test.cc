@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir(const std::string& name) {
+fs::path PlotTempDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("roverhm_plot_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
@@ -63,7 +63,7 @@ StudyReport Report(double median) {
 }
 
 TEST(StudyReportPlots, RocMarksScaleOneAndDelayNamesTheFaultTypes) {
-  const fs::path dir = TempDir("data");
+  const fs::path dir = PlotTempDir("data");
   WriteStudyReport(Report(0.4), Provenance{}, dir.string(), "t");
   const std::string roc = Read(dir / "roc.gp");
   EXPECT_NE(roc.find("title 'adaptive at scale 1 (default)'"), std::string::npos) << roc;
@@ -94,13 +94,13 @@ TEST(StudyReportRoc, BestWithinBudgetTakesTheHighestDetectionAtOrBelowTheBudget)
 }
 
 TEST(StudyReportPlots, DelayWithoutDetectionsSaysWhyInItsTitle) {
-  const fs::path dir = TempDir("nodetect");
+  const fs::path dir = PlotTempDir("nodetect");
   WriteStudyReport(Report(NAN), Provenance{}, dir.string(), "t");
   const std::string delay = Read(dir / "delay.gp");
   EXPECT_NE(delay.find("no data: no faulty run was detected"), std::string::npos) << delay;
   fs::remove_all(dir);
 
-  const fs::path nominal = TempDir("nominal");
+  const fs::path nominal = PlotTempDir("nominal");
   StudyReport only_nominal;
   only_nominal.total_runs = only_nominal.ok_runs = 4;
   only_nominal.rows.push_back(Row("none", "adaptive", NAN, NAN));

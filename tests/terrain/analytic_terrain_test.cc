@@ -9,7 +9,6 @@
 namespace roverhm {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // The plane is evaluated in closed form: a few ulps of h ~ 1e3 m.
 constexpr double kExact = 1e-12;
 // Central differences of a linear function: only rounding, eps*|h|/step ~ 1e-16*1e3/1e-3.
@@ -18,8 +17,8 @@ constexpr double kFiniteDifferenceTolerance = 1e-9;
 TEST(PlaneTerrainTest, SlopeAndAzimuthGiveExactGradient) {
   PlaneTerrainOptions options;
   options.height_at_origin_m = 12.5;
-  options.slope_rad = 10.0 * kPi / 180.0;
-  options.uphill_azimuth_rad = kPi / 2.0;  // uphill towards east
+  options.slope_rad = 10.0 * M_PI / 180.0;
+  options.uphill_azimuth_rad = M_PI / 2.0;  // uphill towards east
   const PlaneTerrain plane(options);
   const TerrainSample s = plane.Sample(3.0, 4.0);
   const double tan_slope = std::tan(options.slope_rad);
@@ -66,7 +65,7 @@ TEST(PlaneTerrainTest, FlatIsLevelAndValidOnlyInsideBounds) {
 
 TEST(PlaneTerrainTest, ValidateNamesOffendingField) {
   PlaneTerrainOptions options;
-  options.slope_rad = kPi / 2.0;
+  options.slope_rad = M_PI / 2.0;
   try {
     options.Validate();
     FAIL() << "slope of 90 degrees accepted";

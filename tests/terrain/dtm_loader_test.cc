@@ -27,7 +27,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace testing_pds3;  // NOLINT: Bits, LinearDtm, Pds3Image, WritePds3 ...
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kMarsRadius_m = 3396190.0;
 // PDS3 special constants (float32 bit patterns).
 constexpr std::uint32_t kPdsMissing = 0xFF7FFFFBu;            // NULL / MISSING_CONSTANT
@@ -119,7 +118,7 @@ TEST_F(DtmLoaderTest, LoadsProjectedPds3NorthUpWithTrueScale) {
       (image.line_projection_offset - 0.5 * image.lines) * image.map_scale_m;
   EXPECT_NEAR(report.reference_crs.y(), label_centre_northing, image.map_scale_m);
   const double phi_p = report.reference_crs.y() / kMarsRadius_m;
-  const double k_east = std::cos(phi_p) / std::cos(image.center_latitude_deg * kPi / 180.0);
+  const double k_east = std::cos(phi_p) / std::cos(image.center_latitude_deg * M_PI / 180.0);
   EXPECT_NEAR(report.metres_per_unit_north, 1.0, kScaleTolerance);
   EXPECT_NEAR(report.metres_per_unit_east / k_east, 1.0, kScaleTolerance);
   EXPECT_NEAR(g.spacing_x_m, 2.0, 2.0 * kScaleTolerance);
@@ -365,9 +364,9 @@ TEST_F(DtmLoaderTest, GeographicCrsUsesBodyRadius) {
   const HeightField mars = LoadDtm(path, {}, &report);
   EXPECT_EQ(report.crs_kind, DtmCrsKind::kGeographic);
   EXPECT_NEAR(report.reference_crs.y(), lat_p, 1e-12);
-  EXPECT_NEAR(mars.Geometry().spacing_x_m, kMarsRadius_m * 1e-4 * kPi / 180.0, kTolerance_m);
+  EXPECT_NEAR(mars.Geometry().spacing_x_m, kMarsRadius_m * 1e-4 * M_PI / 180.0, kTolerance_m);
   EXPECT_NEAR(mars.Geometry().spacing_y_m,
-              kMarsRadius_m * std::cos(lat_p * kPi / 180.0) * 1e-4 * kPi / 180.0, kTolerance_m);
+              kMarsRadius_m * std::cos(lat_p * M_PI / 180.0) * 1e-4 * M_PI / 180.0, kTolerance_m);
   EXPECT_EQ(mars.NodeHeight(0, 0), 50.0f);  // southern line q = 5, sample 0
   DtmLoadOptions moon;
   moon.body_radius_m = 1737400.0;

@@ -13,12 +13,11 @@
 namespace roverhm {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kAngleTolerance_deg = 1e-9;  // atan of an exact gradient; rounding only
 
 TEST(SlopeStatisticsTest, ConstantSlopePlaneHasThatSlopeEverywhere) {
   PlaneTerrainOptions options;
-  options.slope_rad = 5.0 * kPi / 180.0;
+  options.slope_rad = 5.0 * M_PI / 180.0;
   options.uphill_azimuth_rad = 0.7;
   options.bounds = {-10.0, 10.0, -5.0, 5.0};
   const SlopeStatistics s = ComputeSlopeStatistics(PlaneTerrain(options), 0.5);
@@ -37,7 +36,7 @@ class RampedSlopes final : public Terrain {
     const int i = static_cast<int>(std::lround(x_m));
     const int shuffled = (i * 37) % 100;  // 37 is coprime with 100: a permutation
     TerrainSample s;
-    s.gradient = Eigen::Vector2d(std::tan(shuffled * 0.1 * kPi / 180.0), 0.0);
+    s.gradient = Eigen::Vector2d(std::tan(shuffled * 0.1 * M_PI / 180.0), 0.0);
     s.height_m = i;
     return s;
   }

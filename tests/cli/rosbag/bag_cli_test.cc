@@ -20,6 +20,8 @@
 #include "core/guidance/angles.h"
 #include "core/sim/time_series.h"
 #include "studies/io/exit_codes.h"
+#include "tests/cli/roverhm_path.h"
+#include "tests/read_text.h"
 #include "tests/studies/rosbag/bag_writer.h"
 
 namespace roverhm {
@@ -28,7 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const std::string kRoverhm = std::string(ROVERHM_BINARY_DIR) + "/roverhm";
+using cli_test::kRoverhm;
 
 // The bag's clock starts at 1000 s (a bag holds no time 0; the CSV gets the same clock).
 constexpr double kClockOffset = 1000.0;
@@ -43,13 +45,6 @@ struct Outcome {
   int code = -1;
   std::string out, err;
 };
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // The column contract's columns of a `run` timeseries.csv, on a clock shifted by kClockOffset.
 TimeSeries ContractColumns(const TimeSeries& run) {
@@ -87,8 +82,8 @@ class BagCli : public ::testing::Test {
     const int rc = std::system((kRoverhm + " " + args + " > " + o + " 2> " + e).c_str());
     Outcome r;
     r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = Slurp(o);
-    r.err = Slurp(e);
+    r.out = ReadText(o);
+    r.err = ReadText(e);
     return r;
   }
   // A run's log as `name`.csv and `name`.bag.
@@ -158,8 +153,8 @@ TEST_F(BagCli, MonitorOnTheBagEqualsMonitorOnTheCsv) {
                               Path("m_bag") + " --quiet");
   ASSERT_EQ(bag.code, kExitDone) << bag.err;
   EXPECT_THAT(bag.out, HasSubstr("bag: rows = the messages of the command topic (header times, enu frame)"));
-  const auto a = nlohmann::json::parse(Slurp(Path("m_csv") + "/summary.json"));
-  const auto b = nlohmann::json::parse(Slurp(Path("m_bag") + "/summary.json"));
+  const auto a = nlohmann::json::parse(ReadText(Path("m_csv") + "/summary.json"));
+  const auto b = nlohmann::json::parse(ReadText(Path("m_bag") + "/summary.json"));
   // The test asserts a detected and isolated fault, then the same everywhere.
   ASSERT_TRUE(a["detection"]["any"]["adaptive"]["detected"].get<bool>());
   EXPECT_THAT(csv.out, HasSubstr("isolation: motor-degradation, middle-left wheel"));
@@ -207,8 +202,8 @@ TEST_F(BagCli, IdentifyOnTheBagEqualsIdentifyOnTheCsv) {
                               Path("id_bag.yaml") + " --report " + Path("id_bag") + " --quiet");
   EXPECT_EQ(csv.code, bag.code) << csv.err << "\n" << bag.err;
   ASSERT_TRUE(csv.code == kExitDone || csv.code == kExitWorkFailed) << csv.err;
-  const auto a = nlohmann::json::parse(Slurp(Path("id_csv") + "/summary.json"));
-  const auto b = nlohmann::json::parse(Slurp(Path("id_bag") + "/summary.json"));
+  const auto a = nlohmann::json::parse(ReadText(Path("id_csv") + "/summary.json"));
+  const auto b = nlohmann::json::parse(ReadText(Path("id_bag") + "/summary.json"));
   std::printf("identify exit %d on both: %s\n", csv.code, a["verdict"].get<std::string>().c_str());
   ExpectSameJson(a["factors"], b["factors"], "factors");
   ExpectSameJson(a["rms"], b["rms"], "rms");

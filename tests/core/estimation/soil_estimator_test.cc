@@ -16,7 +16,7 @@
 namespace roverhm {
 namespace {
 
-constexpr double kT = 0.02;  // sample period [s]
+constexpr double kSoilPeriod_s = 0.02;  // sample period [s]
 
 // A constructed run: constant forward speed v, a yaw rate that sweeps ±ψ̇_a with period 10 s
 // (so both sides' slips sweep through the traction curve, μ_max and C_rr are separately
@@ -72,15 +72,15 @@ double Drive(const SoilEstimator& est, SoilEstimatorData& data, ConstructedRun& 
              F&& before) {
   Measurement m;
   RoverOutputs obs;
-  const long n = std::lround(seconds / kT);
+  const long n = std::lround(seconds / kSoilPeriod_s);
   double t = t0;
   for (long k = 0; k < n; ++k) {
-    t = t0 + static_cast<double>(k) * kT;
+    t = t0 + static_cast<double>(k) * kSoilPeriod_s;
     before(t);
     run.Sample(t, m, obs);
-    est.Update(data, {kT, &m, &obs});
+    est.Update(data, {kSoilPeriod_s, &m, &obs});
   }
-  return t + kT;
+  return t + kSoilPeriod_s;
 }
 
 TEST(SoilRegressionUpdate, IsTheBatchWeightedLeastSquaresSolution) {
@@ -93,7 +93,7 @@ TEST(SoilRegressionUpdate, IsTheBatchWeightedLeastSquaresSolution) {
   const Eigen::Vector2d truth(0.73, 0.041), theta0(0.6, 0.05);
   const Eigen::Matrix2d prior = Eigen::Vector2d(25.0, 400.0).asDiagonal();
   const double sigma = 0.01;
-  for (const double lambda : {1.0, std::exp(-kT / 5.0)}) {
+  for (const double lambda : {1.0, std::exp(-kSoilPeriod_s / 5.0)}) {
     Eigen::Vector2d theta = theta0;
     Eigen::Matrix2d info = prior;
     Eigen::Matrix2d batch_info = prior;
@@ -186,10 +186,10 @@ TEST(SoilEstimator, DoesNotAbsorbAStepFaultOnOneWheel) {
     long healthy = 0, updates = 0;
     Measurement m;
     RoverOutputs obs;
-    const long n = std::lround(p.time_constant_s / kT);
+    const long n = std::lround(p.time_constant_s / kSoilPeriod_s);
     for (long k = 0; k < n; ++k) {
-      run.Sample(t + static_cast<double>(k) * kT, m, obs);
-      est.Update(data, {kT, &m, &obs});
+      run.Sample(t + static_cast<double>(k) * kSoilPeriod_s, m, obs);
+      est.Update(data, {kSoilPeriod_s, &m, &obs});
       const auto& scale = friction ? run.friction_scale : run.torque_scale;
       for (const int used : data.used_wheel) {
         ++updates;

@@ -12,7 +12,7 @@
 namespace roverhm {
 namespace {
 
-constexpr double kHandTol = 1e-14;    // a few additions of O(1) numbers
+constexpr double kThresholdHandTol = 1e-14;    // a few additions of O(1) numbers
 constexpr double kReplayTol = 1e-12;  // ZOH Φ, Γ vs exp(): series truncation + rounding
 
 ThresholdParams Params(double c, double kappa) {
@@ -28,13 +28,13 @@ TEST(ThresholdBlock, FormulaOnHeldInputsByHand) {
   Eigen::Vector2d x(0.3, 0.07);  // x_h (low-passed U inside the HPF), x_l (LPF state)
   ThresholdHeld held;
   const ThresholdSample s = b.OnSample(x, 0.1, 0.0, 0.8, {}, held);
-  EXPECT_NEAR(s.th_c, 0.02, kHandTol);
-  EXPECT_NEAR(s.th_d, 0.2, kHandTol);   // |U − x_h| = |0.1 − 0.3|
-  EXPECT_NEAR(s.th_l, 0.08, kHandTol);  // κ H |R| = 0.8 · 0.1
-  EXPECT_NEAR(s.tolerance, 0.07, kHandTol);  // LPF output = x_l at the sample (D_l = 0)
+  EXPECT_NEAR(s.th_c, 0.02, kThresholdHandTol);
+  EXPECT_NEAR(s.th_d, 0.2, kThresholdHandTol);   // |U − x_h| = |0.1 − 0.3|
+  EXPECT_NEAR(s.th_l, 0.08, kThresholdHandTol);  // κ H |R| = 0.8 · 0.1
+  EXPECT_NEAR(s.tolerance, 0.07, kThresholdHandTol);  // LPF output = x_l at the sample (D_l = 0)
   EXPECT_TRUE(s.alarm);                      // 0.1 > 0.07
   EXPECT_EQ(held.hpf_input, 0.1);
-  EXPECT_NEAR(held.lpf_input, 0.3, kHandTol);  // w = c + th_d + th_l
+  EXPECT_NEAR(held.lpf_input, 0.3, kThresholdHandTol);  // w = c + th_d + th_l
   // Derivatives with those held inputs: ẋ_h = (U − x_h)/τ_h, ẋ_l = (w − x_l)/τ_l.
   Eigen::Vector2d xdot;
   b.CalcDerivatives(x, held, xdot);
@@ -44,8 +44,8 @@ TEST(ThresholdBlock, FormulaOnHeldInputsByHand) {
   // A negative residual enters through |R|.
   ThresholdHeld held2;
   const ThresholdSample n = b.OnSample(x, -0.1, 0.0, 0.8, {}, held2);
-  EXPECT_NEAR(n.th_d, 0.4, kHandTol);  // |−0.1 − 0.3|
-  EXPECT_NEAR(n.th_l, 0.08, kHandTol);
+  EXPECT_NEAR(n.th_d, 0.4, kThresholdHandTol);  // |−0.1 − 0.3|
+  EXPECT_NEAR(n.th_l, 0.08, kThresholdHandTol);
   EXPECT_TRUE(n.alarm);
 }
 
@@ -94,7 +94,7 @@ TEST(ThresholdBlock, CommandInputDrivesTheHighPass) {
   Eigen::Vector2d x(0.0, 0.0);
   ThresholdHeld held;
   const ThresholdSample s = b.OnSample(x, 0.1, 0.5, 1.0, {}, held);
-  EXPECT_NEAR(s.th_d, 0.5, kHandTol);  // |U − x_h| with U = command
+  EXPECT_NEAR(s.th_d, 0.5, kThresholdHandTol);  // |U − x_h| with U = command
   EXPECT_EQ(held.hpf_input, 0.5);
   EXPECT_EQ(s.th_l, 0.0);  // κ = 0
 }
@@ -126,8 +126,8 @@ TEST(ThresholdBlock, InitialStates) {
   ThresholdHeld held;
   b.CalcInitialState(0.05, 0.0, 0.6, {}, FilterInit::kSteadyState, x);
   ThresholdSample s = b.OnSample(x, 0.05, 0.0, 0.6, {}, held);
-  EXPECT_NEAR(s.th_d, 0.0, kHandTol);
-  EXPECT_NEAR(s.tolerance, 0.02 + 0.6 * 0.05, kHandTol);
+  EXPECT_NEAR(s.th_d, 0.0, kThresholdHandTol);
+  EXPECT_NEAR(s.tolerance, 0.02 + 0.6 * 0.05, kThresholdHandTol);
   Eigen::Vector2d xdot;
   b.CalcDerivatives(x, held, xdot);
   EXPECT_LT(xdot.norm(), 1e-12);  // at rest: no start-up transient
@@ -135,7 +135,7 @@ TEST(ThresholdBlock, InitialStates) {
   held = ThresholdHeld{};
   s = b.OnSample(x, 0.05, 0.0, 0.6, {}, held);
   EXPECT_EQ(s.tolerance, 0.0);
-  EXPECT_NEAR(s.th_d, 0.05, kHandTol);
+  EXPECT_NEAR(s.th_d, 0.05, kThresholdHandTol);
   EXPECT_TRUE(s.alarm);
 }
 
@@ -230,8 +230,8 @@ TEST(ThresholdBlock, CusumStatisticAndRestartByHand) {
   const bool alarm[] = {false, false, false, true, true, false};
   for (int k = 0; k < 6; ++k) {
     const ThresholdSample s = b.OnSample(x, R[k], 0.0, 1.0, {}, held);
-    EXPECT_NEAR(s.normalised, z[k], kHandTol) << "k = " << k;
-    EXPECT_NEAR(s.cusum, G[k], kHandTol) << "k = " << k;
+    EXPECT_NEAR(s.normalised, z[k], kThresholdHandTol) << "k = " << k;
+    EXPECT_NEAR(s.cusum, G[k], kThresholdHandTol) << "k = " << k;
     EXPECT_EQ(s.cusum_alarm, alarm[k]) << "k = " << k;
   }
   EXPECT_EQ(held.cusum_up, 0.0);
@@ -239,9 +239,9 @@ TEST(ThresholdBlock, CusumStatisticAndRestartByHand) {
   // The recursion alone (no restart) keeps accumulating past h: after k = 3 it continues from 2.7.
   double up = 0.0, down = 0.0, g = 0.0;
   for (int k = 0; k < 5; ++k) g = CusumUpdate(z[k], 0.5, up, down);
-  EXPECT_NEAR(up, 0.0, kHandTol);            // 2.7 − 3 − .5 < 0
-  EXPECT_NEAR(down, 2.5, kHandTol);          // 0 + 3 − .5
-  EXPECT_NEAR(g, 2.5, kHandTol);
+  EXPECT_NEAR(up, 0.0, kThresholdHandTol);            // 2.7 − 3 − .5 < 0
+  EXPECT_NEAR(down, 2.5, kThresholdHandTol);          // 0 + 3 − .5
+  EXPECT_NEAR(g, 2.5, kThresholdHandTol);
   // A zero scale: z = ±∞ under a nonzero residual (an immediate alarm), 0 under a zero one.
   ThresholdParams zero = p;
   zero.c = 0.0;
@@ -262,11 +262,11 @@ TEST(ThresholdBlock, TerrainFactorScalesTheConstant) {
   Eigen::Vector2d x(0.0, 0.0);
   ThresholdHeld held;
   const ThresholdSample s = b.OnSample(x, 0.0, 0.0, 1.0, MapFeatures{0.1, 0.004}, held);
-  EXPECT_NEAR(s.th_c, 0.02 * (1 + 4.0 * 0.1 + 50.0 * 0.004), kHandTol);  // 0.02 · 1.6
-  EXPECT_NEAR(held.lpf_input, 0.032, kHandTol);
+  EXPECT_NEAR(s.th_c, 0.02 * (1 + 4.0 * 0.1 + 50.0 * 0.004), kThresholdHandTol);  // 0.02 · 1.6
+  EXPECT_NEAR(held.lpf_input, 0.032, kThresholdHandTol);
   // The steady-state start holds the terrain-scaled level.
   b.CalcInitialState(0.0, 0.0, 1.0, MapFeatures{0.1, 0.004}, FilterInit::kSteadyState, x);
-  EXPECT_NEAR(b.OnSample(x, 0.0, 0.0, 1.0, MapFeatures{0.1, 0.004}, held).tolerance, 0.032, kHandTol);
+  EXPECT_NEAR(b.OnSample(x, 0.0, 0.0, 1.0, MapFeatures{0.1, 0.004}, held).tolerance, 0.032, kThresholdHandTol);
 }
 
 }  // namespace

@@ -16,7 +16,7 @@
 namespace roverhm {
 namespace {
 
-constexpr double kT = 0.02;         // sample period [s]
+constexpr double kIsolationPeriod_s = 0.02;         // sample period [s]
 constexpr int kSamples = 300;       // 6 s
 constexpr double kWheelSpeed = 4.0;  // observer wheel speed U_ω [rad/s]
 
@@ -26,7 +26,7 @@ using F = ResidualFamily;
 // every sample active, no alarm.
 IsolationTraces Quiet() {
   IsolationTraces tr;
-  for (int k = 0; k < kSamples; ++k) tr.t_s.push_back(k * kT);
+  for (int k = 0; k < kSamples; ++k) tr.t_s.push_back(k * kIsolationPeriod_s);
   tr.active.assign(kSamples, 1);
   for (int c = 0; c < kResidualChannelCount; ++c) {
     tr.residual[c].assign(kSamples, 0.0);
@@ -38,7 +38,7 @@ IsolationTraces Quiet() {
   return tr;
 }
 
-int K(double t_s) { return static_cast<int>(std::lround(t_s / kT)); }
+int K(double t_s) { return static_cast<int>(std::lround(t_s / kIsolationPeriod_s)); }
 
 // Channel c holds residual r from t_s on, alarming where |r| exceeds its threshold (1).
 void Hold(IsolationTraces& tr, int c, double t_s, double r) {

@@ -11,17 +11,10 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/config_error_of.h"
+
 namespace roverhm {
 namespace {
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 HealthMonitorParams ReadFrom(const std::string& text, const std::string& name = "mission.yaml") {
   YamlMap root = YamlMap::LoadString(text, name);
@@ -98,36 +91,36 @@ TEST(MonitorFields, AbsentKeysKeepDefaults) {
 }
 
 TEST(MonitorFields, RejectsBadValueWithFileLineAndKey) {
-  const std::string e = ErrorOf([] { ReadFrom("monitor:\n  health:\n    eta: -1\n", "m.yaml"); });
+  const std::string e = ConfigErrorOf([] { ReadFrom("monitor:\n  health:\n    eta: -1\n", "m.yaml"); });
   EXPECT_NE(e.find("m.yaml:3:10"), std::string::npos) << e;
   EXPECT_NE(e.find("monitor.health.eta"), std::string::npos) << e;
   EXPECT_NE(e.find("out of range"), std::string::npos) << e;
-  const std::string f = ErrorOf([] {
+  const std::string f = ConfigErrorOf([] {
     ReadFrom("monitor:\n  heading_threshold:\n    hpf:\n      order: 3\n", "m.yaml");
   });
   EXPECT_NE(f.find("m.yaml:4:14"), std::string::npos) << f;
   EXPECT_NE(f.find("monitor.heading_threshold.hpf.order"), std::string::npos) << f;
-  const std::string g = ErrorOf([] { ReadFrom("monitor:\n  vitals:\n    gaussian_form: gauss\n", "m.yaml"); });
+  const std::string g = ConfigErrorOf([] { ReadFrom("monitor:\n  vitals:\n    gaussian_form: gauss\n", "m.yaml"); });
   EXPECT_NE(g.find("m.yaml:3:20"), std::string::npos) << g;
   EXPECT_NE(g.find("paper|normalised"), std::string::npos) << g;
-  const std::string h = ErrorOf([] { ReadFrom("monitor:\n  vitals:\n    sigma_accel: wide\n", "m.yaml"); });
+  const std::string h = ConfigErrorOf([] { ReadFrom("monitor:\n  vitals:\n    sigma_accel: wide\n", "m.yaml"); });
   EXPECT_NE(h.find("expected a number, got 'wide'"), std::string::npos) << h;
 }
 
 TEST(MonitorFields, RejectsUnknownKeys) {
   // Inside a sub-mapping.
-  const std::string e = ErrorOf([] { ReadFrom("monitor:\n  vitals:\n    sigma_acel: 0.3\n", "m.yaml"); });
+  const std::string e = ConfigErrorOf([] { ReadFrom("monitor:\n  vitals:\n    sigma_acel: 0.3\n", "m.yaml"); });
   EXPECT_NE(e.find("m.yaml:3:5: unknown key 'sigma_acel' in monitor.vitals"), std::string::npos) << e;
   EXPECT_NE(e.find("sigma_accel"), std::string::npos) << e;  // listed among the valid keys
   // At the monitor level, listing every family's threshold section.
-  const std::string f = ErrorOf([] { ReadFrom("monitor:\n  wheel_threshold: {}\n", "m.yaml"); });
+  const std::string f = ConfigErrorOf([] { ReadFrom("monitor:\n  wheel_threshold: {}\n", "m.yaml"); });
   EXPECT_NE(f.find("m.yaml:2:3: unknown key 'wheel_threshold' in monitor"), std::string::npos) << f;
   for (ResidualFamily fam : kResidualFamilies)
     EXPECT_NE(f.find(std::string(ToString(fam)) + "_threshold"), std::string::npos) << f;
   // detection, isolation and preset left the monitor (the run configuration reads them as old
   // spellings of scoring.* and preset; a monitor table alone does not know them).
   for (const char* moved : {"detection: {window_s: 5}", "isolation: {window_s: 2}", "preset: paper"})
-    EXPECT_NE(ErrorOf([&] { ReadFrom(std::string("monitor:\n  ") + moved + "\n", "m.yaml"); }).find("unknown key"),
+    EXPECT_NE(ConfigErrorOf([&] { ReadFrom(std::string("monitor:\n  ") + moved + "\n", "m.yaml"); }).find("unknown key"),
               std::string::npos)
         << moved;
 }
@@ -168,17 +161,17 @@ TEST(MonitorFields, ThresholdInputRoundTripsForEveryFamily) {
 TEST(MonitorFields, BadFamilyValuesNameFileLineAndKey) {
   for (ResidualFamily f : kResidualFamilies) {
     const std::string key = ThresholdKey(f);
-    const std::string e = ErrorOf([&] { ReadFrom("monitor:\n  " + key + ":\n    input: bogus\n", "m.yaml"); });
+    const std::string e = ConfigErrorOf([&] { ReadFrom("monitor:\n  " + key + ":\n    input: bogus\n", "m.yaml"); });
     EXPECT_NE(e.find("m.yaml:3:12"), std::string::npos) << e;
     EXPECT_NE(e.find("monitor." + key + ".input"), std::string::npos) << e;
     EXPECT_NE(e.find("residual|command"), std::string::npos) << e;
-    const std::string c = ErrorOf([&] { ReadFrom("monitor:\n  " + key + ":\n    c: -1\n", "m.yaml"); });
+    const std::string c = ConfigErrorOf([&] { ReadFrom("monitor:\n  " + key + ":\n    c: -1\n", "m.yaml"); });
     EXPECT_NE(c.find("monitor." + key + ".c"), std::string::npos) << c;
   }
-  const std::string act = ErrorOf([] { ReadFrom("monitor:\n  actuator_residuals: maybe\n", "m.yaml"); });
+  const std::string act = ConfigErrorOf([] { ReadFrom("monitor:\n  actuator_residuals: maybe\n", "m.yaml"); });
   EXPECT_NE(act.find("m.yaml:2:23"), std::string::npos) << act;
   EXPECT_NE(act.find("monitor.actuator_residuals"), std::string::npos) << act;
-  const std::string st = ErrorOf([] { ReadFrom("monitor:\n  static_thresholds:\n    effort_V: -0.5\n", "m.yaml"); });
+  const std::string st = ConfigErrorOf([] { ReadFrom("monitor:\n  static_thresholds:\n    effort_V: -0.5\n", "m.yaml"); });
   EXPECT_NE(st.find("monitor.static_thresholds.effort_V"), std::string::npos) << st;
 }
 
@@ -215,7 +208,7 @@ TEST(MonitorFields, EveryKeyIsDocumented) {
 // the vital stays finite. Likewise a vanishing filter frequency.
 TEST(MonitorFields, RangesRefuseValuesThatMakeNaN) {
   EXPECT_TRUE(std::isnan(GaussianVital(0.0, 4.9e-324, GaussianForm::kNormalised)));  // why the range
-  const std::string e = ErrorOf([] { ReadFrom("monitor:\n  vitals:\n    sigma_accel: 4.9e-324\n", "m.yaml"); });
+  const std::string e = ConfigErrorOf([] { ReadFrom("monitor:\n  vitals:\n    sigma_accel: 4.9e-324\n", "m.yaml"); });
   EXPECT_NE(e.find("m.yaml:3:18: monitor.vitals.sigma_accel: value"), std::string::npos) << e;
   EXPECT_NE(e.find("out of range"), std::string::npos) << e;
   HealthMonitorParams p;
@@ -233,7 +226,7 @@ TEST(MonitorFields, RangesRefuseValuesThatMakeNaN) {
   }
   for (const char* bad : {"health:\n    filter_natural_frequency_hz: 1e-300", "heading_threshold:\n    hpf: {cutoff_hz: 0}",
                           "heading_threshold:\n    lpf: {damping: 1e-9}", "vitals:\n    k_distance_rate: 1e300"})
-    EXPECT_NE(ErrorOf([&] { ReadFrom(std::string("monitor:\n  ") + bad + "\n", "m.yaml"); }).find("out of range"),
+    EXPECT_NE(ConfigErrorOf([&] { ReadFrom(std::string("monitor:\n  ") + bad + "\n", "m.yaml"); }).find("out of range"),
               std::string::npos)
         << bad;
 }

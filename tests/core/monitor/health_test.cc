@@ -8,23 +8,23 @@
 namespace roverhm {
 namespace {
 
-constexpr double kHandTol = 1e-12;  // hand values quoted to 12 significant digits
+constexpr double kHealthHandTol = 1e-12;  // hand values quoted to 12 significant digits
 
 TEST(BinaryEntropy, HandValuesAndLimits) {
   EXPECT_EQ(BinaryEntropyBits(0.0), 0.0);  // 0·log 0 = 0, no NaN
   EXPECT_EQ(BinaryEntropyBits(1.0), 0.0);
   EXPECT_EQ(BinaryEntropyBits(0.5), 1.0);
   // h(0.25) = 0.25·2 + 0.75·log₂(4/3) = 0.811278124459.
-  EXPECT_NEAR(BinaryEntropyBits(0.25), 0.811278124459, kHandTol);
-  EXPECT_NEAR(BinaryEntropyBits(0.1), 0.468995593589, kHandTol);
+  EXPECT_NEAR(BinaryEntropyBits(0.25), 0.811278124459, kHealthHandTol);
+  EXPECT_NEAR(BinaryEntropyBits(0.1), 0.468995593589, kHealthHandTol);
 }
 
 TEST(CalcHealth, ProbabilityAndHealthFromVitals) {
   HealthParams p;  // η = 1/4, paper mode
   const VitalValues v{0.1, 0.2, 0.3, 0.4};
   const HealthValue h = CalcHealth(p, v);
-  EXPECT_NEAR(h.probability, 0.25, kHandTol);
-  EXPECT_NEAR(h.health_raw, 1.0 - 0.811278124459, kHandTol);
+  EXPECT_NEAR(h.probability, 0.25, kHealthHandTol);
+  EXPECT_NEAR(h.health_raw, 1.0 - 0.811278124459, kHealthHandTol);
   // All vitals at 0: P = 0, perfectly healthy.
   EXPECT_EQ(CalcHealth(p, VitalValues{}).health_raw, 1.0);
 }
@@ -34,8 +34,8 @@ TEST(CalcHealth, PaperModeRisesAgainAboveOneHalfMonotoneDoesNot) {
   // as "mostly nominal" (P = 0.1).
   const double paper_09 = HealthFromProbability(0.9, HealthMode::kPaper);
   const double paper_01 = HealthFromProbability(0.1, HealthMode::kPaper);
-  EXPECT_NEAR(paper_09, paper_01, kHandTol);
-  EXPECT_NEAR(paper_09, 0.531004406411, kHandTol);
+  EXPECT_NEAR(paper_09, paper_01, kHealthHandTol);
+  EXPECT_NEAR(paper_09, 0.531004406411, kHealthHandTol);
   EXPECT_GT(paper_09, HealthFromProbability(0.5, HealthMode::kPaper));
   // Monotone: stays at the P = 0.5 value, 0.
   EXPECT_EQ(HealthFromProbability(0.5, HealthMode::kMonotone), 0.0);

@@ -11,7 +11,7 @@
 namespace roverhm {
 namespace {
 
-constexpr double kHandTol = 1e-12;  // nine O(1) heights summed and squared
+constexpr double kFeatureHandTol = 1e-12;  // nine O(1) heights summed and squared
 
 // h = 0.1 x + 0.2 y + 3, with one bump of `bump` at exactly (x0, y0); no data for x > 50.
 class BumpOnPlane final : public Terrain {
@@ -39,11 +39,11 @@ TEST(MapFeatures, PlaneFitAndRoughnessByHand) {
   MapFeatureParams p;
   p.patch_spacing_m = 0.5;
   const MapFeatures f = CalcMapFeatures(map, 2.0, -1.0, p);
-  EXPECT_NEAR(f.slope, std::sqrt(0.05), kHandTol);
-  EXPECT_NEAR(f.roughness_m, std::sqrt(0.0008), kHandTol);
+  EXPECT_NEAR(f.slope, std::sqrt(0.05), kFeatureHandTol);
+  EXPECT_NEAR(f.roughness_m, std::sqrt(0.0008), kFeatureHandTol);
   // Away from the bump the plane is all there is.
   const MapFeatures plain = CalcMapFeatures(map, 10.0, 4.0, p);
-  EXPECT_NEAR(plain.slope, std::sqrt(0.05), kHandTol);
+  EXPECT_NEAR(plain.slope, std::sqrt(0.05), kFeatureHandTol);
   EXPECT_NEAR(plain.roughness_m, 0.0, 1e-12);  // rounding of O(1) heights, ~1e-16
 }
 

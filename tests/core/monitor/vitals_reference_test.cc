@@ -10,12 +10,13 @@
 
 #include "core/monitor/health_monitor.h"
 #include "core/monitor/vitals.h"
+#include "tests/config_error_of.h"
 
 namespace roverhm {
 namespace {
 
 // Differences of exactly representable sample values: rounding only.
-constexpr double kRoundTol = 1e-12;
+constexpr double kReferenceRoundTol = 1e-12;
 constexpr double T = 0.02;
 
 // A sample moving toward its target with varying heading, rate and voltages: sample k of a
@@ -57,10 +58,10 @@ TEST(VitalReference, ObserverFormIsTheDifferenceOfTheTwoSmoothedRawSignals) {
         const VitalRawSample r = At(k, 0.3), o = At(k, 0.0);
         const VitalInputs d = dev.Update(hd, k * T, r, o), a = raw.Update(ha, k * T, r, o),
                           b = raw.Update(hb, k * T, o, r);
-        EXPECT_NEAR(d.forward_accel_m_s2, a.forward_accel_m_s2 - b.forward_accel_m_s2, kRoundTol) << k;
-        EXPECT_NEAR(d.distance_rate_m_s, a.distance_rate_m_s - b.distance_rate_m_s, kRoundTol) << k;
-        EXPECT_NEAR(d.heading_rate_rad_s, a.heading_rate_rad_s - b.heading_rate_rad_s, kRoundTol) << k;
-        EXPECT_NEAR(d.voltage_rate_V_s, a.voltage_rate_V_s - b.voltage_rate_V_s, kRoundTol) << k;
+        EXPECT_NEAR(d.forward_accel_m_s2, a.forward_accel_m_s2 - b.forward_accel_m_s2, kReferenceRoundTol) << k;
+        EXPECT_NEAR(d.distance_rate_m_s, a.distance_rate_m_s - b.distance_rate_m_s, kReferenceRoundTol) << k;
+        EXPECT_NEAR(d.heading_rate_rad_s, a.heading_rate_rad_s - b.heading_rate_rad_s, kReferenceRoundTol) << k;
+        EXPECT_NEAR(d.voltage_rate_V_s, a.voltage_rate_V_s - b.voltage_rate_V_s, kReferenceRoundTol) << k;
         if (k > 0) {
           EXPECT_GT(std::abs(d.voltage_rate_V_s) + std::abs(d.distance_rate_m_s), 0.0) << k;
         }
@@ -134,15 +135,6 @@ TEST(VitalReference, PaperPresetHasThePaperConstants) {
 
 // ---- YAML ----
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 HealthMonitorParams ReadFrom(const std::string& text, HealthMonitorParams p = {}) {
   YamlMap root = YamlMap::LoadString(text, "m.yaml");
   YamlMap mon = root.Child("monitor");
@@ -178,11 +170,11 @@ TEST(VitalReferenceYaml, RoundTripOfBothReferences) {
 }
 
 TEST(VitalReferenceYaml, BadValueNamesFileLineKeyAndAllowedValues) {
-  const std::string e = ErrorOf([] { ReadFrom("monitor:\n  vitals:\n    reference: command\n"); });
+  const std::string e = ConfigErrorOf([] { ReadFrom("monitor:\n  vitals:\n    reference: command\n"); });
   EXPECT_NE(e.find("m.yaml:3:16"), std::string::npos) << e;
   EXPECT_NE(e.find("monitor.vitals.reference"), std::string::npos) << e;
   EXPECT_NE(e.find("raw|observer"), std::string::npos) << e;
-  const std::string u = ErrorOf([] { ReadFrom("monitor:\n  vitals:\n    referense: raw\n"); });
+  const std::string u = ConfigErrorOf([] { ReadFrom("monitor:\n  vitals:\n    referense: raw\n"); });
   EXPECT_NE(u.find("unknown key 'referense' in monitor.vitals"), std::string::npos) << u;
   EXPECT_NE(u.find("reference"), std::string::npos) << u;
 }

@@ -12,9 +12,9 @@ namespace roverhm {
 namespace {
 
 // Hand values below are quoted to 12 significant digits, so compare to 1e-12.
-constexpr double kHandTol = 1e-12;
+constexpr double kVitalHandTol = 1e-12;
 // Differences of exactly representable sample values: rounding only.
-constexpr double kRoundTol = 1e-9;
+constexpr double kVitalRoundTol = 1e-9;
 
 // The differentiator tests below check the raw discrete signals of the paper preset (kRaw
 // reference, gyro heading rate): smoothing off.
@@ -28,15 +28,15 @@ VitalParams Raw() {
 TEST(GaussianVital, PaperAndNormalisedFormsAtHandValues) {
   // σ = 0.4, x = 0.3: exp(−0.09/0.32) = exp(−0.28125) = 0.754839601989,
   // 1/(σ√(2π)) = 0.997355701004.
-  EXPECT_NEAR(GaussianVital(0.3, 0.4, GaussianForm::kPaper), 0.247156419613, kHandTol);
-  EXPECT_NEAR(GaussianVital(0.3, 0.4, GaussianForm::kNormalised), 0.245160398011, kHandTol);
+  EXPECT_NEAR(GaussianVital(0.3, 0.4, GaussianForm::kPaper), 0.247156419613, kVitalHandTol);
+  EXPECT_NEAR(GaussianVital(0.3, 0.4, GaussianForm::kNormalised), 0.245160398011, kVitalHandTol);
   // The paper form's floor for σ = 0.4: 1 − 0.997355701004 at x = 0.
-  EXPECT_NEAR(GaussianVital(0.0, 0.4, GaussianForm::kPaper), 0.002644298996, kHandTol);
+  EXPECT_NEAR(GaussianVital(0.0, 0.4, GaussianForm::kPaper), 0.002644298996, kVitalHandTol);
   EXPECT_EQ(GaussianVital(0.0, 0.4, GaussianForm::kNormalised), 0.0);
   // Even in x.
   EXPECT_EQ(GaussianVital(-0.3, 0.4, GaussianForm::kPaper), GaussianVital(0.3, 0.4, GaussianForm::kPaper));
   // Saturates at 1 far out.
-  EXPECT_NEAR(GaussianVital(10.0, 0.4, GaussianForm::kPaper), 1.0, kHandTol);
+  EXPECT_NEAR(GaussianVital(10.0, 0.4, GaussianForm::kPaper), 1.0, kVitalHandTol);
 }
 
 TEST(GaussianVital, PaperFormIsClippedBelowCriticalSigma) {
@@ -44,7 +44,7 @@ TEST(GaussianVital, PaperFormIsClippedBelowCriticalSigma) {
   EXPECT_EQ(GaussianVital(0.0, 0.2, GaussianForm::kPaper), 0.0);
   EXPECT_EQ(GaussianVital(0.1, 0.2, GaussianForm::kPaper), 0.0);
   // Above the crossing the value is the formula's own: 1 − 1.99471140201·exp(−1.125).
-  EXPECT_NEAR(GaussianVital(0.3, 0.2, GaussianForm::kPaper), 0.352412021671, kHandTol);
+  EXPECT_NEAR(GaussianVital(0.3, 0.2, GaussianForm::kPaper), 0.352412021671, kVitalHandTol);
   // The clip boundary is σ = 1/√(2π) = 0.398942: just below it V(0) would be negative.
   EXPECT_EQ(GaussianVital(0.0, 0.398, GaussianForm::kPaper), 0.0);
   EXPECT_GT(GaussianVital(0.0, 0.3995, GaussianForm::kPaper), 0.0);
@@ -55,7 +55,7 @@ TEST(GaussianVital, PaperFormIsClippedBelowCriticalSigma) {
 TEST(LogisticVital, HandValuesAndNoOverflow) {
   EXPECT_EQ(LogisticVital(0.1, 20.0, 0.1), 0.5);
   // Nominal ḋ = −0.25 m/s: 1/(1 + e⁷) = 9.11051194401e−4.
-  EXPECT_NEAR(LogisticVital(-0.25, 20.0, 0.1), 9.11051194401e-4, kHandTol);
+  EXPECT_NEAR(LogisticVital(-0.25, 20.0, 0.1), 9.11051194401e-4, kVitalHandTol);
   EXPECT_EQ(LogisticVital(-1e6, 20.0, 0.1), 0.0);
   EXPECT_EQ(LogisticVital(1e6, 20.0, 0.1), 1.0);
 }
@@ -71,11 +71,11 @@ TEST(CalcVitals, EachInputUsesItsOwnParameters) {
   VitalInputs in{0.5, 0.0, 0.25, 2.0};  // each input equal to its own σ: 1 − e^{−1/2}
   const VitalValues v = CalcVitals(p, in);
   const double one_sigma = 1.0 - std::exp(-0.5);
-  EXPECT_NEAR(v.forward_accel, one_sigma, kHandTol);
-  EXPECT_NEAR(v.heading_rate, one_sigma, kHandTol);
-  EXPECT_NEAR(v.voltage_rate, one_sigma, kHandTol);
+  EXPECT_NEAR(v.forward_accel, one_sigma, kVitalHandTol);
+  EXPECT_NEAR(v.heading_rate, one_sigma, kVitalHandTol);
+  EXPECT_NEAR(v.voltage_rate, one_sigma, kVitalHandTol);
   EXPECT_EQ(v.distance_rate, 0.5);
-  EXPECT_NEAR(v.Sum(), 3 * one_sigma + 0.5, kHandTol);
+  EXPECT_NEAR(v.Sum(), 3 * one_sigma + 0.5, kVitalHandTol);
 }
 
 TEST(VitalParams, ValidateNamesTheField) {
@@ -112,13 +112,13 @@ TEST(VitalSignalDifferentiator, DistanceRateAndTargetSwitchWithoutSpike) {
   VitalInputs v = d.Update(h, 0.0, At(0.0, 0.0, 10.0, 0.0, 0));
   EXPECT_EQ(v.distance_rate_m_s, 0.0);  // first sample: no previous one
   v = d.Update(h, T, At(0.005, 0.0, 10.0, 0.0, 0));
-  EXPECT_NEAR(v.distance_rate_m_s, -0.25, kRoundTol);
+  EXPECT_NEAR(v.distance_rate_m_s, -0.25, kVitalRoundTol);
   // Waypoint collected: the new target is (0.01, 5) to the east. The distance jumps from 9.99 m
   // to ~5 m; naive differencing would give −250 m/s. Against the new target from both positions:
   //   (|(0.01,0) − (0.01,5)| − |(0.005,0) − (0.01,5)|)/T.
   v = d.Update(h, 2 * T, At(0.01, 0.0, 0.01, 5.0, 1));
   const double expected = (5.0 - std::hypot(0.005, 5.0)) / T;
-  EXPECT_NEAR(v.distance_rate_m_s, expected, kRoundTol);
+  EXPECT_NEAR(v.distance_rate_m_s, expected, kVitalRoundTol);
   EXPECT_LT(std::abs(v.distance_rate_m_s), 0.01);
 }
 
@@ -139,10 +139,10 @@ TEST(VitalSignalDifferentiator, VoltageSignalReadings) {
     return d.Update(h, T, s).voltage_rate_V_s;
   };
   // Common mode = u_V: the differential heading part cancels exactly.
-  EXPECT_NEAR(rate(VoltageSignal::kCommonMode), 0.01 / T, kRoundTol);
-  EXPECT_NEAR(rate(VoltageSignal::kLeft), 0.21 / T, kRoundTol);
-  EXPECT_NEAR(rate(VoltageSignal::kRight), -0.19 / T, kRoundTol);
-  EXPECT_NEAR(rate(VoltageSignal::kMaxAbsSide), 0.21 / T, kRoundTol);
+  EXPECT_NEAR(rate(VoltageSignal::kCommonMode), 0.01 / T, kVitalRoundTol);
+  EXPECT_NEAR(rate(VoltageSignal::kLeft), 0.21 / T, kVitalRoundTol);
+  EXPECT_NEAR(rate(VoltageSignal::kRight), -0.19 / T, kVitalRoundTol);
+  EXPECT_NEAR(rate(VoltageSignal::kMaxAbsSide), 0.21 / T, kVitalRoundTol);
 }
 
 TEST(VitalSignalDifferentiator, HeadingRateFromGyroOrWrappedDifference) {
@@ -160,7 +160,7 @@ TEST(VitalSignalDifferentiator, HeadingRateFromGyroOrWrappedDifference) {
   p.heading_rate_source = HeadingRateSource::kDifferencedHeading;
   const VitalSignalDifferentiator diff(p);
   EXPECT_EQ(diff.Update(hd, 0.0, a).heading_rate_rad_s, 0.0);
-  EXPECT_NEAR(diff.Update(hd, T, b).heading_rate_rad_s, 0.002 / T, kRoundTol);
+  EXPECT_NEAR(diff.Update(hd, T, b).heading_rate_rad_s, 0.002 / T, kVitalRoundTol);
 }
 
 TEST(VitalSignalDifferentiator, SmoothingIsBackwardEulerLowPass) {
@@ -176,9 +176,9 @@ TEST(VitalSignalDifferentiator, SmoothingIsBackwardEulerLowPass) {
   double y = 0.0;
   for (int k = 1; k <= 5; ++k) {
     y = (tau * y + T * 1.0) / (tau + T);  // s̃_k = (τ s̃_{k−1} + T s_k)/(τ + T)
-    EXPECT_NEAR(d.Update(h, k * T, s).forward_accel_m_s2, y, kRoundTol);
+    EXPECT_NEAR(d.Update(h, k * T, s).forward_accel_m_s2, y, kVitalRoundTol);
   }
-  EXPECT_NEAR(y, 1.0 - std::pow(0.8, 5), kRoundTol);  // τ/(τ+T) = 0.8 per step
+  EXPECT_NEAR(y, 1.0 - std::pow(0.8, 5), kVitalRoundTol);  // τ/(τ+T) = 0.8 per step
 }
 
 TEST(VitalSignalDifferentiator, RejectsNonIncreasingTime) {

@@ -12,7 +12,7 @@
 namespace roverhm {
 namespace {
 
-constexpr double kT = 0.02;        // the default sample period
+constexpr double kNavPeriod_s = 0.02;        // the default sample period
 constexpr double kWheelR = 0.065;  // default wheel radius
 
 NavigationParams Filtered() {
@@ -35,9 +35,9 @@ TEST(NavigationEstimator, ConvergesFromAWrongStartAtTheCrossoverRate) {
   nav.Reset(0.5, 0.0);
   const Measurement m = Steady(1.0, 0.25);
   // Noise-free, constant truth: the error decays as (1 − K)^k = exp(−ω_c t).
-  const int n = static_cast<int>(5.0 / kT);  // 5 s
-  for (int k = 0; k < n; ++k) nav.Update(m, kT);
-  const double expected_heading_error = 0.5 * std::exp(-p.heading_bandwidth_rad_s * n * kT);
+  const int n = static_cast<int>(5.0 / kNavPeriod_s);  // 5 s
+  for (int k = 0; k < n; ++k) nav.Update(m, kNavPeriod_s);
+  const double expected_heading_error = 0.5 * std::exp(-p.heading_bandwidth_rad_s * n * kNavPeriod_s);
   EXPECT_NEAR(1.0 - nav.estimate().heading_rad, expected_heading_error, 1e-12);
   EXPECT_NEAR(nav.estimate().speed_m_s, 0.25, 1e-9);  // ω_c = 5 rad/s: e^{−25} of 0.25
 }
@@ -60,7 +60,7 @@ TEST(NavigationEstimator, AttenuatesWhiteNoiseByTheStatedFactor) {
     m.yaw_rate_rad_s += s.yaw_rate_noise_rad_s * n01(rng);
     m.forward_accel_m_s2 += s.forward_accel_noise_m_s2 * n01(rng);
     for (double& w : m.wheel_speed_rad_s) w += s.wheel_speed_noise_rad_s * n01(rng);
-    const NavigationEstimate& e = nav.Update(m, kT);
+    const NavigationEstimate& e = nav.Update(m, kNavPeriod_s);
     if (k < 1000) continue;  // start-up
     sum2_psi += std::pow(e.heading_rad - 0.3, 2);
     sum2_v += std::pow(e.speed_m_s - 0.25, 2);
@@ -69,7 +69,7 @@ TEST(NavigationEstimator, AttenuatesWhiteNoiseByTheStatedFactor) {
   }
   const double std_psi = std::sqrt(sum2_psi / count);
   const double predicted_psi = NavigationEstimator::StationaryErrorStd(
-      NavigationEstimator::Gain(p.heading_bandwidth_rad_s, kT), kT, s.yaw_rate_noise_rad_s,
+      NavigationEstimator::Gain(p.heading_bandwidth_rad_s, kNavPeriod_s), kNavPeriod_s, s.yaw_rate_noise_rad_s,
       s.heading_noise_rad);
   EXPECT_NEAR(std_psi / predicted_psi, 1.0, 0.04);
   // The stated attenuation of the default: heading noise 3.5e-3 rad → 5.9e-4 rad (≥ 5×).
@@ -78,7 +78,7 @@ TEST(NavigationEstimator, AttenuatesWhiteNoiseByTheStatedFactor) {
   // filter smooths, so compare with the formula on the measured odometry std.
   const double std_odo = std::sqrt(sum2_odo / count);
   const double predicted_v = NavigationEstimator::StationaryErrorStd(
-      NavigationEstimator::Gain(p.speed_bandwidth_rad_s, kT), kT, s.forward_accel_noise_m_s2,
+      NavigationEstimator::Gain(p.speed_bandwidth_rad_s, kNavPeriod_s), kNavPeriod_s, s.forward_accel_noise_m_s2,
       std_odo);
   EXPECT_NEAR(std::sqrt(sum2_v / count) / predicted_v, 1.0, 0.04);
   EXPECT_LT(predicted_v, s.speed_noise_m_s / 5.0);  // below the speed sensor's own 5e-3 m/s
@@ -91,10 +91,10 @@ TEST(NavigationEstimator, GyroBiasLeavesTheStatedHeadingError) {
   const double bias = 0.01;  // rad/s
   Measurement m = Steady(0.0, 0.0);
   m.yaw_rate_rad_s = bias;
-  for (int k = 0; k < 2000; ++k) nav.Update(m, kT);
-  const double K = NavigationEstimator::Gain(p.heading_bandwidth_rad_s, kT);
+  for (int k = 0; k < 2000; ++k) nav.Update(m, kNavPeriod_s);
+  const double K = NavigationEstimator::Gain(p.heading_bandwidth_rad_s, kNavPeriod_s);
   // Fixed point of e = (1 − K)(e + T b) (measured heading 0): e = b T (1 − K) / K.
-  EXPECT_NEAR(nav.estimate().heading_rad, bias * kT * (1 - K) / K, 1e-12);
+  EXPECT_NEAR(nav.estimate().heading_rad, bias * kNavPeriod_s * (1 - K) / K, 1e-12);
 }
 
 TEST(NavigationEstimator, AHeadingOffsetPassesThroughAtSteadyState) {
@@ -103,14 +103,14 @@ TEST(NavigationEstimator, AHeadingOffsetPassesThroughAtSteadyState) {
   NavigationEstimator nav(Filtered(), kWheelR);
   nav.Reset(0.2, 0.0);
   const double offset = DegToRad(10.0);
-  for (int k = 0; k < 1000; ++k) nav.Update(Steady(0.2 + offset, 0.0), kT);
+  for (int k = 0; k < 1000; ++k) nav.Update(Steady(0.2 + offset, 0.0), kNavPeriod_s);
   EXPECT_NEAR(nav.estimate().heading_rad, 0.2 + offset, 1e-9);
 }
 
 TEST(NavigationEstimator, HeadingWrapsAcrossPi) {
   NavigationEstimator nav(Filtered(), kWheelR);
   nav.Reset(M_PI - 0.01, 0.0);
-  for (int k = 0; k < 2000; ++k) nav.Update(Steady(-M_PI + 0.01, 0.0), kT);
+  for (int k = 0; k < 2000; ++k) nav.Update(Steady(-M_PI + 0.01, 0.0), kNavPeriod_s);
   EXPECT_NEAR(WrapAngle(nav.estimate().heading_rad - (-M_PI + 0.01)), 0.0, 1e-9);
 }
 
@@ -122,7 +122,7 @@ TEST(NavigationEstimator, RawModePassesTheSamplesThrough) {
   Measurement m = Steady(0.7, 0.3);
   m.yaw_rate_rad_s = 0.05;
   m.wheel_speed_rad_s.fill(1.0);  // odometry disagrees: raw mode must not use it
-  const NavigationEstimate& e = nav.Update(m, kT);
+  const NavigationEstimate& e = nav.Update(m, kNavPeriod_s);
   EXPECT_EQ(e.heading_rad, 0.7);
   EXPECT_EQ(e.speed_m_s, 0.3);
   EXPECT_EQ(e.yaw_rate_rad_s, 0.05);

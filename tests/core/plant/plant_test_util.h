@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/plant/rover_model.h"
+#include "terrain/analytic_terrain.h"
 
 namespace roverhm {
 namespace plant_test {
@@ -28,6 +29,9 @@ inline std::shared_ptr<const RoverModel> MakeModel(std::shared_ptr<const Terrain
                                                    RoverParameters p = DefaultRoverParameters()) {
   return std::make_shared<const RoverModel>(p, std::move(terrain));
 }
+
+// The level plane z = 0 (PlaneTerrain::Flat()) as the shared terrain of a model.
+inline std::shared_ptr<const Terrain> Flat() { return std::make_shared<PlaneTerrain>(PlaneTerrain::Flat()); }
 
 }  // namespace plant_test
 }  // namespace roverhm

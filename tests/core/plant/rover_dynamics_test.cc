@@ -17,6 +17,7 @@
 namespace roverhm {
 namespace {
 
+using plant_test::Flat;
 using plant_test::MakeModel;
 using Vec = Eigen::VectorXd;
 
@@ -31,10 +32,6 @@ IntegratorOptions BdfOptions(double rtol, double atol_scale) {
   }
   o.jacobian = JacobianKind::kAnalytic;
   return o;
-}
-
-std::shared_ptr<const Terrain> Flat() {
-  return std::make_shared<PlaneTerrain>(PlaneTerrain::Flat());
 }
 
 // Integrates the plant under held inputs from t0 to t1; fails the test on solver failure.

@@ -17,14 +17,11 @@
 namespace roverhm {
 namespace {
 
+using plant_test::Flat;
 using plant_test::MakeModel;
 using plant_test::Uniform;
 using Vec = Eigen::VectorXd;
 using Mat = Eigen::MatrixXd;
-
-std::shared_ptr<const Terrain> Flat() {
-  return std::make_shared<PlaneTerrain>(PlaneTerrain::Flat());
-}
 
 std::shared_ptr<const Terrain> Slope(double slope_rad, double azimuth_rad) {
   PlaneTerrainOptions o;

@@ -85,7 +85,7 @@ JacobianCheck Check(MissionSystem& sys, const Vec& x) {
   return out;
 }
 
-struct Fixture {
+struct JacobianFixture {
   std::shared_ptr<const RoverModel> real = plant_test::MakeModel(
       std::make_shared<testing_terrain::WavyTerrain>(0.04, 3.0, 2.0, 0.3, 0.05));
   // The observer's model differs (5 % mass): its rows are not a copy of the real rover's.
@@ -97,7 +97,7 @@ struct Fixture {
   MissionSpec mission = MakeMission(MissionKind::kSerpentine);
   RoverAgentConfig agent;
 
-  Fixture() {
+  JacobianFixture() {
     agent.control = DefaultControllerParams(real->parameters());
     agent.guidance = DefaultGuidanceParams(real->parameters());
   }
@@ -137,7 +137,7 @@ struct Fixture {
 constexpr double kRowRelTolerance = 2e-5;
 
 TEST(MissionSystemJacobian, CoupledMissionMatchesFiniteDifferencesAndItsPattern) {
-  const Fixture f;
+  const JacobianFixture f;
   for (uint64_t seed : {1u, 2u, 3u}) {
     auto [sys, x] = f.Moving(ObserverMode::kClosedLoop, true, seed);
     ASSERT_EQ(sys->StateSize(), 82);  // 24 + 24 + 34: the default monitor's 16 channels
@@ -150,7 +150,7 @@ TEST(MissionSystemJacobian, CoupledMissionMatchesFiniteDifferencesAndItsPattern)
 }
 
 TEST(MissionSystemJacobian, PatternFollowsTheBlocksPresent) {
-  const Fixture f;
+  const JacobianFixture f;
   for (const auto& [mode, monitor, size] :
        {std::tuple{ObserverMode::kOpenLoop, false, 48}, std::tuple{ObserverMode::kNone, false, 24}}) {
     auto [sys, x] = f.Moving(mode, monitor, 7);
@@ -165,7 +165,7 @@ TEST(MissionSystemJacobian, PatternFollowsTheBlocksPresent) {
 // The check can fail: a Jacobian with one wrong entry inside the pattern, or a pattern that
 // misses a structural entry, is caught (so the tolerances above are not vacuous).
 TEST(MissionSystemJacobian, TheCheckSeesAWrongEntry) {
-  const Fixture f;
+  const JacobianFixture f;
   auto [sys, x] = f.Moving(ObserverMode::kClosedLoop, true, 1);
   const int n = sys->StateSize();
   Mat J = Mat::Zero(n, n);

@@ -11,6 +11,7 @@
 #include "core/guidance/angles.h"
 #include "core/plant/rover_state.h"
 #include "mission/mission_runner.h"
+#include "tests/mission/runs/shared_terrain.h"
 
 namespace roverhm {
 namespace {
@@ -22,11 +23,7 @@ constexpr double kFaultDuration_s = 6.0;
 constexpr double kFastDelay_s = 1.0;
 constexpr double kSlowDelay_s = 5.0;
 
-std::shared_ptr<const Terrain> SharedTerrain() {
-  static std::shared_ptr<const Terrain> t = BuildTerrain(TerrainConfig{});
-  return t;
-}
-
+using runs_test::SharedTerrain;
 RunResult RunFault(const FaultSpec& f) {
   RunConfig c;
   c.mission = MakeMission(MissionKind::kStraight);

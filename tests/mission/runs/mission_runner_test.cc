@@ -13,6 +13,7 @@
 #include "core/guidance/angles.h"
 #include "terrain/dtm_loader.h"
 #include "terrain/synthetic_terrain.h"
+#include "tests/mission/runs/shared_terrain.h"
 
 #include <filesystem>
 
@@ -20,17 +21,8 @@ namespace roverhm {
 namespace {
 
 // One shared terrain for every test (building it costs ~10 ms, but keep runs comparable).
-std::shared_ptr<const Terrain> SharedTerrain() {
-  static std::shared_ptr<const Terrain> t = BuildTerrain(TerrainConfig{});
-  return t;
-}
-
-RunResult Simulate(const RunConfig& c) {
-  RunOptions o;
-  o.terrain = SharedTerrain();
-  return RunMission(c, o);
-}
-
+using runs_test::SharedTerrain;
+using runs_test::Simulate;
 RunConfig Straight(double duration_s, uint64_t seed) {
   RunConfig c;
   c.mission = MakeMission(MissionKind::kStraight);

@@ -9,19 +9,16 @@
 
 #include "core/sim/signals.h"
 #include "mission/mission_runner.h"
+#include "tests/mission/runs/shared_terrain.h"
 
 namespace roverhm {
 namespace {
 
 constexpr double kRunSoil = 0.7;      // the run's μ_max; the observer starts at the nominal 0.6
 constexpr double kDuration_s = 60.0;  // three time constants of the default τ = 20 s
-constexpr double kOnset_s = 30.0;
+constexpr double kSoilFaultOnset_s = 30.0;
 
-std::shared_ptr<const Terrain> SharedTerrain() {
-  static std::shared_ptr<const Terrain> t = BuildTerrain(TerrainConfig{});
-  return t;
-}
-
+using runs_test::SharedTerrain;
 RunResult RunSerpentine(const std::vector<FaultSpec>& faults) {
   RunConfig c;
   c.mission = MakeMission(MissionKind::kSerpentine);
@@ -64,7 +61,7 @@ TEST(SoilEstimateRuns, AOneWheelFaultStaysInItsStructuredResidualWhileTheSoilCon
   for (const FaultType type : {FaultType::kMotorDegradation, FaultType::kFriction}) {
     FaultSpec f;
     f.type = type;
-    f.onset_s = kOnset_s;
+    f.onset_s = kSoilFaultOnset_s;
     f.wheel = Wheel::kMiddleLeft;
     f.magnitude = type == FaultType::kMotorDegradation ? 0.7 : 3.0;
     const RunResult r = RunSerpentine({f});

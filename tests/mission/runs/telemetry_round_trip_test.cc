@@ -5,6 +5,7 @@
 // and the open-loop observer, and with 2 % of the rows dropped. The observer is the realistic
 // one (onboard map, nominal soil, start from the first row's navigation) in both.
 #include "mission/telemetry_runner.h"
+#include "tests/mission/runs/shared_terrain.h"
 
 #include <cmath>
 #include <random>
@@ -16,11 +17,7 @@ namespace {
 
 constexpr double kOneSample = 0.02 + 1e-9;  // T_s, the agreement asked for
 
-std::shared_ptr<const Terrain> SharedTerrain() {
-  static std::shared_ptr<const Terrain> t = BuildTerrain(TerrainConfig{});
-  return t;
-}
-
+using runs_test::SharedTerrain;
 RunConfig FaultyStraight(ObserverMode observer) {
   RunConfig c;
   c.mission = MakeMission(MissionKind::kStraight);

@@ -12,6 +12,7 @@
 #include "core/guidance/angles.h"
 #include "mission/mission_runner.h"
 #include "terrain/synthetic_terrain.h"
+#include "tests/mission/runs/shared_terrain.h"
 
 namespace roverhm {
 namespace {
@@ -28,17 +29,8 @@ constexpr double kWindow_s = 2.0;
 // below what a change of a vital formula does (≥ 1e-3).
 constexpr double kCsvTol = 1e-5;
 
-std::shared_ptr<const Terrain> SharedTerrain() {
-  static std::shared_ptr<const Terrain> t = BuildTerrain(TerrainConfig{});
-  return t;
-}
-
-RunResult Simulate(const RunConfig& c) {
-  RunOptions o;
-  o.terrain = SharedTerrain();
-  return RunMission(c, o);
-}
-
+using runs_test::SharedTerrain;
+using runs_test::Simulate;
 RunConfig Mission(MissionKind kind, double duration_s) {
   RunConfig c;
   c.mission = MakeMission(kind);

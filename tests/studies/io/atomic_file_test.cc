@@ -19,6 +19,7 @@
 
 #include "studies/io/directory_lock.h"
 #include "studies/io/exit_codes.h"
+#include "tests/read_text.h"
 
 namespace roverhm {
 namespace {
@@ -36,13 +37,6 @@ class OutputProtection : public ScratchDirTest {
   }
 };
 
-std::string Slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 TEST_F(OutputProtection, TemporaryNamesAreRecognised) {
   EXPECT_TRUE(IsAtomicTemporaryName("summary.json.tmp.1234"));
   EXPECT_TRUE(IsAtomicTemporaryName("summary.json.tmp.1234.7"));
@@ -57,7 +51,7 @@ TEST_F(OutputProtection, AtomicWriteReplacesAndLeavesNoTemporary) {
   const std::string p = Path("out.txt");
   WriteFileAtomically(p, "one");
   WriteFileAtomically(p, "two");
-  EXPECT_EQ(Slurp(p), "two");
+  EXPECT_EQ(ReadText(p), "two");
   for (const auto& e : fs::directory_iterator(dir_))
     EXPECT_FALSE(IsAtomicTemporaryName(e.path().filename().string())) << e.path();
   EXPECT_THROW(WriteFileAtomically(Path("missing/out.txt"), "x"), std::runtime_error);
@@ -139,8 +133,8 @@ TEST_F(OutputProtection, OnlyRegularFilesAreReplaced) {
   fs::create_symlink(Path("target"), Path("link"));
   EXPECT_NO_THROW(CheckOutputFile("--out", Path("link"), true));
   WriteFileAtomically(Path("link"), "new");
-  EXPECT_EQ(Slurp(Path("link")), "new");
-  EXPECT_EQ(Slurp(Path("target")), "old");  // the link is replaced, never its target
+  EXPECT_EQ(ReadText(Path("link")), "new");
+  EXPECT_EQ(ReadText(Path("target")), "old");  // the link is replaced, never its target
 }
 
 TEST_F(OutputProtection, AShortWriteFailsAndLeavesTheOldFile) {
@@ -164,7 +158,7 @@ TEST_F(OutputProtection, AShortWriteFailsAndLeavesTheOldFile) {
   ::setrlimit(RLIMIT_FSIZE, &old);
   std::signal(SIGXFSZ, previous);
   EXPECT_TRUE(threw);
-  EXPECT_EQ(Slurp(Path("f.txt")), "old");
+  EXPECT_EQ(ReadText(Path("f.txt")), "old");
   for (const auto& e : fs::directory_iterator(dir_)) EXPECT_FALSE(IsAtomicTemporaryName(e.path().filename().string()));
 }
 

@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include "mission/run_config.h"
+#include "tests/read_text.h"
 
 namespace roverhm {
 namespace {
@@ -26,15 +27,8 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
 TEST(Provenance, VersionIsTheCMakeProjectVersion) {
-  const std::string cmake = Slurp(fs::path(ROVERHM_SOURCE_DIR) / "CMakeLists.txt");
+  const std::string cmake = ReadText(fs::path(ROVERHM_SOURCE_DIR) / "CMakeLists.txt");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(cmake, m, std::regex(R"(project\(roverhm VERSION ([0-9.]+))")));
   EXPECT_EQ(RoverhmVersion(), m[1].str());

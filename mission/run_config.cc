@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "core/config/number_text.h"
 #include "core/config/validation.h"
@@ -66,6 +67,10 @@ void RunConfig::ValidateFields() const {
   terrain.synthetic.Validate();
   terrain.dtm.Validate();
   rover.Validate();
+  if (control.supply_voltage_V > rover.motor.supply_voltage_V)
+    throw std::invalid_argument("control.voltage_limit_V = " + RoundTripText(control.supply_voltage_V) +
+                                ": must be <= rover.motor.supply_voltage_V (" +
+                                RoundTripText(rover.motor.supply_voltage_V) + "): the drive cannot exceed its supply");
   mismatch.Validate();
   observer_knowledge.Validate();
   sensors.Validate();
@@ -263,7 +268,7 @@ void ReadWaypointItem(YamlMap& m, const std::string& key, long index, RunConfig&
 // Sections written on one line.
 const std::set<std::string>& FlowSections() {
   static const std::set<std::string> s = [] {
-    std::set<std::string> f = {"mission.start",     "terrain.synthetic", "terrain.dtm",       "rover.motor",
+    std::set<std::string> f = {"mission.start",     "terrain.synthetic", "terrain.dtm",       "rover.motor",       "rover.body",        "rover.geometry",
                                "observer.mismatch", "observer.map",      "observer.soil",     "observer.start",
                                "guidance",          "control.heading",   "control.speed",     "scoring.detection",
                                "scoring.isolation"};
@@ -274,16 +279,34 @@ const std::set<std::string>& FlowSections() {
   return s;
 }
 
-// A PID on an error e in `unit`: u [V] = kp e + ki ∫e dt + kd de/dt.
+// A derived key (docs/model.md "Derived quantities"): a number that DeriveRunConfig computes
+// from the rover's physical parameters unless a layer sets it; reading it records the path in
+// explicit_derived_keys, so the set value wins over the derivation from then on.
+template <class Get>
+Field<RunConfig> DerivedNumber(const std::string& path, Get get, std::string unit, ValueRange r, const std::string& doc,
+                               const std::string& formula) {
+  Field<RunConfig> f =
+      Number<RunConfig>(path, get, std::move(unit), r, doc + "; derived: " + formula + " (setting the key overrides it)");
+  f.read = [read = f.read, path](YamlMap& m, const std::string& key, RunConfig& c) {
+    if (!m.Has(key)) return;
+    read(m, key, c);
+    c.explicit_derived_keys.insert(path);
+  };
+  return f;
+}
+
+// A PID on an error e in `unit`: u [V] = kp e + ki ∫e dt + kd de/dt. The gains are derived
+// (tuned gain x the loop's authority scale, DefaultControllerParams); `scale` names the scale.
 template <class Get>
 void AddPid(FieldTable<RunConfig>& t, const std::string& prefix, Get pid, const std::string& what,
-            const std::string& kp_unit, const std::string& ki_unit, const std::string& kd_unit) {
-  t.push_back(Number<RunConfig>(prefix + ".kp", [pid](auto& c) -> auto& { return pid(c).kp; }, kp_unit, kNonNegative,
-                                what + " PID proportional gain"));
-  t.push_back(Number<RunConfig>(prefix + ".ki", [pid](auto& c) -> auto& { return pid(c).ki; }, ki_unit, kNonNegative,
-                                what + " PID integral gain"));
-  t.push_back(Number<RunConfig>(prefix + ".kd", [pid](auto& c) -> auto& { return pid(c).kd; }, kd_unit, kNonNegative,
-                                what + " PID derivative gain"));
+            const std::string& kp_unit, const std::string& ki_unit, const std::string& kd_unit,
+            const PidParams& tuned_pid, const std::string& scale) {
+  t.push_back(DerivedNumber(prefix + ".kp", [pid](auto& c) -> auto& { return pid(c).kp; }, kp_unit, kNonNegative,
+                            what + " PID proportional gain", RoundTripText(tuned_pid.kp) + " x " + scale));
+  t.push_back(DerivedNumber(prefix + ".ki", [pid](auto& c) -> auto& { return pid(c).ki; }, ki_unit, kNonNegative,
+                            what + " PID integral gain", RoundTripText(tuned_pid.ki) + " x " + scale));
+  t.push_back(DerivedNumber(prefix + ".kd", [pid](auto& c) -> auto& { return pid(c).kd; }, kd_unit, kNonNegative,
+                            what + " PID derivative gain", RoundTripText(tuned_pid.kd) + " x " + scale));
   t.push_back(Number<RunConfig>(prefix + ".derivative_filter_s",
                                 [pid](auto& c) -> auto& { return pid(c).derivative_filter_s; }, "s",
                                 kNonNegative, what + " PID derivative filter time constant"));
@@ -416,38 +439,116 @@ const FieldTable<RunConfig>& RunConfigFields() {
     // rover
     t.push_back(Custom<C>(
         "rover.preset", "default|glasgow-motor", "", "",
-        "parameter set; resets the rover, guidance and control defaults before the keys below",
+        "parameter set; resets the rover, guidance and control defaults before the keys below and forgets the derived "
+        "keys earlier layers set (the preset's controller gains are tuned at its own rover)",
         [](YamlMap& m, const std::string& key, C& c) {
           if (!m.Has(key)) return;
           m.Read(key, c.rover_preset, {"default", "glasgow-motor"});
           c.rover = RoverPreset(c.rover_preset);
           c.guidance = DefaultGuidanceParams(c.rover);
-          c.control = DefaultControllerParams(c.rover);
+          c.control = DefaultControllerParams(c.rover, c.rover);
+          c.explicit_derived_keys.clear();
           c.observer_knowledge.soil_peak_friction_coefficient = c.rover.traction.peak_friction_coefficient;
         },
         [](const C& c, int) { return std::optional<std::string>(" " + c.rover_preset); }));
     t.push_back(Number<C>("rover.mass_kg", [](auto& c) -> auto& { return c.rover.body.mass_kg; }, "kg",
-                          Between(0, 1e5, true), "body mass"));
+                          Between(0, 1e5, true), "body mass m"));
     t.push_back(Number<C>("rover.gravity_m_s2", [](auto& c) -> auto& { return c.rover.gravity_m_s2; }, "m/s^2",
                           Between(0, 100, true), "gravitational acceleration"));
     t.push_back(Number<C>("rover.wheel_radius_m", [](auto& c) -> auto& { return c.rover.geometry.wheel_radius_m; },
-                          "m", Between(0, 10, true), "wheel radius"));
+                          "m", Between(0, 10, true), "wheel radius r"));
     t.push_back(Number<C>("rover.peak_friction_coefficient",
                           [](auto& c) -> auto& { return c.rover.traction.peak_friction_coefficient; }, "1",
                           Between(0, 10, true), "peak wheel-soil friction coefficient"));
+    // body: mass distribution and the inertia derived from it
+    const char* const kAxis[3] = {"x", "y", "z"};
+    const char* const kAxisName[3] = {"roll", "pitch", "yaw"};
+    double BodyParameters::* const kPerMass[3] = {&BodyParameters::inertia_per_mass_xx_m2,
+                                                  &BodyParameters::inertia_per_mass_yy_m2,
+                                                  &BodyParameters::inertia_per_mass_zz_m2};
+    double BodyParameters::* const kInertia[3] = {&BodyParameters::inertia_xx_kgm2, &BodyParameters::inertia_yy_kgm2,
+                                                  &BodyParameters::inertia_zz_kgm2};
+    for (int a = 0; a < 3; ++a) {
+      const std::string axis = std::string(kAxis[a]) + kAxis[a];
+      t.push_back(Number<C>("rover.body.inertia_per_mass_" + axis + "_m2",
+                            [m = kPerMass[a]](auto& c) -> auto& { return c.rover.body.*m; }, "m^2",
+                            Between(0, 1e4, true),
+                            std::string(kAxisName[a]) + " inertia per unit mass, k_" + kAxis[a] +
+                                "^2 = I / m (squared radius of gyration: the mass distribution)"));
+    }
+    for (int a = 0; a < 3; ++a) {
+      const std::string axis = std::string(kAxis[a]) + kAxis[a];
+      t.push_back(DerivedNumber("rover.body.inertia_" + axis + "_kgm2",
+                                [m = kInertia[a]](auto& c) -> auto& { return c.rover.body.*m; }, "kg m^2",
+                                Between(0, 1e6, true), std::string(kAxisName[a]) + " inertia I_" + axis,
+                                "rover.mass_kg x inertia_per_mass_" + axis + "_m2"));
+    }
+    t.push_back(Number<C>("rover.body.com_height_m", [](auto& c) -> auto& { return c.rover.body.com_height_m; }, "m",
+                          Between(0, 10, true),
+                          "CoM height above flat ground under unloaded wheels (> rover.wheel_radius_m); the wheel "
+                          "centres sit com_height_m - wheel_radius_m below the CoM"));
+    // geometry: the six lengths the wheel and pivot layout is derived from
+    t.push_back(Number<C>("rover.geometry.wheelbase_m", [](auto& c) -> auto& { return c.rover.geometry.wheelbase_m; },
+                          "m", Between(0, 100, true), "wheelbase W: front minus rear wheel-centre x"));
+    t.push_back(Number<C>("rover.geometry.track_m", [](auto& c) -> auto& { return c.rover.geometry.track_m; }, "m",
+                          Between(0, 100, true), "track T: right minus left wheel-centre y (wheels at y = -+T/2)"));
+    t.push_back(Number<C>("rover.geometry.bogie_length_m",
+                          [](auto& c) -> auto& { return c.rover.geometry.bogie_length_m; }, "m", Between(0, 100, true),
+                          "bogie length B: middle minus rear wheel x (< wheelbase_m)"));
+    t.push_back(Number<C>("rover.geometry.rocker_length_m",
+                          [](auto& c) -> auto& { return c.rover.geometry.rocker_length_m; }, "m", Between(0, 100, true),
+                          "rocker length R_l: front wheel minus bogie pivot x, in (wheelbase_m - bogie_length_m, "
+                          "wheelbase_m)"));
+    t.push_back(Number<C>("rover.geometry.rocker_front_arm_m",
+                          [](auto& c) -> auto& { return c.rover.geometry.rocker_front_arm_m; }, "m",
+                          Between(0, 100, true),
+                          "rocker front arm a: front wheel minus rocker pivot x (< rocker_length_m)"));
+    t.push_back(Number<C>("rover.geometry.wheelbase_centre_x_m",
+                          [](auto& c) -> auto& { return c.rover.geometry.wheelbase_centre_x_m; }, "m", kAnyFinite,
+                          "x of the wheelbase midpoint ahead of the CoM (0: CoM above the wheelbase centre)"));
+    t.push_back(Number<C>("rover.geometry.length_m", [](auto& c) -> auto& { return c.rover.geometry.length_m; }, "m",
+                          Between(0, 100, true), "overall length (>= wheelbase_m; guidance.acceptance_radius_m is half)"));
+    // motor and gearbox: shaft constants and gear ratio; the wheel-referred constants derived
     t.push_back(Number<C>("rover.motor.resistance_ohm", [](auto& c) -> auto& { return c.rover.motor.resistance_ohm; },
                           "ohm", Between(0, 1e4, true), "armature resistance R"));
     t.push_back(Number<C>("rover.motor.inductance_H", [](auto& c) -> auto& { return c.rover.motor.inductance_H; },
                           "H", Between(0, 100, true), "armature inductance L"));
-    t.push_back(Number<C>("rover.motor.torque_constant_Nm_per_A",
-                          [](auto& c) -> auto& { return c.rover.motor.torque_constant_Nm_per_A; }, "N m/A",
-                          Between(0, 1e3, true), "torque constant Kt"));
-    t.push_back(Number<C>("rover.motor.back_emf_constant_Vs_per_rad",
-                          [](auto& c) -> auto& { return c.rover.motor.back_emf_constant_Vs_per_rad; }, "V s/rad",
-                          Between(0, 1e3, true), "back-EMF constant Ke"));
+    t.push_back(Number<C>("rover.motor.gear_ratio", [](auto& c) -> auto& { return c.rover.motor.gear_ratio; }, "1",
+                          Between(1, 1e5), "gear ratio N: motor turns per wheel turn"));
+    t.push_back(Number<C>("rover.motor.shaft_torque_constant_Nm_per_A",
+                          [](auto& c) -> auto& { return c.rover.motor.shaft_torque_constant_Nm_per_A; }, "N m/A",
+                          Between(0, 1e3, true), "motor torque constant kt at the shaft (lossless)"));
+    t.push_back(Number<C>("rover.motor.shaft_back_emf_constant_Vs_per_rad",
+                          [](auto& c) -> auto& { return c.rover.motor.shaft_back_emf_constant_Vs_per_rad; }, "V s/rad",
+                          Between(0, 1e3, true), "motor back-EMF constant ke per shaft rad/s"));
+    t.push_back(Number<C>("rover.motor.rotor_inertia_kgm2",
+                          [](auto& c) -> auto& { return c.rover.motor.rotor_inertia_kgm2; }, "kg m^2",
+                          Between(0, 1e3), "rotor inertia J_rotor at the motor shaft"));
+    t.push_back(Number<C>("rover.motor.output_inertia_kgm2",
+                          [](auto& c) -> auto& { return c.rover.motor.output_inertia_kgm2; }, "kg m^2",
+                          Between(0, 1e3), "inertia after the gear (wheel, hub, gear output) J_output"));
+    t.push_back(DerivedNumber("rover.motor.torque_constant_Nm_per_A",
+                              [](auto& c) -> auto& { return c.rover.motor.torque_constant_Nm_per_A; }, "N m/A",
+                              Between(0, 1e3, true), "torque constant Kt at the wheel (lossless)",
+                              "gear_ratio x shaft_torque_constant_Nm_per_A"));
+    t.push_back(DerivedNumber("rover.motor.back_emf_constant_Vs_per_rad",
+                              [](auto& c) -> auto& { return c.rover.motor.back_emf_constant_Vs_per_rad; }, "V s/rad",
+                              Between(0, 1e3, true), "back-EMF constant Ke per wheel rad/s",
+                              "gear_ratio x shaft_back_emf_constant_Vs_per_rad"));
+    t.push_back(DerivedNumber("rover.motor.wheel_inertia_kgm2",
+                              [](auto& c) -> auto& { return c.rover.motor.wheel_inertia_kgm2; }, "kg m^2",
+                              Between(0, 1e3, true), "inertia J of one wheel drive, referred to the wheel",
+                              "gear_ratio^2 x rotor_inertia_kgm2 + output_inertia_kgm2"));
+    t.push_back(Number<C>("rover.motor.gear_efficiency", [](auto& c) -> auto& { return c.rover.motor.gear_efficiency; },
+                          "1", Between(0, 1, true), "gear efficiency eta_0 (output torque constant = eta_0 Kt)"));
+    t.push_back(Number<C>("rover.motor.efficiency_current_slope_per_A",
+                          [](auto& c) -> auto& { return c.rover.motor.efficiency_current_slope_per_A; }, "1/A",
+                          kNonNegative, "efficiency loss per ampere eta_1: eta = eta_0 - eta_1 |i|, floored smoothly"));
     t.push_back(Number<C>("rover.motor.viscous_friction_Nms_per_rad",
                           [](auto& c) -> auto& { return c.rover.motor.viscous_friction_Nms_per_rad; }, "N m s/rad",
-                          Between(0, 1e3), "viscous friction b of the wheel drive"));
+                          Between(0, 1e3), "viscous friction b of the wheel drive, at the wheel"));
+    t.push_back(Number<C>("rover.motor.supply_voltage_V", [](auto& c) -> auto& { return c.rover.motor.supply_voltage_V; },
+                          "V", Between(0, 1e4, true), "motor supply (battery) voltage V_supply"));
     // observer
     t.push_back(Choice<C>("observer.mode", [](auto& c) -> auto& { return c.observer; },
                           {"closed_loop", "open_loop", "none"}, ParseObserverMode,
@@ -551,20 +652,28 @@ const FieldTable<RunConfig>& RunConfigFields() {
     // guidance
     t.push_back(Choice<C>("guidance.mode", [](auto& c) -> auto& { return c.guidance.mode; }, {"direct", "lookahead"},
                           ParseLosMode, "line-of-sight to the waypoint, or to a lookahead point on the path"));
-    t.push_back(Number<C>("guidance.acceptance_radius_m", [](auto& c) -> auto& { return c.guidance.acceptance_radius_m; },
-                          "m", Between(0, 1e3, true), "distance at which a waypoint counts as reached"));
+    t.push_back(DerivedNumber("guidance.acceptance_radius_m",
+                              [](auto& c) -> auto& { return c.guidance.acceptance_radius_m; }, "m", Between(0, 1e3, true),
+                              "distance at which a waypoint counts as reached", "rover.geometry.length_m / 2"));
     t.push_back(Number<C>("guidance.lookahead_m", [](auto& c) -> auto& { return c.guidance.lookahead_m; }, "m",
                           Between(0, 1e3, true), "lookahead distance (mode lookahead)"));
     t.push_back(Number<C>("guidance.cruise_speed_m_s", [](auto& c) -> auto& { return c.guidance.cruise_speed_m_s; },
                           "m/s", Between(0, 100, true), "commanded speed"));
     // control
+    const RoverControllerParams tuned = DefaultControllerParams(DefaultRoverParameters());
     AddPid(t, "control.heading", [](auto& c) -> auto& { return c.control.heading; }, "heading", "V/rad",
-           "V/(rad s)", "V s/rad");
+           "V/(rad s)", "V s/rad", tuned.heading, "b_psi(preset rover) / b_psi(rover)");
     AddPid(t, "control.speed", [](auto& c) -> auto& { return c.control.speed; }, "speed", "V/(m/s)", "V/m",
-           "V s^2/m");
-    t.push_back(Number<C>("control.speed_feedforward_V_per_m_s",
-                          [](auto& c) -> auto& { return c.control.speed_feedforward_V_per_m_s; }, "V/(m/s)",
-                          kNonNegative, "motor voltage per commanded speed"));
+           "V s^2/m", tuned.speed, "b_v(preset rover) / b_v(rover)");
+    t.push_back(DerivedNumber("control.speed_feedforward_V_per_m_s",
+                              [](auto& c) -> auto& { return c.control.speed_feedforward_V_per_m_s; }, "V/(m/s)",
+                              kNonNegative, "motor voltage per commanded speed",
+                              "rover.motor.back_emf_constant_Vs_per_rad / rover.wheel_radius_m"));
+    t.push_back(DerivedNumber("control.voltage_limit_V", [](auto& c) -> auto& { return c.control.supply_voltage_V; },
+                              "V", Between(0, 1e4, true),
+                              "saturation of each motor command and of both PID outputs, |V| <= limit (<= "
+                              "rover.motor.supply_voltage_V)",
+                              "rover.motor.supply_voltage_V"));
     t.push_back(Number<C>("control.heading_prefilter_wn_rad_s",
                           [](auto& c) -> auto& { return c.control.heading_prefilter_wn_rad_s; }, "rad/s", kNonNegative,
                           "natural frequency of the heading command prefilter (0 = none)"));
@@ -637,9 +746,42 @@ std::string LeadingKey(const std::string& message) {
 
 }  // namespace
 
+void DeriveRunConfig(RunConfig& c) {
+  const auto derive = [&c](const char* key) { return c.explicit_derived_keys.count(key) == 0; };
+  RoverParameters& p = c.rover;
+  if (derive("rover.body.inertia_xx_kgm2")) p.body.inertia_xx_kgm2 = p.body.DerivedInertiaXx_kgm2();
+  if (derive("rover.body.inertia_yy_kgm2")) p.body.inertia_yy_kgm2 = p.body.DerivedInertiaYy_kgm2();
+  if (derive("rover.body.inertia_zz_kgm2")) p.body.inertia_zz_kgm2 = p.body.DerivedInertiaZz_kgm2();
+  p.geometry.DeriveLayout("rover.geometry");
+  if (derive("rover.motor.torque_constant_Nm_per_A"))
+    p.motor.torque_constant_Nm_per_A = p.motor.DerivedTorqueConstant_Nm_per_A();
+  if (derive("rover.motor.back_emf_constant_Vs_per_rad"))
+    p.motor.back_emf_constant_Vs_per_rad = p.motor.DerivedBackEmfConstant_Vs_per_rad();
+  if (derive("rover.motor.wheel_inertia_kgm2")) p.motor.wheel_inertia_kgm2 = p.motor.DerivedWheelInertia_kgm2();
+  // The controller from the resolved rover (overridden rover quantities included), its gains
+  // tuned at the preset's rover.
+  const RoverControllerParams d = DefaultControllerParams(p, RoverPreset(c.rover_preset));
+  RoverControllerParams& k = c.control;
+  for (auto [key, value, derived] :
+       {std::tuple<const char*, double*, double>{"control.heading.kp", &k.heading.kp, d.heading.kp},
+        {"control.heading.ki", &k.heading.ki, d.heading.ki},
+        {"control.heading.kd", &k.heading.kd, d.heading.kd},
+        {"control.speed.kp", &k.speed.kp, d.speed.kp},
+        {"control.speed.ki", &k.speed.ki, d.speed.ki},
+        {"control.speed.kd", &k.speed.kd, d.speed.kd},
+        {"control.speed_feedforward_V_per_m_s", &k.speed_feedforward_V_per_m_s, d.speed_feedforward_V_per_m_s},
+        {"control.voltage_limit_V", &k.supply_voltage_V, d.supply_voltage_V}})
+    if (derive(key)) *value = derived;
+  k.heading.output_min = k.speed.output_min = -k.supply_voltage_V;
+  k.heading.output_max = k.speed.output_max = k.supply_voltage_V;
+  if (derive("guidance.acceptance_radius_m"))
+    c.guidance.acceptance_radius_m = DefaultGuidanceParams(p).acceptance_radius_m;
+}
+
 void ReadRunConfig(YamlMap& root, RunConfig& c, bool complete) {
   ReadFields(RunConfigFields(), root, c);
   try {
+    DeriveRunConfig(c);
     if (complete) c.Validate();
     else c.ValidateFields();
   } catch (const std::invalid_argument& e) {

@@ -24,6 +24,7 @@
 // with a warning naming the new key; they are listed at the end of docs/config_keys.md.
 #pragma once
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -119,6 +120,11 @@ struct RunConfig {
   TerrainConfig terrain;
   std::string rover_preset = "default";
   RoverParameters rover = DefaultRoverParameters();
+  // The derived keys (docs/model.md "Derived quantities": rover.body.inertia_*, the
+  // wheel-referred motor constants, the control gains, feed-forward and voltage limit,
+  // guidance.acceptance_radius_m) a layer has set: DeriveRunConfig leaves them as set and
+  // recomputes the others. rover.preset clears it.
+  std::set<std::string> explicit_derived_keys;
   ObserverMode observer = ObserverMode::kClosedLoop;
   // The closed-loop observer also takes a waypoint as collected when the real rover reports it
   // collected (MissionSystemOptions::observer_follows_waypoints).
@@ -152,6 +158,13 @@ struct RunConfig {
   double FirstFaultOnset() const;
 };
 
+// Recomputes every derived quantity of `config` from its rover's physical parameters (the
+// inertia m k^2, the wheel and pivot layout, N kt, N ke, N^2 J_rotor + J_output, then the
+// controller of DefaultControllerParams tuned at the rover preset's rover and the acceptance
+// radius), except the derived keys in explicit_derived_keys. ReadRunConfig and the Monte Carlo
+// sampler call it after setting keys; code that changes config.rover calls it too. Throws
+// std::invalid_argument naming the key when the geometry describes no mechanism.
+void DeriveRunConfig(RunConfig& config);
 // Reads a YAML file (or an already loaded map) into `config` on top of its current values,
 // then validates (`complete`: Validate(); a layer that later layers or sampled values complete:
 // ValidateFields()). Throws ConfigError with file:line:col of the offending key.

@@ -42,10 +42,49 @@ std::string Indexed(const std::string& field, int i, const char* name) {
 
 void BodyParameters::Validate(const std::string& context) const {
   RequirePositive(context, "mass_kg", mass_kg);
+  RequirePositive(context, "inertia_per_mass_xx_m2", inertia_per_mass_xx_m2);
+  RequirePositive(context, "inertia_per_mass_yy_m2", inertia_per_mass_yy_m2);
+  RequirePositive(context, "inertia_per_mass_zz_m2", inertia_per_mass_zz_m2);
   RequirePositive(context, "inertia_xx_kgm2", inertia_xx_kgm2);
   RequirePositive(context, "inertia_yy_kgm2", inertia_yy_kgm2);
   RequirePositive(context, "inertia_zz_kgm2", inertia_zz_kgm2);
   RequirePositive(context, "com_height_m", com_height_m);
+}
+
+void SuspensionGeometry::DeriveLayout(const std::string& context) {
+  RequirePositive(context, "wheelbase_m", wheelbase_m);
+  RequirePositive(context, "track_m", track_m);
+  RequirePositive(context, "bogie_length_m", bogie_length_m);
+  RequirePositive(context, "rocker_length_m", rocker_length_m);
+  RequirePositive(context, "rocker_front_arm_m", rocker_front_arm_m);
+  RequireFinite(context, "wheelbase_centre_x_m", wheelbase_centre_x_m);
+  // The middle wheel must lie ahead of the rear one and behind the front one; the bogie pivot
+  // strictly between the rear and middle wheels; the rocker pivot strictly between the bogie
+  // pivot and the front wheel (Validate's conditions, stated on the lengths).
+  if (!(bogie_length_m < wheelbase_m))
+    Fail(context, "bogie_length_m", bogie_length_m,
+         "must be < wheelbase_m (" + Format(wheelbase_m) + "): the middle wheel would sit at or ahead of the front wheel");
+  if (!(rocker_length_m > wheelbase_m - bogie_length_m && rocker_length_m < wheelbase_m))
+    Fail(context, "rocker_length_m", rocker_length_m,
+         "must lie strictly between wheelbase_m - bogie_length_m (" + Format(wheelbase_m - bogie_length_m) +
+             ") and wheelbase_m (" + Format(wheelbase_m) +
+             "): the bogie pivot must sit between the middle and rear wheels");
+  if (!(rocker_front_arm_m < rocker_length_m))
+    Fail(context, "rocker_front_arm_m", rocker_front_arm_m,
+         "must be < rocker_length_m (" + Format(rocker_length_m) +
+             "): the rocker pivot must sit between the front wheel and the bogie pivot");
+  const double x_front = wheelbase_centre_x_m + 0.5 * wheelbase_m;
+  const double x_rear = wheelbase_centre_x_m - 0.5 * wheelbase_m;
+  const double x_middle = x_rear + bogie_length_m;
+  for (int side = 0; side < 2; ++side) {
+    const double y = (side == 0 ? -0.5 : 0.5) * track_m;
+    wheel_x_m[3 * side] = x_front;
+    wheel_x_m[3 * side + 1] = x_middle;
+    wheel_x_m[3 * side + 2] = x_rear;
+    for (int k = 0; k < 3; ++k) wheel_y_m[3 * side + k] = y;
+    bogie_pivot_x_m[side] = x_front - rocker_length_m;
+    rocker_pivot_x_m[side] = x_front - rocker_front_arm_m;
+  }
 }
 
 double SuspensionGeometry::TrackWidth() const {
@@ -180,6 +219,10 @@ double MotorParameters::Efficiency(double i) const {
 void MotorParameters::Validate(const std::string& context) const {
   RequirePositive(context, "resistance_ohm", resistance_ohm);
   RequirePositive(context, "inductance_H", inductance_H);
+  RequirePositive(context, "shaft_torque_constant_Nm_per_A", shaft_torque_constant_Nm_per_A);
+  RequirePositive(context, "shaft_back_emf_constant_Vs_per_rad", shaft_back_emf_constant_Vs_per_rad);
+  RequireNonNegative(context, "rotor_inertia_kgm2", rotor_inertia_kgm2);
+  RequireNonNegative(context, "output_inertia_kgm2", output_inertia_kgm2);
   RequirePositive(context, "torque_constant_Nm_per_A", torque_constant_Nm_per_A);
   RequirePositive(context, "back_emf_constant_Vs_per_rad", back_emf_constant_Vs_per_rad);
   RequirePositive(context, "gear_ratio", gear_ratio);
@@ -222,19 +265,33 @@ void RoverParameters::Validate(const std::string& context) const {
          "must lie in (0, pi/2): the Euler transform is singular at pitch = +-pi/2");
 }
 
+void RoverParameters::DeriveAll(const std::string& context) {
+  body.inertia_xx_kgm2 = body.DerivedInertiaXx_kgm2();
+  body.inertia_yy_kgm2 = body.DerivedInertiaYy_kgm2();
+  body.inertia_zz_kgm2 = body.DerivedInertiaZz_kgm2();
+  geometry.DeriveLayout(context + ".geometry");
+  motor.torque_constant_Nm_per_A = motor.DerivedTorqueConstant_Nm_per_A();
+  motor.back_emf_constant_Vs_per_rad = motor.DerivedBackEmfConstant_Vs_per_rad();
+  motor.wheel_inertia_kgm2 = motor.DerivedWheelInertia_kgm2();
+}
+
 RoverParameters DefaultRoverParameters() { return RoverParameters{}; }
 
 MotorParameters GlasgowMotorPreset() {
   MotorParameters m;
   m.resistance_ohm = 4.0;
   m.inductance_H = 0.1;
-  m.torque_constant_Nm_per_A = 0.35;
-  m.back_emf_constant_Vs_per_rad = 0.35;
   m.gear_ratio = 1.0;
+  m.shaft_torque_constant_Nm_per_A = 0.35;
+  m.shaft_back_emf_constant_Vs_per_rad = 0.35;
+  m.torque_constant_Nm_per_A = m.DerivedTorqueConstant_Nm_per_A();
+  m.back_emf_constant_Vs_per_rad = m.DerivedBackEmfConstant_Vs_per_rad();
   m.gear_efficiency = 0.6;
   m.efficiency_current_slope_per_A = 0.133;
   m.efficiency_floor = 0.05;
-  m.wheel_inertia_kgm2 = 0.005;
+  m.rotor_inertia_kgm2 = 0.0;
+  m.output_inertia_kgm2 = 0.005;
+  m.wheel_inertia_kgm2 = m.DerivedWheelInertia_kgm2();
   m.viscous_friction_Nms_per_rad = 0.008;
   return m;
 }

@@ -40,14 +40,27 @@
 namespace roverhm {
 
 // Rigid body. M = diag(m, m, m, Ix, Iy, Iz) (principal axes = body axes, CoM at the origin).
+// The inertia is DERIVED from the mass and the mass distribution, the squared radii of gyration
+// k^2 = I / m (m^2): Ix = m k_x^2 (DeriveInertia), so a heavier rover of the same build has a
+// proportionally larger inertia. The defaults are the box values 0.31, 0.47, 0.60 kg m^2 divided
+// by 11.5 kg (written as that quotient, so m k^2 gives the box values to the last bit); an
+// explicit inertia_*_kgm2 overrides the derivation (the run configuration's rover.body keys).
 struct BodyParameters {
-  double mass_kg = 11.5;          // > 0
-  double inertia_xx_kgm2 = 0.31;  // roll inertia Ix, > 0
-  double inertia_yy_kgm2 = 0.47;  // pitch inertia Iy, > 0
-  double inertia_zz_kgm2 = 0.60;  // yaw inertia Iz, > 0
+  double mass_kg = 11.5;                               // > 0
+  double inertia_per_mass_xx_m2 = 0.31 / 11.5;         // k_x^2 = Ix / m, > 0
+  double inertia_per_mass_yy_m2 = 0.47 / 11.5;         // k_y^2 = Iy / m, > 0
+  double inertia_per_mass_zz_m2 = 0.60 / 11.5;         // k_z^2 = Iz / m, > 0
+  double inertia_xx_kgm2 = 0.31;  // roll inertia Ix, > 0 (derived: m k_x^2)
+  double inertia_yy_kgm2 = 0.47;  // pitch inertia Iy, > 0 (derived: m k_y^2)
+  double inertia_zz_kgm2 = 0.60;  // yaw inertia Iz, > 0 (derived: m k_z^2)
   // Height of the CoM above the ground plane under unloaded wheels on flat ground; fixes the
   // wheel-centre depth below the CoM: z_B(wheel centre) = com_height_m - wheel_radius_m.
   double com_height_m = 0.17;  // > wheel radius
+
+  // Ix, Iy, Iz = m k^2 from the fields above (the derived values).
+  double DerivedInertiaXx_kgm2() const { return mass_kg * inertia_per_mass_xx_m2; }
+  double DerivedInertiaYy_kgm2() const { return mass_kg * inertia_per_mass_yy_m2; }
+  double DerivedInertiaZz_kgm2() const { return mass_kg * inertia_per_mass_zz_m2; }
   void Validate(const std::string& context = "body") const;
 };
 
@@ -58,17 +71,39 @@ struct BodyParameters {
 // Only the x coordinates of the pivots enter the model (quasi-static vertical load sharing,
 // see rover_model.h); their heights would only matter for traction-induced load transfer,
 // which acts on the body directly in this model.
+//
+// The wheel and pivot coordinates are DERIVED from six lengths (DeriveLayout), the same on both
+// sides (x forward from the CoM, y right):
+//   front wheel   x_f = c + W / 2            rear wheel   x_r = c - W / 2
+//   middle wheel  x_m = x_r + B              bogie pivot  x_b = x_f - R_l
+//   rocker pivot  x_p = x_f - a              wheel y      = -+ T / 2 (left, right)
+// with W the wheelbase, T the track, B the bogie length (middle to rear wheel), R_l the rocker
+// length (front wheel to bogie pivot), a the rocker's front arm (front wheel to rocker pivot)
+// and c the x of the wheelbase centre (0: the CoM above the wheelbase centre). Defaults W = 0.5,
+// T = 0.42, B = 0.25, R_l = 0.375, a = 0.25, c = 0 give the arrays below exactly. A layout other
+// than the six-wheel rocker-bogie (a four-wheel skid-steer rover, say) would set the arrays from
+// its own lengths; the model reads only the arrays.
 struct SuspensionGeometry {
-  // Wheel-centre x (forward) and y (right) coordinates in B, in Wheel order. Their z follows
-  // from BodyParameters::com_height_m.
+  double wheelbase_m = 0.5;             // W: front minus rear wheel-centre x, > 0
+  double track_m = 0.42;                // T: right minus left wheel-centre y, > 0
+  double bogie_length_m = 0.25;         // B: middle minus rear wheel x, in (0, W)
+  double rocker_length_m = 0.375;       // R_l: front wheel minus bogie pivot x, in (W - B, W)
+  double rocker_front_arm_m = 0.25;     // a: front wheel minus rocker pivot x, in (0, R_l)
+  double wheelbase_centre_x_m = 0.0;    // c: x of the midpoint between front and rear wheels
+  // Wheel-centre x (forward) and y (right) coordinates in B, in Wheel order (derived, above).
+  // Their z follows from BodyParameters::com_height_m.
   std::array<double, kWheelCount> wheel_x_m = {0.25, 0.0, -0.25, 0.25, 0.0, -0.25};
   std::array<double, kWheelCount> wheel_y_m = {-0.21, -0.21, -0.21, 0.21, 0.21, 0.21};
   double wheel_radius_m = 0.065;                             // > 0
-  std::array<double, 2> rocker_pivot_x_m = {0.0, 0.0};       // [left, right]
-  std::array<double, 2> bogie_pivot_x_m = {-0.125, -0.125};  // [left, right]
+  std::array<double, 2> rocker_pivot_x_m = {0.0, 0.0};       // [left, right] (derived)
+  std::array<double, 2> bogie_pivot_x_m = {-0.125, -0.125};  // [left, right] (derived)
   // Overall length used by guidance (acceptance radius = length_m / 2), >= wheelbase.
   double length_m = 0.63;
 
+  // Sets wheel_x_m, wheel_y_m, rocker_pivot_x_m and bogie_pivot_x_m from the six lengths.
+  // Throws std::invalid_argument naming the length when they describe no mechanism
+  // ("geometry.rocker_length_m = 0.2: must exceed wheelbase_m - bogie_length_m (0.25) ...").
+  void DeriveLayout(const std::string& context = "geometry");
   // Mean right-wheel y minus mean left-wheel y.
   double TrackWidth() const;
   // Front-most minus rear-most wheel-centre x.
@@ -173,19 +208,30 @@ struct BodyDampingParameters {
 struct MotorParameters {
   double resistance_ohm = 2.2;                   // R, > 0
   double inductance_H = 1.5e-3;                  // L, > 0
-  double torque_constant_Nm_per_A = 0.55;        // Kt at the wheel, lossless, > 0
-  double back_emf_constant_Vs_per_rad = 0.55;    // Ke at the wheel (per wheel rad/s), > 0
-  double gear_ratio = 50.0;                      // motor turns per wheel turn, >= 1 (reports)
+  // The wheel-referred constants are DERIVED from the motor's own (shaft) constants and the
+  // gear ratio N (DeriveWheelConstants): Kt = N kt, Ke = N ke, J = N^2 J_rotor + J_output.
+  // The shaft defaults are written as 0.55 / 50 so that N kt gives 0.55 to the last bit.
+  double shaft_torque_constant_Nm_per_A = 0.55 / 50.0;      // kt at the motor shaft, > 0
+  double shaft_back_emf_constant_Vs_per_rad = 0.55 / 50.0;  // ke (per shaft rad/s), > 0
+  double rotor_inertia_kgm2 = 1.0e-6;                       // J_rotor at the shaft, >= 0
+  double output_inertia_kgm2 = 0.5e-3;                      // J_output: wheel and gear output, >= 0
+  double torque_constant_Nm_per_A = 0.55;        // Kt at the wheel, lossless, > 0 (derived: N kt)
+  double back_emf_constant_Vs_per_rad = 0.55;    // Ke at the wheel (per wheel rad/s), > 0 (N ke)
+  double gear_ratio = 50.0;                      // N: motor turns per wheel turn, >= 1
   double gear_efficiency = 0.673;                // eta_0, in (0, 1]
   double efficiency_current_slope_per_A = 0.0;   // eta_1, >= 0
   double efficiency_floor = 0.05;                // eta_min, in (0, eta_0]
   double efficiency_smoothing = 0.01;            // w, > 0 (dimensionless)
   double efficiency_current_smoothing_A = 0.01;  // i_e, > 0
   double efficiency_power_smoothing_W = 0.01;    // P_eps, > 0
-  double wheel_inertia_kgm2 = 3.0e-3;            // J: rotor x N^2 + wheel, > 0
+  double wheel_inertia_kgm2 = 3.0e-3;            // J at the wheel, > 0 (derived: N^2 J_rotor + J_output)
   double viscous_friction_Nms_per_rad = 3.5e-3;  // b at the wheel, >= 0
   double supply_voltage_V = 12.0;                // for the caller's saturation, > 0
 
+  // N kt, N ke and N^2 J_rotor + J_output (the derived wheel-referred values).
+  double DerivedTorqueConstant_Nm_per_A() const { return gear_ratio * shaft_torque_constant_Nm_per_A; }
+  double DerivedBackEmfConstant_Vs_per_rad() const { return gear_ratio * shaft_back_emf_constant_Vs_per_rad; }
+  double DerivedWheelInertia_kgm2() const { return gear_ratio * gear_ratio * rotor_inertia_kgm2 + output_inertia_kgm2; }
   // eta(i) above (dimensionless), in [efficiency_floor, gear_efficiency].
   double Efficiency(double current_A) const;
   // Datasheet-style output torque constant eta_0 Kt (N m/A).
@@ -208,6 +254,11 @@ struct RoverParameters {
   // (wheel_x, wheel_y, com_height_m).
   Eigen::Vector3d ContactProbe_B(int wheel_index) const;
   double Weight_N() const { return body.mass_kg * gravity_m_s2; }
+  // Recomputes every derived field from the physical parameters: the inertia (m k^2), the
+  // wheel and pivot layout (SuspensionGeometry::DeriveLayout) and the wheel-referred motor
+  // constants (N kt, N ke, N^2 J_rotor + J_output). Code that changes a physical parameter calls
+  // it; the run configuration calls it and then re-applies the derived keys a file set.
+  void DeriveAll(const std::string& context = "rover");
   void Validate(const std::string& context = "rover") const;
 };
 
@@ -215,7 +266,8 @@ struct RoverParameters {
 RoverParameters DefaultRoverParameters();
 
 // Motor of the Glasgow 4-wheel MATLAB model the paper builds on: R = 4 ohm, L = 0.1 H,
-// Kt = Ke = 0.35 (quoted at the wheel, so gear_ratio = 1), J = 0.005 kg m^2, b = 0.008,
+// Kt = Ke = 0.35 (quoted at the wheel, so gear_ratio = 1 and the shaft constants are the wheel
+// constants), J = 0.005 kg m^2 (all of it J_output, J_rotor = 0), b = 0.008,
 // efficiency 0.6 - 0.133 i, floored smoothly at 0.05 (the linear law reaches 0 at 4.5 A).
 // L/R = 25 ms: barely stiff.
 MotorParameters GlasgowMotorPreset();

@@ -18,7 +18,23 @@ void RoverAgentConfig::Validate() const {
   for (const FaultSpec& f : faults) f.Validate();
 }
 
-RoverControllerParams DefaultControllerParams(const RoverParameters& p) {
+double SpeedLoopAuthority_m_s2_per_V(const RoverParameters& p) {
+  const MotorParameters& m = p.motor;
+  const double r = p.geometry.wheel_radius_m;
+  const double m_eff = p.body.mass_kg + kWheelCount * m.wheel_inertia_kgm2 / (r * r);
+  return kWheelCount * m.OutputTorqueConstant() / (m.resistance_ohm * r * m_eff);
+}
+
+double HeadingLoopAuthority_rad_s2_per_V(const RoverParameters& p) {
+  const MotorParameters& m = p.motor;
+  const double r = p.geometry.wheel_radius_m;
+  const double half_track = 0.5 * p.geometry.TrackWidth();
+  const double iz_eff =
+      p.body.inertia_zz_kgm2 + kWheelCount * m.wheel_inertia_kgm2 * half_track * half_track / (r * r);
+  return kWheelCount * m.OutputTorqueConstant() * half_track / (m.resistance_ohm * r * iz_eff);
+}
+
+RoverControllerParams DefaultControllerParams(const RoverParameters& p, const RoverParameters& tuned_for) {
   // Tuning (default rover, 0.25 m/s, T_s = 20 ms), by simulation on flat ground:
   //  * speed: feedforward V_ff = Ke / r turns the reference speed into its back-EMF voltage
   //    (8.5 V per m/s for Ke = 0.55 V s/rad, r = 0.065 m); a PI on the speed error supplies
@@ -28,18 +44,24 @@ RoverControllerParams DefaultControllerParams(const RoverParameters& p) {
   //    gives ~3 V of differential for 0.5 rad error, ki = 0.6 V/(rad s) removes the bias of a
   //    dragging wheel, kd = 0.8 V s/rad with a 0.1 s derivative filter damps the yaw mode.
   //  * heading reference prefilter ω_n = 2.9 rad/s, critically damped (Glasgow model).
+  // The rover presets keep these gains at their own rover (glasgow-motor: tuned_for is that
+  // rover, so its gains are these numbers, as before the scaling existed). Lateral skid
+  // friction, which the heading gains also work against, scales with m g mu_lat and is not in
+  // b_psi: the scaling keeps the inertial poles, not the friction margin.
+  const double speed_scale = SpeedLoopAuthority_m_s2_per_V(tuned_for) / SpeedLoopAuthority_m_s2_per_V(p);
+  const double heading_scale = HeadingLoopAuthority_rad_s2_per_V(tuned_for) / HeadingLoopAuthority_rad_s2_per_V(p);
   RoverControllerParams c;
   const double vs = p.motor.supply_voltage_V;
-  c.speed.kp = 8.0;
-  c.speed.ki = 16.0;
-  c.speed.kd = 0.0;
+  c.speed.kp = 8.0 * speed_scale;
+  c.speed.ki = 16.0 * speed_scale;
+  c.speed.kd = 0.0 * speed_scale;
   c.speed.output_min = -vs;
   c.speed.output_max = vs;
   c.speed_feedforward_V_per_m_s =
       p.motor.back_emf_constant_Vs_per_rad / p.geometry.wheel_radius_m;
-  c.heading.kp = 6.0;
-  c.heading.ki = 0.6;
-  c.heading.kd = 0.8;
+  c.heading.kp = 6.0 * heading_scale;
+  c.heading.ki = 0.6 * heading_scale;
+  c.heading.kd = 0.8 * heading_scale;
   c.heading.derivative_filter_s = 0.1;
   c.heading.output_min = -vs;
   c.heading.output_max = vs;

@@ -41,8 +41,22 @@ struct RoverAgentConfig {
   void Validate() const;
 };
 
-// Controller gains tuned for the paper's 0.25 m/s on `p` (see rover_agent.cc for the tuning).
-RoverControllerParams DefaultControllerParams(const RoverParameters& p);
+// Actuator authority of the two loops (docs/model.md "Derived quantities"), the gains' scale:
+//   speed    b_v = n eta_0 Kt / (R r m_eff),      m_eff  = m + n J / r^2            (m/s^2 per V)
+//   heading  b_psi = n eta_0 Kt T / (2 R r Iz_eff), Iz_eff = Iz + n J (T/2)^2 / r^2 (rad/s^2 per V)
+// with n wheels, R, Kt, J, eta_0 of MotorParameters, r the wheel radius and T the track: the
+// acceleration one volt of (common or differential) command gives a stalled rover, from
+// F = n eta_0 Kt V / (R r) at zero back-EMF.
+double SpeedLoopAuthority_m_s2_per_V(const RoverParameters& p);
+double HeadingLoopAuthority_rad_s2_per_V(const RoverParameters& p);
+
+// Controller for `p`, with gains tuned at the rover `tuned_for` (see rover_agent.cc for the
+// tuning) and scaled to `p` so the loops keep their closed-loop poles to first order:
+//   speed gains   = tuned x b_v(tuned_for) / b_v(p),   heading gains = tuned x b_psi(tuned_for) / b_psi(p);
+//   V_ff = Ke / r (the back-EMF of the reference speed);  PID limits and saturation = +-V_supply.
+// At p == tuned_for the scales are exactly 1, so the tuned gains are returned unchanged.
+RoverControllerParams DefaultControllerParams(const RoverParameters& p,
+                                              const RoverParameters& tuned_for = DefaultRoverParameters());
 // Guidance with acceptance radius = half the rover length (paper §II-B).
 LosGuidanceParams DefaultGuidanceParams(const RoverParameters& p);
 

@@ -287,6 +287,9 @@ void ApplyAll(const std::map<std::string, SampledValue>& sampled, const std::map
       throw std::invalid_argument(e.what());
     }
   }
+  // A sampled rover parameter moves the quantities derived from it (a sampled derived key
+  // stays as sampled).
+  DeriveRunConfig(c);
 }
 
 }  // namespace

@@ -390,6 +390,120 @@ TEST(RunConfigLayers, RoverPresetResetsTheNominalSoil) {
   EXPECT_EQ(c.observer_knowledge.soil_peak_friction_coefficient, 0.5);
 }
 
+// --- the parametric rover: derived quantities follow the physical keys, an explicit key wins.
+
+// The default configuration's derived values are the constants the toolkit had before they
+// were derived, bit for bit (the default rover's runs and Monte Carlo results are unchanged).
+TEST(RunConfigDerived, DefaultsAreThePreviousConstantsExactly) {
+  RunConfig c;
+  ReadLayer("seed: 1\n", c);  // a read derives
+  EXPECT_EQ(c.rover.body.inertia_xx_kgm2, 0.31);
+  EXPECT_EQ(c.rover.body.inertia_zz_kgm2, 0.60);
+  EXPECT_EQ(c.rover.motor.torque_constant_Nm_per_A, 0.55);
+  EXPECT_EQ(c.rover.motor.wheel_inertia_kgm2, 3.0e-3);
+  EXPECT_EQ(c.control.speed_feedforward_V_per_m_s, 0.55 / 0.065);
+  EXPECT_EQ(c.control.speed.kp, 8.0);
+  EXPECT_EQ(c.control.heading.kd, 0.8);
+  EXPECT_EQ(c.control.supply_voltage_V, 12.0);
+  EXPECT_EQ(c.guidance.acceptance_radius_m, 0.315);
+  EXPECT_EQ(WriteRunConfig(c), WriteRunConfig(RunConfig{}));
+  // The glasgow-motor preset keeps its controller: the gains tuned at its own rover.
+  RunConfig g;
+  ReadLayer("rover: {preset: glasgow-motor}\n", g);
+  EXPECT_EQ(g.control.speed.kp, 8.0);
+  EXPECT_EQ(g.control.heading.kp, 6.0);
+  EXPECT_EQ(g.control.speed_feedforward_V_per_m_s, 0.35 / 0.065);
+}
+
+// The issue this answers: the motor constant and the wheel radius used to leave the
+// feed-forward (and the mass the inertia) at the default rover's values.
+TEST(RunConfigDerived, PhysicalKeysMoveTheDerivedQuantities) {
+  {
+    // ke 0.012 V s/rad at N = 50: Ke = 0.6; r = 0.08 m: V_ff = 0.6 / 0.08 = 7.5 V/(m/s).
+    RunConfig c;
+    ReadLayer("rover: {wheel_radius_m: 0.08, motor: {shaft_back_emf_constant_Vs_per_rad: 0.012}}\n", c);
+    EXPECT_NEAR(c.rover.motor.back_emf_constant_Vs_per_rad, 0.6, 1e-15);
+    EXPECT_NEAR(c.control.speed_feedforward_V_per_m_s, 7.5, 1e-14);
+  }
+  {
+    // The wheel-referred Ke set directly (the key older files use): V_ff = 0.7 / 0.065 = 10.769...
+    RunConfig c;
+    ReadLayer("rover: {motor: {back_emf_constant_Vs_per_rad: 0.7}}\n", c);
+    EXPECT_EQ(c.rover.motor.back_emf_constant_Vs_per_rad, 0.7);
+    EXPECT_EQ(c.control.speed_feedforward_V_per_m_s, 0.7 / 0.065);
+  }
+  {
+    // Mass 23 kg: I = 23 x (0.31, 0.47, 0.60) / 11.5 = 0.62, 0.94, 1.2 kg m^2, and the speed
+    // gains grow with the effective mass (the hand values of that scale are in
+    // tests/core/sim/rover_agent_test.cc).
+    RunConfig c;
+    ReadLayer("rover: {mass_kg: 23}\n", c);
+    EXPECT_NEAR(c.rover.body.inertia_xx_kgm2, 0.62, 1e-15);
+    EXPECT_NEAR(c.rover.body.inertia_zz_kgm2, 1.2, 1e-15);
+    EXPECT_GT(c.control.speed.kp, 8.0);
+  }
+  {
+    // R = 4.4 ohm: b_v and b_psi halve, every gain doubles (speed kp 16, heading ki 1.2).
+    RunConfig c;
+    ReadLayer("rover: {motor: {resistance_ohm: 4.4}}\n", c);
+    EXPECT_NEAR(c.control.speed.kp, 16.0, 1e-12);
+    EXPECT_NEAR(c.control.heading.ki, 1.2, 1e-12);
+  }
+  {
+    // Gear ratio 100: Kt = Ke = 1.1, J = 0.0105; V_ff = 1.1 / 0.065 = 16.923...
+    // Supply 24 V: the voltage limit follows. Length 0.8 m: acceptance radius 0.4 m.
+    RunConfig c;
+    ReadLayer("rover:\n  motor: {gear_ratio: 100, supply_voltage_V: 24}\n  geometry: {length_m: 0.8}\n", c);
+    EXPECT_NEAR(c.rover.motor.torque_constant_Nm_per_A, 1.1, 1e-14);
+    EXPECT_NEAR(c.rover.motor.wheel_inertia_kgm2, 0.0105, 1e-16);
+    EXPECT_NEAR(c.control.speed_feedforward_V_per_m_s, 1.1 / 0.065, 1e-13);
+    EXPECT_EQ(c.control.supply_voltage_V, 24.0);
+    EXPECT_EQ(c.control.speed.output_max, 24.0);
+    EXPECT_EQ(c.control.heading.output_min, -24.0);
+    EXPECT_EQ(c.guidance.acceptance_radius_m, 0.4);
+  }
+  {
+    // Geometry: W = 0.6 (B = 0.25, R_l = 0.375 still valid: 0.35 < 0.375 < 0.6): front 0.3,
+    // rear -0.3, middle -0.05, bogie pivot -0.075, rocker pivot 0.05.
+    RunConfig c;
+    ReadLayer("rover: {geometry: {wheelbase_m: 0.6}}\n", c);
+    EXPECT_NEAR(c.rover.geometry.wheel_x_m[0], 0.3, 1e-15);
+    EXPECT_NEAR(c.rover.geometry.wheel_x_m[1], -0.05, 1e-15);
+    EXPECT_NEAR(c.rover.geometry.wheel_x_m[5], -0.3, 1e-15);
+    EXPECT_NEAR(c.rover.geometry.bogie_pivot_x_m[1], -0.075, 1e-15);
+    EXPECT_NEAR(c.rover.geometry.rocker_pivot_x_m[0], 0.05, 1e-15);
+  }
+}
+
+TEST(RunConfigDerived, AnExplicitKeyWinsOverTheDerivationInLaterLayersToo) {
+  RunConfig c;
+  ReadLayer("control: {speed_feedforward_V_per_m_s: 9, speed: {kp: 5}}\nrover: {body: {inertia_zz_kgm2: 0.7}}\n",
+            c);
+  ReadLayer("rover: {wheel_radius_m: 0.08, mass_kg: 23, motor: {resistance_ohm: 4.4}}\n", c);
+  EXPECT_EQ(c.control.speed_feedforward_V_per_m_s, 9.0);
+  EXPECT_EQ(c.control.speed.kp, 5.0);
+  EXPECT_EQ(c.rover.body.inertia_zz_kgm2, 0.7);
+  EXPECT_NEAR(c.rover.body.inertia_xx_kgm2, 0.62, 1e-15);  // not overridden: derived from 23 kg
+  EXPECT_GT(c.control.speed.ki, 16.0);                      // not overridden: scaled
+  // A later rover.preset forgets the overrides (it resets the rover and its controller).
+  ReadLayer("rover: {preset: default}\n", c);
+  EXPECT_EQ(c.control.speed_feedforward_V_per_m_s, 0.55 / 0.065);
+  EXPECT_EQ(c.control.speed.kp, 8.0);
+  EXPECT_EQ(c.rover.body.inertia_zz_kgm2, 0.60);
+}
+
+TEST(RunConfigDerived, ImpossibleRoversAreRefusedNamingTheKey) {
+  EXPECT_THAT(ErrorOf("rover: {geometry: {rocker_length_m: 0.2}}\n"),
+              HasSubstr("rover.geometry.rocker_length_m = 0.2: must lie strictly between"));
+  EXPECT_THAT(ErrorOf("rover: {geometry: {bogie_length_m: 0.6}}\n"), HasSubstr("cfg.yaml:1:"));
+  EXPECT_THAT(ErrorOf("rover: {geometry: {bogie_length_m: 0.6}}\n"), HasSubstr("rover.geometry.bogie_length_m"));
+  EXPECT_THAT(ErrorOf("control: {voltage_limit_V: 15}\n"),
+              HasSubstr("control.voltage_limit_V = 15: must be <= rover.motor.supply_voltage_V (12)"));
+  EXPECT_THAT(ErrorOf("rover: {motor: {gear_ratio: 0.5}}\n"), HasSubstr("rover.motor.gear_ratio"));
+  EXPECT_THAT(ErrorOf("rover: {body: {com_height_m: 0.05}}\n"), HasSubstr("body.com_height_m"));
+  EXPECT_EQ(ErrorOf("rover: {motor: {supply_voltage_V: 24}}\ncontrol: {voltage_limit_V: 15}\n"), "");
+}
+
 TEST(RunConfigRefusal, FaultOnsetAtOrAfterTheEndOfTheMission) {
   const std::string e = ErrorOf("mission: {duration_s: 20}\nfaults:\n  - {type: gyro-offset, onset_s: 20}\n");
   EXPECT_THAT(e, HasSubstr("cfg.yaml:3:34: faults[0].onset_s = 20 is at or after the end of the mission "

@@ -3,7 +3,7 @@
 # dependency order, with the commands each results/*/README.md gives. Run it after a change that
 # alters the simulations, the reports or the figures, then read each README against the new
 # numbers. It needs the Release build (bash scripts/main.sh builds it). On the 2-core
-# development machine it takes about an hour and a half (the Monte Carlo step about 40 min of it,
+# development machine it takes about two and a half hours (the Monte Carlo step about 100 min of it,
 # plus 20-45 for bench --tolerance and ~10-20 for detectability); `--only NAME[,NAME...]` runs a subset: paper, accuracy, calibration,
 # tuning, identification, monitor, montecarlo, detectability, bench.
 set -euo pipefail
@@ -58,13 +58,14 @@ if want montecarlo; then
   step montecarlo
   # The evaluation (docs/evaluation.md): the held-out set is the headline, the development set
   # the generalisation gap beside it, each with the realistic observer and the oracle ablation.
-  # The committed sizes (first N runs of every group, results/montecarlo/README.md); the full
-  # sets (2040 and 1220 runs, ~35 and ~15 min per observer on 2 idle cores) without --runs.
+  # The committed sizes (results/montecarlo/README.md): the evaluation at full size (2040 runs,
+  # ~75 min on 2 cores), the development set and the oracle ablations at the first N runs of
+  # every group (the full development set, 1220 runs, ~25 min: without --runs).
   mc() {  # set runs out [overlay]
-    "$R" montecarlo "studies/evaluation/$1.yaml" --runs "$2" --force --quiet --out "results/montecarlo/$3" \
+    "$R" montecarlo "studies/evaluation/$1.yaml" ${2:+--runs "$2"} --force --quiet --out "results/montecarlo/$3" \
         ${4:+--config "$4"}
   }
-  mc evaluation 20 evaluation
+  mc evaluation "" evaluation
   mc development 15 development
   mc evaluation 8 evaluation-oracle studies/evaluation/oracle.yaml
   mc development 8 development-oracle studies/evaluation/oracle.yaml

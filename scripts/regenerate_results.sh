@@ -32,7 +32,8 @@ if want calibration; then
 fi
 if want tuning; then
   step tuning
-  "$R" tune studies/evaluation/development.yaml --runs 30 --config results/calibration/calibration.yaml \
+  # --runs 10: the committed size (results/tuning/README.md); 30 per group takes about 3x as long.
+  "$R" tune studies/evaluation/development.yaml --runs 10 --config results/calibration/calibration.yaml \
       --max-evals 150 --quiet --force --out results/tuning/tuned.yaml --report results/tuning
 fi
 if want identification; then

@@ -67,10 +67,12 @@ Evaluation FromScore(const std::string& label, const CandidateScore& s) {
   return e;
 }
 
-// The same statistics from simulated run records: the alarm facts of the residuals the scorer
-// replays (threshold_scoring.h: heading or velocity) for the detector's threshold kinds, scored
-// by the rule (core/monitor/detection_metrics.h) with the scorer's window (a run not detected
-// counts as the window).
+// The same statistics from simulated run records: the alarm facts of the monitor as a whole
+// (residual "any": every channel the monitor computes, as the scorer replays them,
+// threshold_scoring.h) for the detector's threshold kinds, scored by the rule
+// (core/monitor/detection_metrics.h) with the scorer's window (a run not detected counts as the
+// window). A record's first slot holds the monitor's detector's alarm (adaptive or CUSUM,
+// monitor.detector), its second the static threshold's.
 Evaluation FromRecords(const std::string& label, const std::vector<RunRecord>& records,
                        DetectorKind detector, double window_s) {
   Evaluation e;
@@ -79,13 +81,11 @@ Evaluation FromRecords(const std::string& label, const std::vector<RunRecord>& r
   double delay_sum = 0, detected_delay_sum = 0;
   for (const RunRecord& r : records) {
     if (!r.ok()) continue;
-    auto pair = [&](ThresholdKind k) {
-      return EitherAlarm(r.at(Residual::kHeading, k).alarms, r.at(Residual::kVelocity, k).alarms);
-    };
-    const AlarmOutcome a = pair(ThresholdKind::kAdaptive), s = pair(ThresholdKind::kStatic);
-    const AlarmOutcome alarms = detector == DetectorKind::kAdaptive ? a
-                                : detector == DetectorKind::kStatic ? s
-                                                                    : EitherAlarm(a, s);
+    const AlarmOutcome& a = r.at(Residual::kAny, ThresholdKind::kAdaptive).alarms;
+    const AlarmOutcome& s = r.at(Residual::kAny, ThresholdKind::kStatic).alarms;
+    const AlarmOutcome alarms = detector == DetectorKind::kStatic             ? s
+                                : detector == DetectorKind::kAdaptiveOrStatic ? EitherAlarm(a, s)
+                                                                              : a;
     ++e.runs;
     e.false_alarms += IsFalseAlarm(alarms);
     if (r.fault_type != "none") {
@@ -290,10 +290,10 @@ void Tune(TuneOptions o, const CLI::App& cmd) {
   }
   md << "\nbuilt-in defaults: the toolkit's HealthMonitorParams (the toolkit's defaults, not the paper's: docs/model.md §10) with the study's detection "
         "window; start: the parameters the tuning started from (" << old_source << ").\n"
-        "Both scorings count alarms on the tuned residuals only (heading or velocity; the actuator residuals "
-        "are not tuned). Replay and simulation of the tuned point then differ only where CVODE's integration "
-        "of the threshold filters (rtol) and the exact ZOH replay put a sample on different sides of a "
-        "threshold.\n";
+        "Both scorings count the alarms of the monitor as a whole (any channel: heading, velocity and, when "
+        "they are on, the actuator residuals, whose thresholds the tuning leaves as they are). Replay and "
+        "simulation of the tuned point then differ only where CVODE's integration of the threshold filters "
+        "(rtol) and the exact ZOH replay put a sample on different sides of a threshold.\n";
   md << "\n" << provenance.ToMarkdown();
   js["provenance"] = provenance.ToJson();
   WriteFileAtomically(o.report_dir + "/summary.md", md.str());

@@ -6,7 +6,7 @@
 #   hpf.cutoff_hz: 0.5 -> 0.5036 Hz
 #   lpf.cutoff_hz: 1 -> 0.7359 Hz
 #   kappa: 0.2 -> 0 
-# roverhm 0.1.0, commit a78bcc3, `roverhm tune`; layers: preset default; rover.preset default; study studies/evaluation/development.yaml; overlay results/calibration/calibration.yaml; flags --runs 10 --config results/calibration/calibration.yaml --max-evals 150 --quiet --force --out /work/runs/tuning/tuned.yaml --report /work/runs/tuning
+# roverhm 0.1.0, commit a80437b, `roverhm tune`; layers: preset default; rover.preset default; study studies/evaluation/development.yaml; overlay results/calibration/calibration.yaml; flags --runs 10 --config results/calibration/calibration.yaml --max-evals 150 --quiet --force --out results/tuning/tuned.yaml --report results/tuning
 monitor:
   detector: adaptive
   actuator_residuals: true

@@ -1,6 +1,7 @@
 #include "core/monitor/fault_isolation.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 #include "core/config/validation.h"
@@ -20,6 +21,10 @@ const FieldTable<IsolationParams>& IsolationFields() {
     t.push_back(Number<I>("step_fraction", [](auto& q) -> auto& { return q.step_fraction; }, "1", Between(0, 1, true),
                           "a heading residual that steps by this fraction of itself into its first alarm is an "
                           "offset, otherwise a drift"));
+    t.push_back(Number<I>("revision_ratio", [](auto& q) -> auto& { return q.revision_ratio; }, "1",
+                          Between(1, 1e6, true),
+                          "a later answer of the same signature-table row replaces the decision only when its "
+                          "deciding peak |R/dR_tol| is at least this multiple of the current decision's"));
     return t;
   }();
   return table;
@@ -31,21 +36,135 @@ struct ChannelEvidence {
   bool alarmed = false;
   double first_alarm_s = NAN;
   long first_alarm_k = -1;
-  double z = 0.0;         // signed peak of R/ΔR_tol in the window
+  double z = 0.0;         // signed peak of R/ΔR_tol since t_a
   double residual = 0.0;  // R at that peak
   double expected = 0.0;  // U at that peak
 };
+using Evidence = std::array<ChannelEvidence, kResidualChannelCount>;
 
-IsolationResult Located(const char* fault, int wheel, int side, double t) {
-  IsolationResult r;
-  r.fault = fault;
-  r.wheel = wheel;
-  r.side = side;
-  r.time_s = t;
-  return r;
+// Adds sample k to every channel's evidence.
+void Accumulate(const IsolationTraces& tr, size_t k, Evidence& ev) {
+  for (int c = 0; c < kResidualChannelCount; ++c) {
+    ChannelEvidence& e = ev[c];
+    if (tr.alarm[c][k] && !e.alarmed) {
+      e.alarmed = true;
+      e.first_alarm_s = tr.t_s[k];
+      e.first_alarm_k = static_cast<long>(k);
+    }
+    const double tol = tr.threshold[c][k];
+    const double z = tol > 0 ? tr.residual[c][k] / tol : 0.0;
+    if (std::abs(z) > std::abs(e.z)) {
+      e.z = z;
+      e.residual = tr.residual[c][k];
+      e.expected = tr.expected[c][k];
+    }
+  }
+}
+
+// The decision of row `row` read on channel c (its signed peak is the evidence).
+IsolationDecision Located(const char* fault, int wheel, int side, int row, int c, const ChannelEvidence& e,
+                          const char* why) {
+  IsolationDecision d;
+  d.fault = fault;
+  d.wheel = wheel;
+  d.side = side;
+  d.time_s = e.first_alarm_s;
+  d.row = row;
+  d.strength = std::abs(e.z);
+  const char* unit = UnitOf(ChannelAt(c).family);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s z = %.3g (R = %.3g %s, U = %.3g %s)%s%s", ChannelName(c).c_str(), e.z,
+                e.residual, unit, e.expected, unit, *why ? ": " : "", why);
+  d.evidence = buf;
+  return d;
+}
+
+// The signature table (header) over the evidence accumulated so far.
+IsolationDecision Decide(const IsolationTraces& tr, const Evidence& ev, const IsolationParams& p) {
+  using F = ResidualFamily;
+  auto at = [&](F f, int i) -> const ChannelEvidence& { return ev[ChannelIndex(f, i)]; };
+
+  // 1. A stopped wheel.
+  int locked = -1;
+  for (int w = 0; w < 6; ++w) {
+    const ChannelEvidence& e = at(F::kWheelSpeed, w);
+    if (e.alarmed && e.residual < -p.locked_fraction * std::abs(e.expected) &&
+        (locked < 0 || e.z < at(F::kWheelSpeed, locked).z))
+      locked = w;
+  }
+  if (locked >= 0)
+    return Located("motor-failure", locked, locked / 3, 1, ChannelIndex(F::kWheelSpeed, locked),
+                   at(F::kWheelSpeed, locked), "the wheel stopped");
+
+  // 2. Extra current on one motor: degradation (wheel not braked) or friction (braked).
+  int loaded = -1;
+  for (int w = 0; w < 6; ++w) {
+    const ChannelEvidence& e = at(F::kMotorCurrent, w);
+    if (e.alarmed && e.residual > 0 && (loaded < 0 || e.z > at(F::kMotorCurrent, loaded).z)) loaded = w;
+  }
+  if (loaded >= 0) {
+    // Braked: the wheel runs slow by at least half its wheel-speed threshold.
+    const bool braked = at(F::kWheelSpeed, loaded).z <= -0.5;
+    return Located(braked ? "friction" : "motor-degradation", loaded, loaded / 3, 2,
+                   ChannelIndex(F::kMotorCurrent, loaded), at(F::kMotorCurrent, loaded),
+                   braked ? "extra current, the wheel braked" : "extra current, the wheel not braked");
+  }
+  // 3. A slowed wheel short of stopped.
+  int slowed = -1;
+  for (int w = 0; w < 6; ++w) {
+    const ChannelEvidence& e = at(F::kWheelSpeed, w);
+    if (e.alarmed && e.residual < 0 && (slowed < 0 || e.z < at(F::kWheelSpeed, slowed).z)) slowed = w;
+  }
+  if (slowed >= 0)
+    return Located("friction", slowed, slowed / 3, 3, ChannelIndex(F::kWheelSpeed, slowed),
+                   at(F::kWheelSpeed, slowed), "the wheel slowed");
+
+  // 4. Heading only: a gyro fault, step or ramp.
+  const int hc = ChannelIndex(F::kHeading, 0);
+  const ChannelEvidence& h = ev[hc];
+  if (h.alarmed) {
+    // Step or ramp: R_ψ at the first alarm against its mean over the 5 samples before it (a
+    // step of m arrives within one sample; a ramp that has just crossed the threshold is
+    // within ~5·T·rate of it, far below half its value).
+    const long k = h.first_alarm_k;
+    const std::vector<double>& r = tr.residual[hc];
+    double before = 0.0;
+    int m = 0;
+    for (long j = std::max(0L, k - 5); j < k; ++j, ++m) before += r[j];
+    const double step = m > 0 ? std::abs(r[k] - before / m) : std::abs(r[k]);
+    const bool is_step = step >= p.step_fraction * std::abs(r[k]);
+    return Located(is_step ? "gyro-offset" : "gyro-drift", -1, -1, 4, hc, h,
+                   is_step ? "the heading stepped" : "the heading ramped");
+  }
+  // 5. Side effort or speed only: an actuator fault that no wheel channel resolves.
+  for (int side = 0; side < 2; ++side) {
+    const ChannelEvidence& e = at(F::kEffort, side);
+    if (e.alarmed) {
+      // The side that needs more effort than expected is the weakened or dragging one.
+      const int s = e.residual >= 0 ? side : 1 - side;
+      return Located("motor-degradation|friction", -1, s, 5, ChannelIndex(F::kEffort, side), e,
+                     "side effort only");
+    }
+  }
+  const int vc = ChannelIndex(F::kVelocity, 0);
+  return Located("motor-degradation|friction", -1, -1, 6, vc, ev[vc], "velocity only");
+}
+
+bool SameAnswer(const IsolationDecision& a, const IsolationDecision& b) {
+  return a.fault == b.fault && a.wheel == b.wheel && a.side == b.side;
 }
 
 }  // namespace
+
+const IsolationDecision& IsolationResult::First() const {
+  static const IsolationDecision none;
+  return decisions.empty() ? none : decisions.front();
+}
+
+const IsolationDecision& IsolationResult::Final() const {
+  static const IsolationDecision none;
+  return decisions.empty() ? none : decisions.back();
+}
 
 IsolationResult IsolateFault(const IsolationTraces& tr, const IsolationParams& p) {
   p.Validate();
@@ -69,91 +188,40 @@ IsolationResult IsolateFault(const IsolationTraces& tr, const IsolationParams& p
     for (int c = 0; c < kResidualChannelCount; ++c)
       if (tr.alarm[c][k]) k_a = static_cast<long>(k);
   }
-  if (k_a < 0) return IsolationResult{};
+  IsolationResult result;
+  if (k_a < 0) return result;
   const double t_end = tr.t_s[k_a] + p.window_s;
 
-  std::array<ChannelEvidence, kResidualChannelCount> ev;
-  for (size_t k = static_cast<size_t>(k_a); k < n && tr.t_s[k] <= t_end; ++k) {
+  // The first decision: the evidence of W_0.
+  Evidence ev;
+  size_t k = static_cast<size_t>(k_a);
+  double last_s = tr.t_s[k];
+  for (; k < n && tr.t_s[k] <= t_end; ++k) {
     if (!tr.active[k]) continue;
-    for (int c = 0; c < kResidualChannelCount; ++c) {
-      ChannelEvidence& e = ev[c];
-      if (tr.alarm[c][k] && !e.alarmed) {
-        e.alarmed = true;
-        e.first_alarm_s = tr.t_s[k];
-        e.first_alarm_k = static_cast<long>(k);
-      }
-      const double tol = tr.threshold[c][k];
-      const double z = tol > 0 ? tr.residual[c][k] / tol : 0.0;
-      if (std::abs(z) > std::abs(e.z)) {
-        e.z = z;
-        e.residual = tr.residual[c][k];
-        e.expected = tr.expected[c][k];
-      }
-    }
+    Accumulate(tr, k, ev);
+    last_s = tr.t_s[k];
   }
-  auto at = [&](ResidualFamily f, int i) -> const ChannelEvidence& { return ev[ChannelIndex(f, i)]; };
-  using F = ResidualFamily;
+  IsolationDecision first = Decide(tr, ev, p);
+  first.decided_s = k < n ? t_end : last_s;
+  result.decisions.push_back(first);
 
-  // 1. A stopped wheel.
-  int locked = -1;
-  for (int w = 0; w < 6; ++w) {
-    const ChannelEvidence& e = at(F::kWheelSpeed, w);
-    if (e.alarmed && e.residual < -p.locked_fraction * std::abs(e.expected) &&
-        (locked < 0 || e.z < at(F::kWheelSpeed, locked).z))
-      locked = w;
+  // Revisions over the growing window (header: rules (a) and (b)).
+  for (; k < n; ++k) {
+    if (!tr.active[k]) continue;
+    Accumulate(tr, k, ev);
+    const IsolationDecision& current = result.decisions.back();
+    IsolationDecision next = Decide(tr, ev, p);
+    if (SameAnswer(next, current)) continue;
+    const bool more_specific = next.row < current.row;
+    const bool stronger = next.row == current.row && next.strength >= p.revision_ratio * current.strength;
+    if (!more_specific && !stronger) continue;
+    next.decided_s = tr.t_s[k];
+    result.decisions.push_back(next);
   }
-  if (locked >= 0)
-    return Located("motor-failure", locked, locked / 3, at(F::kWheelSpeed, locked).first_alarm_s);
-
-  // 2. Extra current on one motor: degradation (wheel not braked) or friction (braked).
-  int loaded = -1;
-  for (int w = 0; w < 6; ++w) {
-    const ChannelEvidence& e = at(F::kMotorCurrent, w);
-    if (e.alarmed && e.residual > 0 && (loaded < 0 || e.z > at(F::kMotorCurrent, loaded).z)) loaded = w;
-  }
-  if (loaded >= 0) {
-    // Braked: the wheel runs slow by at least half its wheel-speed threshold.
-    const bool braked = at(F::kWheelSpeed, loaded).z <= -0.5;
-    return Located(braked ? "friction" : "motor-degradation", loaded, loaded / 3,
-                   at(F::kMotorCurrent, loaded).first_alarm_s);
-  }
-  // 3. A slowed wheel short of stopped.
-  int slowed = -1;
-  for (int w = 0; w < 6; ++w) {
-    const ChannelEvidence& e = at(F::kWheelSpeed, w);
-    if (e.alarmed && e.residual < 0 && (slowed < 0 || e.z < at(F::kWheelSpeed, slowed).z)) slowed = w;
-  }
-  if (slowed >= 0) return Located("friction", slowed, slowed / 3, at(F::kWheelSpeed, slowed).first_alarm_s);
-
-  // 4. Heading only: a gyro fault, step or ramp.
-  const ChannelEvidence& h = ev[ChannelIndex(F::kHeading, 0)];
-  if (h.alarmed) {
-    // Step or ramp: R_ψ at the first alarm against its mean over the 5 samples before it (a
-    // step of m arrives within one sample; a ramp that has just crossed the threshold is
-    // within ~5·T·rate of it, far below half its value).
-    const long k = h.first_alarm_k;
-    const std::vector<double>& r = tr.residual[ChannelIndex(F::kHeading, 0)];
-    double before = 0.0;
-    int m = 0;
-    for (long j = std::max(0L, k - 5); j < k; ++j, ++m) before += r[j];
-    const double step = m > 0 ? std::abs(r[k] - before / m) : std::abs(r[k]);
-    const bool is_step = step >= p.step_fraction * std::abs(r[k]);
-    return Located(is_step ? "gyro-offset" : "gyro-drift", -1, -1, h.first_alarm_s);
-  }
-  // 5. Side effort or speed only: an actuator fault that no wheel channel resolves.
-  for (int side = 0; side < 2; ++side) {
-    const ChannelEvidence& e = at(F::kEffort, side);
-    if (e.alarmed) {
-      // The side that needs more effort than expected is the weakened or dragging one.
-      const int s = e.residual >= 0 ? side : 1 - side;
-      return Located("motor-degradation|friction", -1, s, e.first_alarm_s);
-    }
-  }
-  const ChannelEvidence& v = ev[ChannelIndex(F::kVelocity, 0)];
-  return Located("motor-degradation|friction", -1, -1, v.first_alarm_s);
+  return result;
 }
 
-IsolationScore ScoreIsolation(const IsolationResult& isolated, const std::string& fault_type, int wheel,
+IsolationScore ScoreIsolation(const IsolationDecision& isolated, const std::string& fault_type, int wheel,
                               const AlarmOutcome& alarms) {
   IsolationScore score;
   if (IsFalseAlarm(alarms)) return score;

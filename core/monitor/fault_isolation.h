@@ -26,8 +26,35 @@
 //   a velocity alarm only                                            motor-degradation|friction  —
 //
 // The last two rows are ambiguity groups: extra effort or lost speed on a side without a
-// wheel-level signature cannot tell a weakened motor from a dragging wheel. `time_s` is the
-// first alarm time of the residual that decided the row.
+// wheel-level signature cannot tell a weakened motor from a dragging wheel. A row's answer
+// carries `time_s`, the first alarm of the residual that decided it, and its strength
+// s = |z| at the deciding channel's signed peak (row 1: z_ω,w; row 2: z_i,w; row 3: z_ω,w;
+// row 4: z_ψ; row 5: z_u,s; row 6: z_V).
+//
+// Accumulated evidence and revisions. The first decision is the table over
+// W_0 = [t_a, t_a + window_s], made at t_a + window_s (the last sample in W_0 when the run ends
+// sooner). The evidence then keeps accumulating over the growing window W_k = [t_a, t_k]: every
+// channel's alarms since t_a and its signed peak since t_a (the largest |z| seen, so evidence
+// is never forgotten: an early false alarm stays on the record, and a later real signature has
+// to out-rank it). At every later active sample k the table is applied to W_k; its answer A_k
+// (fault, wheel, side) replaces the current decision D (row r_D, strength s_D) when A_k differs
+// from D and
+//
+//   (a) A_k comes from a more specific row, r_k < r_D (the table's order is its specificity:
+//       a stopped wheel, then a per-wheel current, then a per-wheel speed, then the heading,
+//       then a side, then the velocity), or
+//   (b) A_k comes from the same row with s_k ≥ revision_ratio · s_D (a stronger wheel, side or
+//       class of the same kind of evidence).
+//
+// Rule (a) lets the decision climb the table at most five times; rule (b) needs the deciding
+// peak to grow by the factor ρ = revision_ratio per revision, and peaks over a growing window
+// never shrink. So the decision cannot flip back and forth on alternating weak evidence: going
+// A → B → A within one row needs s_A,new ≥ ρ² s_A,old. ρ = 1.5 by default: the structured
+// residuals put −½ of a wheel's fault on its two neighbours, so a wheel the decision names only
+// because its neighbour's fault reflects on it is overtaken by the faulty wheel's own, at least
+// twice as large, peak; and alarm-level noise peaks (|z| just above 1) do not replace a decision
+// made on one 50 % smaller. Every decision is recorded with the sample time it was made
+// (`decided_s`) and the evidence that made it; the final decision is the last.
 #pragma once
 
 #include <array>
@@ -48,11 +75,12 @@ struct IsolationParams {
   double window_s = 1.0;         // evidence window after the first alarm [s]
   double locked_fraction = 0.5;  // f: R_ω < −f·|ω_obs| reads as a stopped wheel
   double step_fraction = 0.5;    // a heading step vs a ramp
+  double revision_ratio = 1.5;   // ρ: a same-row revision needs a deciding peak ≥ ρ·the current one's
   // Throws std::invalid_argument naming "<name>.<field>" and its value.
   void Validate(const std::string& name = "isolation") const;
   bool operator==(const IsolationParams& o) const {
     return window_s == o.window_s && locked_fraction == o.locked_fraction &&
-           step_fraction == o.step_fraction;
+           step_fraction == o.step_fraction && revision_ratio == o.revision_ratio;
   }
 };
 
@@ -67,11 +95,26 @@ struct IsolationTraces {
   std::array<std::vector<std::uint8_t>, kResidualChannelCount> alarm;  // adaptive alarms
 };
 
-struct IsolationResult {
+// One decision of the signature table.
+struct IsolationDecision {
   std::string fault = "none";  // a --fault name, an ambiguity group "a|b", or "none"
   int wheel = -1;              // wheel index 0..5, −1 where it does not apply
   int side = -1;               // 0 left, 1 right, −1 where it does not apply
   double time_s = NAN;         // first alarm of the deciding residual (NaN for "none")
+  double decided_s = NAN;      // when the decision was made: t_a + window_s, or the revising sample
+  int row = 0;                 // the table's row that matched, 1 … 6 (0 for "none")
+  double strength = 0.0;       // s: |z| at the deciding channel's signed peak
+  std::string evidence;        // the deciding channel and its peak, e.g. "wheel_speed.rear-left z = -4.1 …"
+};
+
+struct IsolationResult {
+  // Every decision in time order: empty without an alarm, else the first decision and each
+  // revision. The final decision is the last.
+  std::vector<IsolationDecision> decisions;
+  // The first and the final decision ("none", row 0, when there is no decision).
+  const IsolationDecision& First() const;
+  const IsolationDecision& Final() const;
+  int Revisions() const { return decisions.empty() ? 0 : static_cast<int>(decisions.size()) - 1; }
 };
 
 // Throws std::invalid_argument when the vectors' lengths differ.
@@ -88,7 +131,9 @@ struct IsolationScore {
   bool wheel = false;  // and the same wheel (wheel faults; true for the others when fault is)
   bool side = false;   // and the same side: the wheel's, or a side-level answer's
 };
-IsolationScore ScoreIsolation(const IsolationResult& isolated, const std::string& fault_type, int wheel,
+// Score the final decision (targets' wheel_isolated) with ScoreIsolation(result.Final(), …) and
+// the first with ScoreIsolation(result.First(), …): both under the same rule.
+IsolationScore ScoreIsolation(const IsolationDecision& isolated, const std::string& fault_type, int wheel,
                               const AlarmOutcome& alarms);
 
 }  // namespace roverhm

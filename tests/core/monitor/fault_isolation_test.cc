@@ -1,8 +1,9 @@
 // Fault isolation (core/monitor/fault_isolation.h) on synthetic traces: each row of the
 // signature table, its precedence (first matching row wins), the evidence window, the ambiguity
 // groups, "none" without an alarm (or with alarms only where the monitor is inactive), the
-// length check; and ScoreIsolation against injected faults, wrong after a false alarm before
-// the onset whatever the answer.
+// length check; the revisions of the first decision by later evidence (more specific rows,
+// stronger peaks by the ratio, no flip-flop, their times); and ScoreIsolation against injected
+// faults, wrong after a false alarm before the onset whatever the answer.
 #include "core/monitor/fault_isolation.h"
 
 #include <cmath>
@@ -57,7 +58,7 @@ void WheelFault(IsolationTraces& tr, F f, int w, double t_s, double d) {
 const IsolationParams kParams;
 
 TEST(IsolateFault, NoAlarmIsNone) {
-  const IsolationResult r = IsolateFault(Quiet(), kParams);
+  const IsolationDecision r = IsolateFault(Quiet(), kParams).Final();
   EXPECT_EQ(r.fault, "none");
   EXPECT_EQ(r.wheel, -1);
   EXPECT_EQ(r.side, -1);
@@ -66,7 +67,7 @@ TEST(IsolateFault, NoAlarmIsNone) {
   IsolationTraces tr = Quiet();
   Hold(tr, ChannelIndex(F::kHeading, 0), 4.0, 2.0);
   for (int k = K(3.9); k < kSamples; ++k) tr.active[k] = 0;
-  EXPECT_EQ(IsolateFault(tr, kParams).fault, "none");
+  EXPECT_EQ(IsolateFault(tr, kParams).Final().fault, "none");
 }
 
 TEST(IsolateFault, StoppedWheelIsMotorFailureOnThatWheel) {
@@ -74,7 +75,7 @@ TEST(IsolateFault, StoppedWheelIsMotorFailureOnThatWheel) {
     IsolationTraces tr = Quiet();
     WheelFault(tr, F::kWheelSpeed, w, 3.0, -kWheelSpeed);  // locked: R ≈ −ω_obs
     WheelFault(tr, F::kMotorCurrent, w, 3.1, -0.4);        // no current through the dead motor
-    const IsolationResult r = IsolateFault(tr, kParams);
+    const IsolationDecision r = IsolateFault(tr, kParams).Final();
     EXPECT_EQ(r.fault, "motor-failure") << WheelName(w);
     EXPECT_EQ(r.wheel, w) << WheelName(w);
     EXPECT_EQ(r.side, w / 3) << WheelName(w);
@@ -88,7 +89,7 @@ TEST(IsolateFault, ExtraCurrentIsDegradationUnlessTheWheelIsBraked) {
     IsolationTraces tr = Quiet();
     WheelFault(tr, F::kMotorCurrent, w, 3.0, 2.0);
     WheelFault(tr, F::kWheelSpeed, w, 3.0, -0.4);  // below its threshold, z_ω = −0.4
-    IsolationResult r = IsolateFault(tr, kParams);
+    IsolationDecision r = IsolateFault(tr, kParams).Final();
     EXPECT_EQ(r.fault, "motor-degradation") << WheelName(w);
     EXPECT_EQ(r.wheel, w) << WheelName(w);
     EXPECT_EQ(r.side, w / 3);
@@ -97,7 +98,7 @@ TEST(IsolateFault, ExtraCurrentIsDegradationUnlessTheWheelIsBraked) {
     tr = Quiet();
     WheelFault(tr, F::kMotorCurrent, w, 3.0, 2.0);
     WheelFault(tr, F::kWheelSpeed, w, 3.0, -0.8);
-    r = IsolateFault(tr, kParams);
+    r = IsolateFault(tr, kParams).Final();
     EXPECT_EQ(r.fault, "friction") << WheelName(w);
     EXPECT_EQ(r.wheel, w) << WheelName(w);
     EXPECT_EQ(r.side, w / 3);
@@ -106,12 +107,12 @@ TEST(IsolateFault, ExtraCurrentIsDegradationUnlessTheWheelIsBraked) {
   IsolationTraces tr = Quiet();
   Hold(tr, ChannelIndex(F::kMotorCurrent, 4), 3.0, 1.5);
   Hold(tr, ChannelIndex(F::kMotorCurrent, 1), 3.0, 2.5);
-  EXPECT_EQ(IsolateFault(tr, kParams).wheel, 1);
+  EXPECT_EQ(IsolateFault(tr, kParams).Final().wheel, 1);
   // Less current than expected is not a loaded motor: no actuator row matches, and nothing
   // else alarms, so it falls through to the velocity ambiguity group without a location.
   tr = Quiet();
   Hold(tr, ChannelIndex(F::kMotorCurrent, 2), 3.0, -2.0);
-  const IsolationResult r = IsolateFault(tr, kParams);
+  const IsolationDecision r = IsolateFault(tr, kParams).Final();
   EXPECT_NE(r.fault, "motor-degradation");
   EXPECT_EQ(r.wheel, -1);
 }
@@ -120,7 +121,7 @@ TEST(IsolateFault, SlowedWheelShortOfStoppedIsFriction) {
   for (int w = 0; w < 6; ++w) {
     IsolationTraces tr = Quiet();
     WheelFault(tr, F::kWheelSpeed, w, 3.0, -1.5);  // alarms, but −1.5 > −0.5·4: not locked
-    const IsolationResult r = IsolateFault(tr, kParams);
+    const IsolationDecision r = IsolateFault(tr, kParams).Final();
     EXPECT_EQ(r.fault, "friction") << WheelName(w);
     EXPECT_EQ(r.wheel, w) << WheelName(w);
     EXPECT_EQ(r.side, w / 3);
@@ -130,7 +131,7 @@ TEST(IsolateFault, SlowedWheelShortOfStoppedIsFriction) {
   p.locked_fraction = 0.25;
   IsolationTraces tr = Quiet();
   WheelFault(tr, F::kWheelSpeed, 5, 3.0, -1.5);
-  EXPECT_EQ(IsolateFault(tr, p).fault, "motor-failure");
+  EXPECT_EQ(IsolateFault(tr, p).Final().fault, "motor-failure");
 }
 
 TEST(IsolateFault, HeadingStepIsGyroOffsetAndRampIsGyroDrift) {
@@ -138,7 +139,7 @@ TEST(IsolateFault, HeadingStepIsGyroOffsetAndRampIsGyroDrift) {
   IsolationTraces tr = Quiet();
   for (int c = 0; c < kResidualChannelCount; ++c) tr.threshold[c].assign(kSamples, 0.05);
   Hold(tr, h, 3.0, 0.17);  // a 10° step
-  IsolationResult r = IsolateFault(tr, kParams);
+  IsolationDecision r = IsolateFault(tr, kParams).Final();
   EXPECT_EQ(r.fault, "gyro-offset");
   EXPECT_EQ(r.wheel, -1);
   EXPECT_EQ(r.side, -1);
@@ -150,7 +151,7 @@ TEST(IsolateFault, HeadingStepIsGyroOffsetAndRampIsGyroDrift) {
     tr.residual[h][k] = 0.01745 * (tr.t_s[k] - 1.0);
     tr.alarm[h][k] = tr.residual[h][k] > 0.05;
   }
-  r = IsolateFault(tr, kParams);
+  r = IsolateFault(tr, kParams).Final();
   EXPECT_EQ(r.fault, "gyro-drift");
   EXPECT_EQ(r.wheel, -1);
   EXPECT_GT(r.time_s, 3.8);
@@ -158,14 +159,14 @@ TEST(IsolateFault, HeadingStepIsGyroOffsetAndRampIsGyroDrift) {
   // A negative step is an offset as well.
   tr = Quiet();
   Hold(tr, h, 2.0, -2.0);  // threshold 1
-  EXPECT_EQ(IsolateFault(tr, kParams).fault, "gyro-offset");
+  EXPECT_EQ(IsolateFault(tr, kParams).Final().fault, "gyro-offset");
 }
 
 TEST(IsolateFault, EffortOrVelocityAloneAreAmbiguityGroups) {
   // Extra effort on the left: a weakened or dragging left side.
   IsolationTraces tr = Quiet();
   Hold(tr, ChannelIndex(F::kEffort, 0), 3.0, 1.5);
-  IsolationResult r = IsolateFault(tr, kParams);
+  IsolationDecision r = IsolateFault(tr, kParams).Final();
   EXPECT_EQ(r.fault, "motor-degradation|friction");
   EXPECT_EQ(r.wheel, -1);
   EXPECT_EQ(r.side, 0);
@@ -173,16 +174,16 @@ TEST(IsolateFault, EffortOrVelocityAloneAreAmbiguityGroups) {
   // Less effort than expected on the left: the right side is the one that needs more.
   tr = Quiet();
   Hold(tr, ChannelIndex(F::kEffort, 0), 3.0, -1.5);
-  r = IsolateFault(tr, kParams);
+  r = IsolateFault(tr, kParams).Final();
   EXPECT_EQ(r.fault, "motor-degradation|friction");
   EXPECT_EQ(r.side, 1);
   tr = Quiet();
   Hold(tr, ChannelIndex(F::kEffort, 1), 3.0, 1.5);
-  EXPECT_EQ(IsolateFault(tr, kParams).side, 1);
+  EXPECT_EQ(IsolateFault(tr, kParams).Final().side, 1);
   // Velocity alone: no location at all.
   tr = Quiet();
   Hold(tr, ChannelIndex(F::kVelocity, 0), 3.5, -1.5);
-  r = IsolateFault(tr, kParams);
+  r = IsolateFault(tr, kParams).Final();
   EXPECT_EQ(r.fault, "motor-degradation|friction");
   EXPECT_EQ(r.wheel, -1);
   EXPECT_EQ(r.side, -1);
@@ -195,7 +196,7 @@ TEST(IsolateFault, FirstMatchingRowWinsWithinTheWindow) {
   Hold(tr, ChannelIndex(F::kHeading, 0), 3.0, 2.0);
   Hold(tr, ChannelIndex(F::kEffort, 1), 3.0, 2.0);
   WheelFault(tr, F::kWheelSpeed, 4, 3.2, -kWheelSpeed);
-  IsolationResult r = IsolateFault(tr, kParams);
+  IsolationDecision r = IsolateFault(tr, kParams).Final();
   EXPECT_EQ(r.fault, "motor-failure");
   EXPECT_EQ(r.wheel, 4);
   EXPECT_NEAR(r.time_s, 3.2, 1e-12);  // the deciding residual's first alarm
@@ -203,17 +204,154 @@ TEST(IsolateFault, FirstMatchingRowWinsWithinTheWindow) {
   tr = Quiet();
   Hold(tr, ChannelIndex(F::kEffort, 0), 3.0, 2.0);
   Hold(tr, ChannelIndex(F::kHeading, 0), 3.1, 2.0);
-  EXPECT_EQ(IsolateFault(tr, kParams).fault, "gyro-offset");
-  // Evidence after the window (window_s = 1 after the first alarm at 3 s) is not read.
+  EXPECT_EQ(IsolateFault(tr, kParams).Final().fault, "gyro-offset");
+  // Evidence after the window (window_s = 1 after the first alarm at 3 s) is not read by the
+  // first decision (the revisions read it: IsolationRevisions below); a wider window reads it.
   tr = Quiet();
   Hold(tr, ChannelIndex(F::kHeading, 0), 3.0, 2.0);
   WheelFault(tr, F::kWheelSpeed, 1, 4.5, -kWheelSpeed);
-  EXPECT_EQ(IsolateFault(tr, kParams).fault, "gyro-offset");
+  EXPECT_EQ(IsolateFault(tr, kParams).First().fault, "gyro-offset");
   IsolationParams wide;
   wide.window_s = 2.0;
-  r = IsolateFault(tr, wide);
-  EXPECT_EQ(r.fault, "motor-failure");
-  EXPECT_EQ(r.wheel, 1);
+  const IsolationResult w = IsolateFault(tr, wide);
+  EXPECT_EQ(w.First().fault, "motor-failure");
+  EXPECT_EQ(w.First().wheel, 1);
+  EXPECT_EQ(w.Revisions(), 0);
+}
+
+// Time-of-decision tolerance: decisions are made at samples, t_k = k·T exactly up to rounding.
+constexpr double kTimeTol_s = 1e-9;
+
+TEST(IsolationRevisions, EarlyHeadingAlarmRevisedToMotorFailureWhenTheWheelStops) {
+  // A heading alarm at 3 s (an early false alarm or the veer of a failing wheel) decides
+  // gyro-offset at 4 s; the rear-left wheel's speed residual drops to −ω_obs at 5.5 s.
+  const int rl = 2;
+  IsolationTraces tr = Quiet();
+  Hold(tr, ChannelIndex(F::kHeading, 0), 3.0, 2.0);
+  WheelFault(tr, F::kWheelSpeed, rl, 5.5, -kWheelSpeed);
+  const IsolationResult r = IsolateFault(tr, kParams);
+  ASSERT_EQ(r.decisions.size(), 2u);
+  EXPECT_EQ(r.First().fault, "gyro-offset");
+  EXPECT_NEAR(r.First().decided_s, 4.0, kTimeTol_s);  // t_a + window_s
+  EXPECT_NEAR(r.First().time_s, 3.0, kTimeTol_s);
+  EXPECT_EQ(r.First().row, 4);
+  const IsolationDecision& f = r.Final();
+  EXPECT_EQ(f.fault, "motor-failure");
+  EXPECT_EQ(f.wheel, rl);
+  EXPECT_EQ(f.side, 0);
+  EXPECT_EQ(f.row, 1);
+  EXPECT_NEAR(f.time_s, 5.5, kTimeTol_s);     // the wheel's first alarm
+  EXPECT_NEAR(f.decided_s, 5.5, kTimeTol_s);  // revised at the sample the evidence arrived
+  EXPECT_NEAR(f.strength, kWheelSpeed, 1e-12);  // |z| with threshold 1
+  EXPECT_NE(f.evidence.find("wheel_speed.rear-left"), std::string::npos) << f.evidence;
+  EXPECT_EQ(r.Revisions(), 1);
+  // Scored: the first decision wrong, the final one right, on the same run's alarms (the
+  // heading alarm came after the onset at 2 s here).
+  AlarmOutcome a;
+  a.fault_present = true;
+  a.delay_s = 1.0;
+  const IsolationScore first = ScoreIsolation(r.First(), "motor-failure", rl, a);
+  const IsolationScore final_score = ScoreIsolation(r.Final(), "motor-failure", rl, a);
+  EXPECT_FALSE(first.fault);
+  EXPECT_FALSE(first.wheel);
+  EXPECT_TRUE(final_score.fault);
+  EXPECT_TRUE(final_score.wheel);
+  EXPECT_TRUE(final_score.side);
+  // An alarm before the onset makes both wrong (the scoring rule does not change).
+  a.alarm_before_onset = true;
+  EXPECT_FALSE(ScoreIsolation(r.Final(), "motor-failure", rl, a).wheel);
+  EXPECT_FALSE(ScoreIsolation(r.First(), "motor-failure", rl, a).wheel);
+}
+
+TEST(IsolationRevisions, VelocityOnlyFirstDecisionRevisedByAPerWheelCurrent) {
+  IsolationTraces tr = Quiet();
+  Hold(tr, ChannelIndex(F::kVelocity, 0), 2.0, -1.5);
+  WheelFault(tr, F::kMotorCurrent, 4, 3.5, 2.5);
+  const IsolationResult r = IsolateFault(tr, kParams);
+  ASSERT_EQ(r.decisions.size(), 2u);
+  EXPECT_EQ(r.First().fault, "motor-degradation|friction");
+  EXPECT_EQ(r.First().row, 6);
+  EXPECT_EQ(r.Final().fault, "motor-degradation");
+  EXPECT_EQ(r.Final().wheel, 4);
+  EXPECT_NEAR(r.Final().decided_s, 3.5, kTimeTol_s);
+}
+
+TEST(IsolationRevisions, NoRevisionWhenLaterEvidenceAgrees) {
+  // A stopped front-right wheel decided at once; its current, the heading, the effort and the
+  // velocity alarm later, and the wheel's own residual keeps growing: one decision.
+  const int fr = 3;
+  IsolationTraces tr = Quiet();
+  WheelFault(tr, F::kWheelSpeed, fr, 3.0, -0.8 * kWheelSpeed);
+  WheelFault(tr, F::kWheelSpeed, fr, 5.0, -kWheelSpeed);
+  WheelFault(tr, F::kMotorCurrent, fr, 4.5, -0.4);
+  Hold(tr, ChannelIndex(F::kHeading, 0), 4.6, 3.0);
+  Hold(tr, ChannelIndex(F::kEffort, 1), 4.7, 2.0);
+  Hold(tr, ChannelIndex(F::kVelocity, 0), 4.8, -2.0);
+  const IsolationResult r = IsolateFault(tr, kParams);
+  ASSERT_EQ(r.decisions.size(), 1u);
+  EXPECT_EQ(r.Final().fault, "motor-failure");
+  EXPECT_EQ(r.Final().wheel, fr);
+  EXPECT_NEAR(r.Final().decided_s, 4.0, kTimeTol_s);
+  // Less specific evidence after a wheel-level decision does not revise it either, however
+  // strong: a heading step of 50 thresholds after a slowed-wheel (friction) decision.
+  tr = Quiet();
+  WheelFault(tr, F::kWheelSpeed, 0, 3.0, -1.5);
+  Hold(tr, ChannelIndex(F::kHeading, 0), 5.0, 50.0);
+  const IsolationResult h = IsolateFault(tr, kParams);
+  EXPECT_EQ(h.Revisions(), 0);
+  EXPECT_EQ(h.Final().fault, "friction");
+}
+
+TEST(IsolationRevisions, AStrongerWheelOfTheSameRowNeedsTheRatio) {
+  // Slowed wheel 1 (z = −1.2) decides friction on the middle-left wheel; wheel 5 later slows to
+  // z = −1.6 < 1.5·1.2: no revision; then to z = −1.9 ≥ 1.8: revised to wheel 5 (all short of
+  // the stopped level −0.5·4).
+  IsolationTraces tr = Quiet();
+  Hold(tr, ChannelIndex(F::kWheelSpeed, 1), 3.0, -1.2);
+  Hold(tr, ChannelIndex(F::kWheelSpeed, 5), 4.5, -1.6);
+  IsolationResult r = IsolateFault(tr, kParams);
+  EXPECT_EQ(r.Revisions(), 0);
+  EXPECT_EQ(r.Final().wheel, 1);
+  Hold(tr, ChannelIndex(F::kWheelSpeed, 5), 5.5, -1.9);
+  r = IsolateFault(tr, kParams);
+  ASSERT_EQ(r.Revisions(), 1);
+  EXPECT_EQ(r.First().wheel, 1);
+  EXPECT_EQ(r.Final().fault, "friction");
+  EXPECT_EQ(r.Final().wheel, 5);
+  EXPECT_EQ(r.Final().row, 3);
+  EXPECT_NEAR(r.Final().decided_s, 5.5, kTimeTol_s);
+  EXPECT_NEAR(r.Final().time_s, 4.5, kTimeTol_s);  // wheel 5's first alarm
+  // The ratio is a parameter: with ρ = 1.2 the z = −1.6 wheel already replaces the first.
+  IsolationParams p;
+  p.revision_ratio = 1.2;
+  r = IsolateFault(tr, p);
+  ASSERT_EQ(r.Revisions(), 1);
+  EXPECT_EQ(r.Final().wheel, 5);
+  EXPECT_NEAR(r.Final().decided_s, 4.5, kTimeTol_s);
+}
+
+TEST(IsolationRevisions, NoFlipFlopOnAlternatingWeakEvidence) {
+  // Two wheels on different sides take turns at slightly larger slow-downs every second
+  // (z = −1.20, −1.25, …, −1.65): each new peak beats the other wheel's, but never by the
+  // ratio 1.5 over the decision in force (1.25, from the first window), so it stands.
+  IsolationTraces tr = Quiet();
+  const int a = ChannelIndex(F::kWheelSpeed, 0), b = ChannelIndex(F::kWheelSpeed, 4);
+  double z = 1.2;
+  for (double t = 1.0; t < 5.9; t += 0.5, z += 0.05) {
+    const int c = (K(t) / K(0.5)) % 2 == 0 ? a : b;
+    for (int k = K(t); k < K(t + 0.2); ++k) {  // a 0.2 s pulse, then back to quiet
+      tr.residual[c][k] = -z;
+      tr.alarm[c][k] = 1;
+    }
+  }
+  const IsolationResult r = IsolateFault(tr, kParams);
+  EXPECT_EQ(r.Revisions(), 0);
+  EXPECT_EQ(r.Final().fault, "friction");
+  // Without the ratio (ρ just above 1) the same evidence flips the wheel at nearly every pulse:
+  // the guard is what holds it.
+  IsolationParams loose;
+  loose.revision_ratio = 1.0 + 1e-9;
+  EXPECT_GE(IsolateFault(tr, loose).Revisions(), 5);
 }
 
 TEST(IsolateFault, RejectsTracesOfDifferentLengthsAndBadParams) {
@@ -241,10 +379,13 @@ TEST(IsolateFault, RejectsTracesOfDifferentLengthsAndBadParams) {
   bad = IsolationParams{};
   bad.step_fraction = 0.0;
   EXPECT_THROW(IsolateFault(Quiet(), bad), std::invalid_argument);
+  bad = IsolationParams{};
+  bad.revision_ratio = 1.0;  // ρ ≤ 1 could replace a decision by an equally strong one
+  EXPECT_THROW(IsolateFault(Quiet(), bad), std::invalid_argument);
 }
 
-IsolationResult Answer(const std::string& fault, int wheel, int side) {
-  IsolationResult r;
+IsolationDecision Answer(const std::string& fault, int wheel, int side) {
+  IsolationDecision r;
   r.fault = fault;
   r.wheel = wheel;
   r.side = side;
@@ -286,7 +427,7 @@ TEST(ScoreIsolation, ClassWheelAndSide) {
 }
 
 TEST(ScoreIsolation, AmbiguityGroupMatchesEachMemberAndOnlyThem) {
-  const IsolationResult right_side = Answer("motor-degradation|friction", -1, 1);
+  const IsolationDecision right_side = Answer("motor-degradation|friction", -1, 1);
   ExpectScore(ScoreIsolation(right_side, "motor-degradation", 4, NoFalseAlarm("motor-degradation")), true, false, true, "member 1");
   ExpectScore(ScoreIsolation(right_side, "friction", 5, NoFalseAlarm("friction")), true, false, true, "member 2");
   ExpectScore(ScoreIsolation(right_side, "friction", 0, NoFalseAlarm("friction")), true, false, false, "member, other side");

@@ -9,14 +9,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/plant/rover_state.h"
 #include "studies/io/atomic_file.h"
 
 namespace roverhm {
 
 namespace {
 
-constexpr const char* kSchemaVersion = "4";  // 2: status column holds RunStatus text; 3: residual families, isolation;
-                                             // 4: one scoring rule (detected excludes false alarms), at_risk_s
+constexpr const char* kSchemaVersion = "5";  // 2: status column holds RunStatus text; 3: residual families, isolation;
+                                             // 4: one scoring rule (detected excludes false alarms), at_risk_s;
+                                             // 5: isolation decisions (first, final, every revision)
 
 enum class ColType { kInt, kReal, kText };
 struct Column {
@@ -49,10 +51,16 @@ const std::vector<Column>& RunColumns() {
         c.push_back({p + "at_risk_s", ColType::kReal});
         c.push_back({p + "detected", ColType::kInt});
       }
-    c.push_back({"isolated_fault", ColType::kText});
-    c.push_back({"isolated_wheel", ColType::kText});
-    c.push_back({"isolated_side", ColType::kText});
-    c.push_back({"isolation_time_s", ColType::kReal});
+    // Isolation: the final and the first decision as scalar columns (for the CSV and SQL
+    // queries; written, not read back), every decision as JSON (read back).
+    for (const char* which : {"", "first_"}) {
+      c.push_back({std::string("isolated_") + which + "fault", ColType::kText});
+      c.push_back({std::string("isolated_") + which + "wheel", ColType::kText});
+      c.push_back({std::string("isolated_") + which + "side", ColType::kText});
+      c.push_back({std::string("isolation_") + which + "time_s", ColType::kReal});
+    }
+    c.push_back({"isolation_revisions", ColType::kInt});
+    c.push_back({"isolation_decisions", ColType::kText});
     for (const char* n : {"steps", "rhs_evals", "jac_evals"}) c.push_back({n, ColType::kInt});
     c.push_back({"wall_s", ColType::kReal});
     c.push_back({"simulated_s", ColType::kReal});
@@ -98,6 +106,39 @@ void RocFromJson(const std::string& text, RunRecord& r) {
     }
 }
 
+nlohmann::json DecisionsJson(const IsolationResult& iso) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const IsolationDecision& d : iso.decisions)
+    j.push_back({{"fault", d.fault}, {"wheel", d.wheel}, {"side", d.side},
+                 {"time_s", std::isnan(d.time_s) ? nlohmann::json() : nlohmann::json(d.time_s)},
+                 {"decided_s", std::isnan(d.decided_s) ? nlohmann::json() : nlohmann::json(d.decided_s)},
+                 {"row", d.row}, {"strength", d.strength}, {"evidence", d.evidence}});
+  return j;
+}
+
+IsolationResult DecisionsFromJson(const std::string& text, uint64_t run_index) {
+  IsolationResult iso;
+  if (text.empty()) return iso;
+  try {
+    auto number = [](const nlohmann::json& v) { return v.is_null() ? NAN : v.get<double>(); };
+    for (const nlohmann::json& e : nlohmann::json::parse(text)) {
+      IsolationDecision d;
+      d.fault = e.at("fault").get<std::string>();
+      d.wheel = e.at("wheel").get<int>();
+      d.side = e.at("side").get<int>();
+      d.time_s = number(e.at("time_s"));
+      d.decided_s = number(e.at("decided_s"));
+      d.row = e.at("row").get<int>();
+      d.strength = e.at("strength").get<double>();
+      d.evidence = e.at("evidence").get<std::string>();
+      iso.decisions.push_back(d);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("result store: run " + std::to_string(run_index) + " isolation_decisions: " + e.what());
+  }
+  return iso;
+}
+
 std::vector<Value> ToValues(const RunRecord& r) {
   std::vector<Value> v;
   auto I = [&](int64_t x) { v.push_back({ColType::kInt, x, NAN, ""}); };
@@ -127,10 +168,14 @@ std::vector<Value> ToValues(const RunRecord& r) {
       D(d.at_risk_s);
       I(d.detected);
     }
-  S(r.isolated_fault);
-  S(r.isolated_wheel);
-  S(r.isolated_side);
-  D(r.isolation_time_s);
+  for (const IsolationDecision* d : {&r.isolation.Final(), &r.isolation.First()}) {
+    S(d->fault);
+    S(d->wheel >= 0 ? WheelName(d->wheel) : "");
+    S(d->side >= 0 ? SideName(d->side) : "");
+    D(d->time_s);
+  }
+  I(r.isolation.Revisions());
+  S(DecisionsJson(r.isolation).dump());
   I(r.steps);
   I(r.rhs_evals);
   I(r.jac_evals);
@@ -180,10 +225,8 @@ RunRecord FromStatement(sqlite3_stmt* st) {
       d.at_risk_s = D();
       d.detected = I() != 0;
     }
-  r.isolated_fault = S();
-  r.isolated_wheel = S();
-  r.isolated_side = S();
-  r.isolation_time_s = D();
+  c += 9;  // the final and first decisions' scalar columns and the revision count: derived
+  r.isolation = DecisionsFromJson(S(), r.run_index);
   r.steps = I();
   r.rhs_evals = I();
   r.jac_evals = I();
@@ -254,7 +297,10 @@ ResultStore::ResultStore(const std::string& path) : path_(path) {
   if (version.empty()) SetMeta("schema_version", kSchemaVersion);
   else if (version != kSchemaVersion)
     throw std::invalid_argument(path + ": result store schema " + version + ", this build reads " +
-                             kSchemaVersion);
+                                kSchemaVersion +
+                                " (schema 5 stores every isolation decision, which an older store does not "
+                                "have and cannot be recomputed from it: run the study again into a new "
+                                "--out directory)");
 }
 
 ResultStore::~ResultStore() {

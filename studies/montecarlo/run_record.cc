@@ -25,6 +25,18 @@ bool SameDetection(const DetectionRecord& a, const DetectionRecord& b) {
          SameNumber(a.at_risk_s, b.at_risk_s) && a.detected == b.detected;
 }
 
+bool SameDecisions(const IsolationResult& a, const IsolationResult& b) {
+  if (a.decisions.size() != b.decisions.size()) return false;
+  for (size_t i = 0; i < a.decisions.size(); ++i) {
+    const IsolationDecision &x = a.decisions[i], &y = b.decisions[i];
+    if (x.fault != y.fault || x.wheel != y.wheel || x.side != y.side || !SameNumber(x.time_s, y.time_s) ||
+        !SameNumber(x.decided_s, y.decided_s) || x.row != y.row || !SameNumber(x.strength, y.strength) ||
+        x.evidence != y.evidence)
+      return false;
+  }
+  return true;
+}
+
 bool SameRoc(const RocRecord& a, const RocRecord& b) {
   if (a.false_alarm != b.false_alarm || a.delay_s.size() != b.delay_s.size()) return false;
   for (size_t i = 0; i < a.delay_s.size(); ++i)
@@ -136,9 +148,7 @@ bool RunRecord::SameResult(const RunRecord& o) const {
          SameNumber(health_min_after_onset, o.health_min_after_onset) && steps == o.steps &&
          rhs_evals == o.rhs_evals && jac_evals == o.jac_evals &&
          SameNumber(simulated_s, o.simulated_s) && sampled == o.sampled &&
-         config_yaml == o.config_yaml && isolated_fault == o.isolated_fault &&
-         isolated_wheel == o.isolated_wheel && isolated_side == o.isolated_side &&
-         SameNumber(isolation_time_s, o.isolation_time_s);
+         config_yaml == o.config_yaml && SameDecisions(isolation, o.isolation);
 }
 
 RunRecord MakeRunRecord(const StudyRun& run, const RunResult& result,
@@ -168,11 +178,7 @@ RunRecord MakeRunRecord(const StudyRun& run, const RunResult& result,
       for (ThresholdKind k : kThresholdKinds)
         rec.roc[r][int(k)] = Roc(result.series, traces, k, result.fault_onset_s, dp, roc_scales);
     }
-    const IsolationResult& iso = result.isolation;
-    rec.isolated_fault = iso.fault;
-    rec.isolated_wheel = iso.wheel >= 0 ? WheelName(iso.wheel) : "";
-    rec.isolated_side = iso.side >= 0 ? SideName(iso.side) : "";
-    rec.isolation_time_s = iso.time_s;
+    rec.isolation = result.isolation;
   }
   return rec;
 }

@@ -74,11 +74,9 @@ struct RunRecord {
   double health_min = NAN, health_min_time_s = NAN, health_min_after_onset = NAN;
   DetectionRecord detection[kResidualCount][2];  // [Residual][ThresholdKind]
   RocRecord roc[kResidualCount][2];
-  // Fault isolation (core/monitor/fault_isolation.h): the answer of the signature table.
-  std::string isolated_fault = "none";  // a --fault name, an ambiguity group "a|b", or "none"
-  std::string isolated_wheel;           // wheel name, "" where it does not apply
-  std::string isolated_side;            // "left" | "right", "" where it does not apply
-  double isolation_time_s = NAN;
+  // Fault isolation (core/monitor/fault_isolation.h): every decision of the signature table,
+  // the first at t_a + window_s, then each revision; the final decision is the last.
+  IsolationResult isolation;
   long steps = 0, rhs_evals = 0, jac_evals = 0;
   double wall_s = 0.0, simulated_s = 0.0;
   std::map<std::string, std::string> sampled;  // key → sampled value (text)

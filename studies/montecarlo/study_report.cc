@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <tuple>
 #include <sstream>
 
 #include "studies/io/finite_output.h"
@@ -44,15 +45,6 @@ int WheelIndexOf(const std::string& name) {
   return Index(ParseWheel(name));
 }
 
-IsolationResult IsolationOf(const RunRecord& r) {
-  IsolationResult iso;
-  iso.fault = r.isolated_fault;
-  iso.wheel = WheelIndexOf(r.isolated_wheel);
-  iso.side = r.isolated_side.empty() ? -1 : r.isolated_side == "left" ? 0 : 1;
-  iso.time_s = r.isolation_time_s;
-  return iso;
-}
-
 // The alarms fault isolation reads: adaptive, any channel.
 const AlarmOutcome& IsolationAlarms(const RunRecord& r) {
   return r.at(Residual::kAny, ThresholdKind::kAdaptive).alarms;
@@ -71,7 +63,9 @@ ThresholdKind KindNamed(const std::string& name) {
 // kind: each run scored by the rule (core/monitor/detection_metrics.h) once, here.
 struct Tally {
   long runs = 0, faulty = 0, false_alarms = 0, detected = 0, within_1s = 0, within_5s = 0;
-  long class_right = 0, wheel_right = 0, side_right = 0;
+  long class_right = 0, wheel_right = 0, side_right = 0;                    // the final decision
+  long first_class_right = 0, first_wheel_right = 0, first_side_right = 0;  // the first decision
+  long revised = 0;  // runs whose first decision was revised
   double at_risk_s = 0.0;
   std::vector<double> delays;  // detected runs
   void Add(const RunRecord& r, Residual residual, ThresholdKind kind) {
@@ -88,11 +82,16 @@ struct Tally {
       within_1s += DetectedWithin(d.alarms, 1.0);
       within_5s += DetectedWithin(d.alarms, 5.0);
     }
-    const IsolationScore score =
-        ScoreIsolation(IsolationOf(r), r.fault_type, WheelIndexOf(r.fault_wheel), IsolationAlarms(r));
+    const int wheel = WheelIndexOf(r.fault_wheel);
+    const IsolationScore score = ScoreIsolation(r.isolation.Final(), r.fault_type, wheel, IsolationAlarms(r));
     class_right += score.fault;
     wheel_right += score.wheel;
     side_right += score.side;
+    const IsolationScore first = ScoreIsolation(r.isolation.First(), r.fault_type, wheel, IsolationAlarms(r));
+    first_class_right += first.fault;
+    first_wheel_right += first.wheel;
+    first_side_right += first.side;
+    revised += r.isolation.Revisions() > 0;
   }
 };
 
@@ -143,6 +142,32 @@ RateEstimate EstimateRate(long successes, long trials) {
 
 namespace {
 
+// The confusion matrix of one decision of each run (the final or the first). Columns: every
+// injected class in the same order, then any other answer (ambiguity groups) of a run without a
+// false alarm, then "false alarm" when a run false-alarmed.
+template <class Decision>
+ConfusionMatrix MakeConfusion(const std::vector<const RunRecord*>& ok, const std::set<std::string>& faults,
+                              Decision decision) {
+  auto column = [&](const RunRecord& r) {
+    return IsFalseAlarm(IsolationAlarms(r)) ? std::string(kFalseAlarmColumn) : decision(r).fault;
+  };
+  std::set<std::string> answers;
+  for (const RunRecord* r : ok) answers.insert(column(*r));
+  ConfusionMatrix m;
+  m.injected.assign(faults.begin(), faults.end());
+  m.isolated = m.injected;
+  for (const std::string& a : answers)
+    if (!faults.count(a) && a != kFalseAlarmColumn) m.isolated.push_back(a);
+  if (answers.count(kFalseAlarmColumn)) m.isolated.push_back(kFalseAlarmColumn);
+  m.counts.assign(m.injected.size(), std::vector<long>(m.isolated.size(), 0));
+  for (const RunRecord* r : ok) {
+    const size_t i = static_cast<size_t>(std::find(m.injected.begin(), m.injected.end(), r->fault_type) - m.injected.begin());
+    const size_t j = static_cast<size_t>(std::find(m.isolated.begin(), m.isolated.end(), column(*r)) - m.isolated.begin());
+    ++m.counts[i][j];
+  }
+  return m;
+}
+
 TargetRow JudgeTarget(const StudyTarget& t, const std::vector<const RunRecord*>& ok) {
   TargetRow row;
   row.target = t;
@@ -166,6 +191,9 @@ TargetRow JudgeTarget(const StudyTarget& t, const std::vector<const RunRecord*>&
     case TargetMetric::kClassIsolated: k = tally.class_right; break;
     case TargetMetric::kWheelIsolated: k = tally.wheel_right; break;
     case TargetMetric::kSideIsolated: k = tally.side_right; break;
+    case TargetMetric::kClassIsolatedFirst: k = tally.first_class_right; break;
+    case TargetMetric::kWheelIsolatedFirst: k = tally.first_wheel_right; break;
+    case TargetMetric::kSideIsolatedFirst: k = tally.first_side_right; break;
   }
   if (t.metric == TargetMetric::kFalseAlarmsPerHour) {
     row.per_hour = FalseAlarmsPerHour(k, tally.at_risk_s);
@@ -277,29 +305,18 @@ StudyReport MakeStudyReport(const std::vector<RunRecord>& runs, const std::vecto
       row.fault = EstimateRate(t.class_right, t.runs);
       row.wheel = EstimateRate(t.wheel_right, t.runs);
       row.side = EstimateRate(t.side_right, t.runs);
+      row.first_fault = EstimateRate(t.first_class_right, t.runs);
+      row.first_wheel = EstimateRate(t.first_wheel_right, t.runs);
+      row.first_side = EstimateRate(t.first_side_right, t.runs);
+      row.revised = t.revised;
       rep.isolation.push_back(row);
     }
-  {
-    // Columns: every injected class in the same order, then any other answer (ambiguity groups)
-    // of a run without a false alarm, then "false alarm" when a run false-alarmed.
-    auto column = [](const RunRecord& r) {
-      return IsFalseAlarm(IsolationAlarms(r)) ? std::string(kFalseAlarmColumn) : r.isolated_fault;
-    };
-    std::set<std::string> answers;
-    for (const RunRecord* r : ok) answers.insert(column(*r));
-    ConfusionMatrix& m = rep.confusion;
-    m.injected.assign(faults.begin(), faults.end());
-    m.isolated = m.injected;
-    for (const std::string& a : answers)
-      if (!faults.count(a) && a != kFalseAlarmColumn) m.isolated.push_back(a);
-    if (answers.count(kFalseAlarmColumn)) m.isolated.push_back(kFalseAlarmColumn);
-    m.counts.assign(m.injected.size(), std::vector<long>(m.isolated.size(), 0));
-    for (const RunRecord* r : ok) {
-      const size_t i = static_cast<size_t>(std::find(m.injected.begin(), m.injected.end(), r->fault_type) - m.injected.begin());
-      const size_t j = static_cast<size_t>(std::find(m.isolated.begin(), m.isolated.end(), column(*r)) - m.isolated.begin());
-      ++m.counts[i][j];
-    }
-  }
+  rep.confusion = MakeConfusion(ok, faults, [](const RunRecord& r) -> const IsolationDecision& {
+    return r.isolation.Final();
+  });
+  rep.confusion_first = MakeConfusion(ok, faults, [](const RunRecord& r) -> const IsolationDecision& {
+    return r.isolation.First();
+  });
 
   // ROC: false-alarm reference = fault-free runs if any, else faulty runs (pre-onset alarms).
   const bool have_nominal = faults.count("none") > 0;
@@ -372,9 +389,14 @@ nlohmann::json StudyReport::ToJson() const {
   for (const IsolationRow& i : isolation)
     j["isolation"].push_back({{"fault_type", i.fault_type}, {"mission", i.mission}, {"runs", i.runs},
                               {"fault", RateJson(i.fault)}, {"wheel", RateJson(i.wheel)},
-                              {"side", RateJson(i.side)}});
+                              {"side", RateJson(i.side)}, {"first_fault", RateJson(i.first_fault)},
+                              {"first_wheel", RateJson(i.first_wheel)}, {"first_side", RateJson(i.first_side)},
+                              {"revised", i.revised}});
+  // "confusion": the final decision; "confusion_first": the first decision.
   j["confusion"] = {{"injected", confusion.injected}, {"isolated", confusion.isolated},
                     {"counts", confusion.counts}};
+  j["confusion_first"] = {{"injected", confusion_first.injected}, {"isolated", confusion_first.isolated},
+                          {"counts", confusion_first.counts}};
   j["targets"] = nlohmann::json::array();
   for (const TargetRow& t : targets) {
     const bool per_hour = t.target.metric == TargetMetric::kFalseAlarmsPerHour;
@@ -490,22 +512,32 @@ std::string StudyReport::ToMarkdown() const {
     os << "| " << p.residual << " | " << p.kind << " | " << p.runs << " | " << RateText(p.false_alarm) << " | "
        << PerHourText(p.false_alarms_per_hour) << " |\n";
   os << "\nFault isolation (signature table, core/monitor/fault_isolation.h; a run that false-alarmed "
-        "counts as wrong):\n\n"
-     << "| fault | mission | runs | class right | wheel right | side right |\n|---|---|---|---|---|---|\n";
+        "counts as wrong). Final = the decision after its revisions by later evidence (what the targets' "
+        "*_isolated metrics score); first = the decision at the end of the window after the first alarm "
+        "(*_isolated_first); revised = runs whose first decision was replaced:\n\n"
+     << "| fault | mission | runs | class right (final) | wheel right (final) | side right (final) | "
+        "class right (first) | wheel right (first) | side right (first) | revised |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const IsolationRow& i : isolation)
     os << "| " << i.fault_type << " | " << i.mission << " | " << i.runs << " | " << RateText(i.fault)
-       << " | " << RateText(i.wheel) << " | " << RateText(i.side) << " |\n";
-  os << "\nConfusion matrix (rows: injected fault; columns: isolated answer; counts, both missions; "
-        "column \"" << kFalseAlarmColumn << "\": runs with an alarm before the onset, whatever their answer):\n\n| injected \\ isolated |";
-  for (const std::string& c : confusion.isolated) os << " " << c << " |";
-  os << "\n|---|";
-  for (size_t j = 0; j < confusion.isolated.size(); ++j) os << "---|";
-  os << "\n";
-  for (size_t i = 0; i < confusion.injected.size(); ++i) {
-    os << "| " << confusion.injected[i] << " |";
-    for (long n : confusion.counts[i]) os << " " << n << " |";
+       << " | " << RateText(i.wheel) << " | " << RateText(i.side) << " | " << RateText(i.first_fault) << " | "
+       << RateText(i.first_wheel) << " | " << RateText(i.first_side) << " | " << i.revised << " |\n";
+  auto matrix = [&](const ConfusionMatrix& m, const char* which) {
+    os << "\nConfusion matrix of the " << which << " decision (rows: injected fault; columns: isolated answer; "
+          "counts, both missions; column \"" << kFalseAlarmColumn
+       << "\": runs with an alarm before the onset, whatever their answer):\n\n| injected \\ isolated |";
+    for (const std::string& c : m.isolated) os << " " << c << " |";
+    os << "\n|---|";
+    for (size_t j = 0; j < m.isolated.size(); ++j) os << "---|";
     os << "\n";
-  }
+    for (size_t i = 0; i < m.injected.size(); ++i) {
+      os << "| " << m.injected[i] << " |";
+      for (long n : m.counts[i]) os << " " << n << " |";
+      os << "\n";
+    }
+  };
+  matrix(confusion, "final");
+  matrix(confusion_first, "first");
   if (!roc.empty()) {
     // The ROC read at a false-alarm budget: the best detection rate over the swept scales whose
     // false-alarm rate is within it (the scale that gives it in brackets).
@@ -572,41 +604,44 @@ void WriteStudyReport(const StudyReport& report, const Provenance& provenance, c
     const plot::RenderReport rr = plot::RenderFigure(f, dir + "/" + stem);
     if (!rr.ok) std::fprintf(stderr, "montecarlo: %s not rendered: %s\n", stem.c_str(), rr.message.c_str());
   };
-  // Confusion matrix: the share of each injected fault's runs per isolated answer, as a heat
-  // map with the counts printed in the cells.
-  if (!report.confusion.injected.empty()) {
-    const ConfusionMatrix& m = report.confusion;
+  // Confusion matrices (confusion: the final decision; confusion_first: the first): the share
+  // of each injected fault's runs per isolated answer, as a heat map with the counts printed in
+  // the cells.
+  for (const auto& [m, which, stem] : {std::tuple{&report.confusion, "final", "confusion"},
+                                       std::tuple{&report.confusion_first, "first", "confusion_first"}}) {
+    if (m->injected.empty()) continue;
     plot::Panel p;
-    p.title = "fault isolation: injected (rows) vs isolated (columns), share of the row's runs";
+    p.title = std::string("fault isolation, ") + which +
+              " decision: injected (rows) vs isolated (columns), share of the row's runs";
     p.key = plot::KeyPlacement::kNone;
     plot::Raster& ra = p.raster;
     ra.palette = plot::Raster::Palette::kHeat;
-    ra.nx = static_cast<int>(m.isolated.size());
-    ra.ny = static_cast<int>(m.injected.size());
+    ra.nx = static_cast<int>(m->isolated.size());
+    ra.ny = static_cast<int>(m->injected.size());
     ra.value_min = 0;
     ra.value_max = 1;
     ra.label = "share of runs";
-    for (size_t i = 0; i < m.injected.size(); ++i) {
+    for (size_t i = 0; i < m->injected.size(); ++i) {
       long row = 0;
-      for (long n : m.counts[i]) row += n;
-      for (size_t j = 0; j < m.isolated.size(); ++j) {
-        ra.values.push_back(row ? double(m.counts[i][j]) / row : NAN);
-        ra.cell_labels.push_back(std::to_string(m.counts[i][j]));
+      for (long n : m->counts[i]) row += n;
+      for (size_t j = 0; j < m->isolated.size(); ++j) {
+        ra.values.push_back(row ? double(m->counts[i][j]) / row : NAN);
+        ra.cell_labels.push_back(std::to_string(m->counts[i][j]));
       }
     }
     // Cells centred on the integer ticks: the axes span half a cell beyond the first and last.
     p.x_min = -0.5;
-    p.x_max = static_cast<double>(m.isolated.size()) - 0.5;
+    p.x_max = static_cast<double>(m->isolated.size()) - 0.5;
     p.y_min = -0.5;
-    p.y_max = static_cast<double>(m.injected.size()) - 0.5;
-    for (size_t j = 0; j < m.isolated.size(); ++j) p.x_tick_labels.push_back({double(j), m.isolated[j]});
-    for (size_t i = 0; i < m.injected.size(); ++i) p.y_tick_labels.push_back({double(i), m.injected[i]});
+    p.y_max = static_cast<double>(m->injected.size()) - 0.5;
+    for (size_t j = 0; j < m->isolated.size(); ++j) p.x_tick_labels.push_back({double(j), m->isolated[j]});
+    for (size_t i = 0; i < m->injected.size(); ++i) p.y_tick_labels.push_back({double(i), m->injected[i]});
     plot::Figure f;
     f.title = title;
     f.panels.push_back(p);
     f.panel_width_px = 1100;
     f.panel_height_px = 560;
-    render(f, "confusion");
+    render(f, stem);
   }
   // ROC: one panel per fault type, adaptive vs static, each with its default operating point
   // (threshold scale factor 1, the thresholds as configured) marked.

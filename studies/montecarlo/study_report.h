@@ -15,13 +15,17 @@
 //   delay              median, p90 (nearest rank: the ⌈0.9 n⌉-th smallest) and max over the
 //                      detected runs
 //   within 1 s / 5 s   faulty runs detected within 1 s / 5 s / runs
-// Isolation (fault type × mission, the adaptive detector's signature table, fault_isolation.h):
+// Isolation (fault type × mission, the adaptive detector's signature table, fault_isolation.h),
+// scored twice: the final decision (after every revision; what the targets' *_isolated metrics
+// read) and the first decision (the window after the first alarm; *_isolated_first):
 //   accuracy           runs whose isolated class is the injected one / runs, and of those with
 //                      the right wheel / side. An undetected run is isolated as "none" (wrong); a
 //                      run that false-alarmed is wrong whatever its answer (ScoreIsolation);
-//   confusion matrix   injected fault type (rows) × isolated answer (columns), counts; a run
-//                      that false-alarmed is counted in the column "false alarm", not under the
-//                      answer its false alarm decided.
+//                      and the runs whose first decision was revised;
+//   confusion matrices injected fault type (rows) × isolated answer (columns), counts, one of
+//                      the final and one of the first decision; a run that false-alarmed is
+//                      counted in the column "false alarm", not under the answer its false alarm
+//                      decided.
 // Headline (summary.md opens with it): per fault type, both missions pooled, the monitor as a
 // whole (residual "any", adaptive): false alarms per run and per hour, detection within 1 s and
 // 5 s, isolation; and one row "all runs" with the false alarms per hour of all the study's
@@ -92,7 +96,9 @@ struct TargetRow {
 struct IsolationRow {
   std::string fault_type, mission;
   long runs = 0;
-  RateEstimate fault, wheel, side;  // right class; and right wheel; and right side
+  RateEstimate fault, wheel, side;  // the final decision: right class; and right wheel; and right side
+  RateEstimate first_fault, first_wheel, first_side;  // the same of the first decision
+  long revised = 0;                 // runs whose first decision was revised
 };
 
 // The confusion matrix's column of the runs that false-alarmed (their answer is not counted).
@@ -134,7 +140,8 @@ struct StudyReport {
   std::vector<HealthRow> health;
   std::vector<RocCurve> roc;
   std::vector<IsolationRow> isolation;
-  ConfusionMatrix confusion;  // all missions
+  ConfusionMatrix confusion;        // the final decision, all missions
+  ConfusionMatrix confusion_first;  // the first decision, all missions
   std::vector<PooledFalseAlarmRow> pooled_false_alarms;
   std::vector<TargetRow> targets;
   double wall_s_sum = 0.0, simulated_s_sum = 0.0;  // over stored runs

@@ -14,7 +14,9 @@ namespace {
 constexpr TargetMetric kMetrics[] = {TargetMetric::kFalseAlarm,    TargetMetric::kFalseAlarmsPerHour,
                                      TargetMetric::kDetected,      TargetMetric::kWithin1s,
                                      TargetMetric::kWithin5s,      TargetMetric::kClassIsolated,
-                                     TargetMetric::kWheelIsolated, TargetMetric::kSideIsolated};
+                                     TargetMetric::kWheelIsolated, TargetMetric::kSideIsolated,
+                                     TargetMetric::kClassIsolatedFirst, TargetMetric::kWheelIsolatedFirst,
+                                     TargetMetric::kSideIsolatedFirst};
 constexpr FaultType kFaultTypes[] = {FaultType::kNone,         FaultType::kGyroOffset,
                                      FaultType::kGyroDrift,    FaultType::kMotorFailure,
                                      FaultType::kMotorDegradation, FaultType::kFriction};
@@ -53,7 +55,7 @@ void ReadMagnitudeBound(YamlMap& t, const char* si_key, const char* deg_key, Fau
 StudyTarget ReadTarget(YamlMap& t) {
   StudyTarget s;
   s.where = t.Where(t.node());
-  if (!t.Has("metric")) t.Fail("metric", "each target needs a metric (allowed: false_alarm|false_alarms_per_hour|detected|within_1s|within_5s|class_isolated|wheel_isolated|side_isolated)");
+  if (!t.Has("metric")) t.Fail("metric", "each target needs a metric (allowed: false_alarm|false_alarms_per_hour|detected|within_1s|within_5s|class_isolated|wheel_isolated|side_isolated|class_isolated_first|wheel_isolated_first|side_isolated_first)");
   std::string metric;
   t.Read("metric", metric, Names(kMetrics));
   for (TargetMetric m : kMetrics)
@@ -121,6 +123,9 @@ const char* ToString(TargetMetric m) {
     case TargetMetric::kClassIsolated: return "class_isolated";
     case TargetMetric::kWheelIsolated: return "wheel_isolated";
     case TargetMetric::kSideIsolated: return "side_isolated";
+    case TargetMetric::kClassIsolatedFirst: return "class_isolated_first";
+    case TargetMetric::kWheelIsolatedFirst: return "wheel_isolated_first";
+    case TargetMetric::kSideIsolatedFirst: return "side_isolated_first";
   }
   return "?";
 }
@@ -133,7 +138,8 @@ bool IsDetectionMetric(TargetMetric m) {
 }
 bool IsIsolationMetric(TargetMetric m) {
   return m == TargetMetric::kClassIsolated || m == TargetMetric::kWheelIsolated ||
-         m == TargetMetric::kSideIsolated;
+         m == TargetMetric::kSideIsolated || m == TargetMetric::kClassIsolatedFirst ||
+         m == TargetMetric::kWheelIsolatedFirst || m == TargetMetric::kSideIsolatedFirst;
 }
 
 std::vector<StudyTarget> ReadStudyTargets(YamlMap& root) {

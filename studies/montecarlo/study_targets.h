@@ -21,9 +21,13 @@
 //                 detected               detected within the run's scoring.detection.window_s
 //                                        / runs                                      (at_least)
 //                 within_1s, within_5s   detected within 1 s / 5 s / runs            (at_least)
-//                 class_isolated         isolated class right / runs; a run that false-alarmed
-//                 wheel_isolated           is wrong (fault_isolation.h ScoreIsolation); wheel
-//                 side_isolated            and side as in the report's isolation table (at_least)
+//                 class_isolated         isolated class right / runs, the FINAL decision (after
+//                 wheel_isolated           its revisions); a run that false-alarmed is wrong
+//                 side_isolated            (fault_isolation.h ScoreIsolation); wheel and side as
+//                                          in the report's isolation table (at_least)
+//                 class_isolated_first   the same of the FIRST decision (the window after the
+//                 wheel_isolated_first     first alarm, before any revision)     (at_least)
+//                 side_isolated_first
 //   at_least    the bound p of a "≥ p" metric, in [0, 1]: met when the Wilson 95 % lower
 //               bound is ≥ p.
 //   at_most     the bound p of a "≤ p" metric: met when the upper bound is ≤ p — Wilson for
@@ -66,10 +70,14 @@ enum class TargetMetric {
   kWithin5s,
   kClassIsolated,
   kWheelIsolated,
-  kSideIsolated
+  kSideIsolated,
+  kClassIsolatedFirst,
+  kWheelIsolatedFirst,
+  kSideIsolatedFirst
 };
 // "false_alarm", "false_alarms_per_hour", "detected", "within_1s", "within_5s",
-// "class_isolated", "wheel_isolated", "side_isolated"
+// "class_isolated", "wheel_isolated", "side_isolated", "class_isolated_first",
+// "wheel_isolated_first", "side_isolated_first"
 const char* ToString(TargetMetric m);
 bool IsAtMostMetric(TargetMetric m);    // false_alarm, false_alarms_per_hour
 bool IsDetectionMetric(TargetMetric m); // detected, within_1s, within_5s

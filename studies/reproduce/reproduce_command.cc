@@ -238,7 +238,8 @@ void WriteTables(const std::vector<Case>& cases, const Provenance& provenance, c
       "velocity_adaptive_false_alarm,velocity_static_first_alarm_s,velocity_static_delay_s,"
       "velocity_static_false_alarm,health_min,health_min_time_s,health_min_after_onset,"
       "health_min_after_onset_time_s,any_adaptive_first_alarm_s,any_adaptive_delay_s,any_adaptive_false_alarm,"
-      "isolated_fault,isolated_wheel,isolated_side,isolation_time_s,status\n";
+      "isolated_fault,isolated_wheel,isolated_side,isolation_time_s,isolated_first_fault,isolation_revisions,"
+      "status\n";
   // The verdict in run's words (studies/run/run_report.h); a delay beyond the window is a miss.
   auto cell = [](const DetectionResult& d) {
     const std::string verdict = DetectionVerdict(d);
@@ -254,6 +255,8 @@ void WriteTables(const std::vector<Case>& cases, const Provenance& provenance, c
   };
   for (const Case& c : cases) {
     const RunResult& r = c.result;
+    const IsolationDecision& iso = r.isolation.Final();
+    const IsolationDecision& first = r.isolation.First();
     const double time = r.outcome.completed ? r.outcome.completion_time_s : r.report.t_end_s;
     md += "| " + c.mission + " | " + c.label + " | " + DescribeRunEnd(r).word + " | " +
           Fmt(time) + " | " + cell(r.heading().adaptive) + " | " + cell(r.heading().fixed) + " | " +
@@ -269,10 +272,10 @@ void WriteTables(const std::vector<Case>& cases, const Provenance& provenance, c
            Fmt(r.health_min, "%.4f") + "," + Fmt(r.health_min_time_s, "%.3f") + "," +
            (std::isfinite(r.health_min_after_onset) ? Fmt(r.health_min_after_onset, "%.4f") : "") + "," +
            (std::isfinite(r.health_min_after_onset) ? Fmt(r.health_min_after_onset_time_s, "%.3f") : "") + "," +
-           csvd(r.detection.any.adaptive) + "," + r.isolation.fault + "," +
-           (r.isolation.wheel >= 0 ? WheelName(r.isolation.wheel) : "") + "," +
-           (r.isolation.side >= 0 ? SideName(r.isolation.side) : "") + "," +
-           (std::isfinite(r.isolation.time_s) ? Fmt(r.isolation.time_s, "%.3f") : "") + ",\"" +
+           csvd(r.detection.any.adaptive) + "," + iso.fault + "," +
+           (iso.wheel >= 0 ? WheelName(iso.wheel) : "") + "," + (iso.side >= 0 ? SideName(iso.side) : "") + "," +
+           (std::isfinite(iso.time_s) ? Fmt(iso.time_s, "%.3f") : "") + "," + first.fault + "," +
+           std::to_string(r.isolation.Revisions()) + ",\"" +
            DescribeRunEnd(r).Text() + "\"\n";
   }
   md += "\nOutcome: completed = every waypoint reached; time limit = the mission duration ran out "

@@ -49,11 +49,27 @@ nlohmann::json SummaryJson(const RunResult& r, const RunConfig& c, const Provena
     for (ResidualFamily f : kResidualFamilies)
       if (ChannelCount(f) > 1 && c.monitor.actuator_residuals) put(ToString(f), r.detection.of(f));
     put("any", r.detection.any);
+    // isolation: the final decision's fault, wheel, side, time_s (as the targets score it),
+    // "first" the first decision, "decisions" every decision in time order
+    // (core/monitor/fault_isolation.h).
+    auto decision = [](const IsolationDecision& d) {
+      nlohmann::json o;
+      o["fault"] = d.fault;
+      o["wheel"] = d.wheel >= 0 ? nlohmann::json(WheelName(d.wheel)) : nlohmann::json();
+      o["side"] = d.side >= 0 ? nlohmann::json(SideName(d.side)) : nlohmann::json();
+      o["time_s"] = JsonNumber(d.time_s);
+      o["decided_s"] = JsonNumber(d.decided_s);
+      o["row"] = d.row;
+      o["strength"] = d.strength;
+      o["evidence"] = d.evidence;
+      return o;
+    };
     const IsolationResult& iso = r.isolation;
-    j["isolation"]["fault"] = iso.fault;
-    j["isolation"]["wheel"] = iso.wheel >= 0 ? nlohmann::json(WheelName(iso.wheel)) : nlohmann::json();
-    j["isolation"]["side"] = iso.side >= 0 ? nlohmann::json(SideName(iso.side)) : nlohmann::json();
-    j["isolation"]["time_s"] = JsonNumber(iso.time_s);
+    j["isolation"] = decision(iso.Final());
+    j["isolation"]["first"] = decision(iso.First());
+    j["isolation"]["revisions"] = iso.Revisions();
+    j["isolation"]["decisions"] = nlohmann::json::array();
+    for (const IsolationDecision& d : iso.decisions) j["isolation"]["decisions"].push_back(decision(d));
     j["health"]["min"] = r.health_min;
     j["health"]["min_time_s"] = r.health_min_time_s;
     j["health"]["min_after_onset"] = JsonNumber(r.health_min_after_onset);

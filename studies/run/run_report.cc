@@ -118,12 +118,36 @@ std::string FormatDetectionTable(const std::vector<FaultSpec>& faults, std::opti
   return out;
 }
 
+namespace {
+
+// "motor-failure, middle-left wheel, decided by the alarm at t = 12.00 s".
+std::string DecisionText(const IsolationDecision& d) {
+  if (d.fault == "none") return "none (no alarm)";
+  std::string out = d.fault;
+  if (d.wheel >= 0) out += std::string(", ") + WheelName(d.wheel) + " wheel";
+  else if (d.side >= 0) out += std::string(", ") + SideName(d.side) + " side";
+  return out + ", decided by the alarm at t = " + Seconds(d.time_s);
+}
+
+}  // namespace
+
 std::string IsolationText(const IsolationResult& iso) {
-  if (iso.fault == "none") return "none (no alarm)";
-  std::string out = iso.fault;
-  if (iso.wheel >= 0) out += std::string(", ") + WheelName(iso.wheel) + " wheel";
-  else if (iso.side >= 0) out += std::string(", ") + SideName(iso.side) + " side";
-  return out + ", decided by the alarm at t = " + Seconds(iso.time_s);
+  std::string out = DecisionText(iso.Final());
+  if (iso.Revisions() > 0)
+    out += " (revised at t = " + Seconds(iso.Final().decided_s) + "; first decision at t = " +
+           Seconds(iso.First().decided_s) + ": " + DecisionText(iso.First()) + "; " +
+           std::to_string(iso.Revisions()) + (iso.Revisions() == 1 ? " revision)" : " revisions)");
+  return out;
+}
+
+std::string IsolationDecisionsText(const IsolationResult& iso) {
+  std::string out;
+  for (size_t i = 0; i < iso.decisions.size(); ++i) {
+    const IsolationDecision& d = iso.decisions[i];
+    out += std::string("  ") + (i == 0 ? "first decision" : "revision") + " at t = " + Seconds(d.decided_s) +
+           ": " + DecisionText(d) + " (row " + std::to_string(d.row) + ", " + d.evidence + ")\n";
+  }
+  return out;
 }
 
 std::string RunIsolationText(const RunResult& r) {
@@ -140,7 +164,7 @@ std::string FormatMonitorVerdict(const RunResult& r, const RunConfig& config) {
     if (!IsActuatorFamily(f) || config.monitor.actuator_residuals) rows.push_back({ToString(f), r.detection.of(f)});
   rows.push_back({"any", r.detection.any});
   return FormatDetectionTable(config.faults, r.fault_onset_s, config.scoring.detection.window_s, rows) +
-         "isolation: " + RunIsolationText(r) + "\n";
+         "isolation: " + RunIsolationText(r) + "\n" + (r.isolation.Revisions() > 0 ? IsolationDecisionsText(r.isolation) : "");
 }
 
 }  // namespace roverhm

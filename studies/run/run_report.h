@@ -58,8 +58,13 @@ using DetectionRow = std::pair<std::string, ResidualDetection>;  // residual nam
 std::string FormatDetectionTable(const std::vector<FaultSpec>& faults,
                                  std::optional<double> onset_s, double window_s,
                                  const std::vector<DetectionRow>& rows);
-// "motor-failure, middle-left wheel, decided by the alarm at t = 12.00 s" or "none (no alarm)".
+// The final decision, "motor-failure, middle-left wheel, decided by the alarm at t = 12.00 s" or
+// "none (no alarm)", and when it was revised " (revised at t = 14.02 s; first decision at
+// t = 9.00 s: gyro-offset, decided by the alarm at t = 8.00 s; 1 revision)". One line.
 std::string IsolationText(const IsolationResult& isolation);
+// One line per decision ("  first decision at t = …: … (row 4, heading z = …)", "  revision at
+// t = …: …"), each ending in '\n'.
+std::string IsolationDecisionsText(const IsolationResult& isolation);
 
 // IsolationText of a monitored run, with " (an alarm before the onset decided it: scored
 // wrong)" when the adaptive alarms isolation reads false-alarmed before the onset.
@@ -67,7 +72,8 @@ std::string RunIsolationText(const RunResult& result);
 
 // What `run` and `monitor` print of a monitored run: the detection table with one row per
 // residual family the monitor ran and "any", then the "isolation: …" line (which says so when a
-// false alarm before the onset decided the answer).
+// false alarm before the onset decided the answer) and, when the decision was revised, every
+// decision (IsolationDecisionsText).
 std::string FormatMonitorVerdict(const RunResult& result, const RunConfig& config);
 
 }  // namespace roverhm

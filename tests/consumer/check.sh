@@ -37,7 +37,8 @@ run_consumer() {  # $1 = tree label, $2 = prefix path
   for expect in "^  wheel_speed.middle-right \[rad/s\] +adaptive detected" \
                 "^  motor_current.middle-right \[A\] +adaptive detected" \
                 "^  effort.left \[V\] +static" "^  any +adaptive detected" \
-                "^isolated: motor-failure, wheel middle-right, side right, decided at 4.00 s" \
+                "^isolation decision at 5.00 s: motor-failure, wheel middle-right, side right \(alarm at 4.00 s; wheel_speed.middle-right z = " \
+                "^isolated: motor-failure after 0 revision" \
                 "^health: min " "^last sample t = 10.00 s: vital_accel" \
                 "^scoring \(W = 10 s\): any adaptive detected" \
                 "^isolation against the injected motor-failure: class right, wheel right, side right"; do

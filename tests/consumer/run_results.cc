@@ -9,7 +9,7 @@
 
 #include "core/config/yaml_reader.h"        // ConfigError
 #include "core/monitor/detection_metrics.h"  // DetectionResult, AlarmOutcome, ScoreRun
-#include "core/monitor/fault_isolation.h"    // IsolationResult, ScoreIsolation
+#include "core/monitor/fault_isolation.h"    // IsolationResult, IsolationDecision, ScoreIsolation
 #include "core/monitor/residuals.h"          // channels: ChannelName, ChannelAt, UnitOf
 #include "core/sim/signals.h"                // Signal: the columns of result.series
 #include "mission/mission_runner.h"          // RunMission, RunResult
@@ -51,13 +51,16 @@ int main(int argc, char** argv) {
         PrintDetection(roverhm::ToString(f), det.of(f));
     PrintDetection("any", det.any);
 
-    // Isolation: fault class, and the wheel or side where it applies (-1 otherwise).
-    const roverhm::IsolationResult& iso = result.isolation;
-    std::printf("isolated: %s", iso.fault.c_str());
-    if (iso.wheel >= 0) std::printf(", wheel %s", roverhm::WheelName(iso.wheel));
-    if (iso.side >= 0) std::printf(", side %s", roverhm::SideName(iso.side));
-    if (iso.fault != "none") std::printf(", decided at %.2f s", iso.time_s);
-    std::printf("\n");
+    // Isolation: every decision (the first, then each revision by later evidence); the final
+    // one is the answer. Fault class, and the wheel or side where it applies (-1 otherwise).
+    for (const roverhm::IsolationDecision& d : result.isolation.decisions) {
+      std::printf("isolation decision at %.2f s: %s", d.decided_s, d.fault.c_str());
+      if (d.wheel >= 0) std::printf(", wheel %s", roverhm::WheelName(d.wheel));
+      if (d.side >= 0) std::printf(", side %s", roverhm::SideName(d.side));
+      std::printf(" (alarm at %.2f s; %s)\n", d.time_s, d.evidence.c_str());
+    }
+    const roverhm::IsolationDecision& iso = result.isolation.Final();
+    std::printf("isolated: %s after %d revision(s)\n", iso.fault.c_str(), result.isolation.Revisions());
 
     // Health and the vitals: per-sample columns of the series (the columns of timeseries.csv).
     std::printf("health: min %.3f at %.2f s", result.health_min, result.health_min_time_s);
@@ -85,8 +88,11 @@ int main(int argc, char** argv) {
       const roverhm::FaultSpec& f = config.faults.front();
       const int wheel = roverhm::IsWheelFault(f.type) ? roverhm::Index(f.wheel) : -1;
       const roverhm::IsolationScore s = roverhm::ScoreIsolation(iso, roverhm::ToString(f.type), wheel, any);
-      std::printf("isolation against the injected %s: class %s, wheel %s, side %s\n", roverhm::ToString(f.type),
-                  s.fault ? "right" : "wrong", s.wheel ? "right" : "wrong", s.side ? "right" : "wrong");
+      const roverhm::IsolationScore s1 =
+          roverhm::ScoreIsolation(result.isolation.First(), roverhm::ToString(f.type), wheel, any);
+      std::printf("isolation against the injected %s: class %s, wheel %s, side %s (first decision: class %s, "
+                  "wheel %s)\n", roverhm::ToString(f.type), s.fault ? "right" : "wrong", s.wheel ? "right" : "wrong",
+                  s.side ? "right" : "wrong", s1.fault ? "right" : "wrong", s1.wheel ? "right" : "wrong");
     }
     return 0;
   } catch (const roverhm::ConfigError& e) {

@@ -318,6 +318,23 @@ RunRecord SampleRecord() {
   r.simulated_s = 60;
   r.sampled = {{"faults[0].onset_s", "5"}};
   r.config_yaml = "seed: 9\n";
+  // A first decision revised once (the store keeps both, with their times and evidence).
+  IsolationDecision first;
+  first.fault = "motor-degradation|friction";
+  first.side = 1;
+  first.time_s = 5.1;
+  first.decided_s = 6.1;
+  first.row = 5;
+  first.strength = 1.25;
+  first.evidence = "effort.right z = 1.25 (R = 0.5 V, U = 6 V): side effort only";
+  IsolationDecision final_decision;
+  final_decision.fault = "gyro-offset";
+  final_decision.time_s = 5.3;
+  final_decision.decided_s = 7.0;
+  final_decision.row = 4;
+  final_decision.strength = 3.5;
+  final_decision.evidence = "heading z = 3.5 (R = 0.17 rad, U = 0.2 rad): the heading stepped";
+  r.isolation.decisions = {first, final_decision};
   return r;
 }
 
@@ -330,6 +347,12 @@ TEST(ResultStore, RoundTripsRecordsIncludingNaNAndRejectsDuplicates) {
   EXPECT_TRUE(std::isnan(store.Load(42).at(Residual::kVelocity, ThresholdKind::kStatic).alarms.delay_s));
   EXPECT_DOUBLE_EQ(store.Load(42).at(Residual::kHeading, ThresholdKind::kAdaptive).at_risk_s, 4.9);
   EXPECT_DOUBLE_EQ(store.Load(42).wall_s, 1.5);
+  const IsolationResult iso = store.Load(42).isolation;
+  ASSERT_EQ(iso.decisions.size(), 2u);
+  EXPECT_EQ(iso.First().fault, "motor-degradation|friction");
+  EXPECT_EQ(iso.First().side, 1);
+  EXPECT_DOUBLE_EQ(iso.Final().decided_s, 7.0);
+  EXPECT_EQ(iso.Final().evidence, r.isolation.Final().evidence);
   EXPECT_THAT([&] {
     try {
       store.Insert(r);
@@ -360,6 +383,25 @@ TEST(ResultStore, RoundTripsRecordsIncludingNaNAndRejectsDuplicates) {
   EXPECT_THAT(header, HasSubstr("run_index,grp,seed,status"));
   EXPECT_THAT(header, HasSubstr("heading_adaptive_delay_s"));
   EXPECT_THAT(header, HasSubstr("heading_adaptive_at_risk_s"));
+}
+
+// A store written by an older schema (here 4: one isolation answer per run, no decisions) is
+// refused with the versions and what to do, not read with the isolation it lacks.
+TEST(ResultStore, RefusesAnOlderSchemaWithAClearMessage) {
+  const fs::path d = TempDir("store-old");
+  const std::string path = (d / "s.sqlite").string();
+  {
+    ResultStore store(path);
+    store.SetMeta("schema_version", "4");
+  }
+  try {
+    ResultStore again(path);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("result store schema 4, this build reads 5"));
+    EXPECT_THAT(e.what(), HasSubstr("isolation decision"));
+    EXPECT_THAT(e.what(), HasSubstr("--out"));
+  }
 }
 
 TEST(ResultStore, StoresEveryRunStatusAsItsText) {
@@ -491,6 +533,17 @@ groups:
 // A hand-made record: run i of `fault_type` (onset 5 s when faulty), every residual group and
 // threshold kind scored by EvaluateDetection on the same 0.1 s alarm series over 0 … 20 s,
 // alarmed at the samples `alarm_k`.
+// One isolation decision (the report reads fault, wheel and side).
+IsolationDecision Decision(const std::string& fault, int wheel, int side, double decided_s) {
+  IsolationDecision d;
+  d.fault = fault;
+  d.wheel = wheel;
+  d.side = side;
+  d.time_s = decided_s - 1.0;
+  d.decided_s = decided_s;
+  return d;
+}
+
 RunRecord HandRecord(uint64_t i, const std::string& fault_type, const std::vector<int>& alarm_k,
                      double magnitude = NAN) {
   RunRecord r;
@@ -559,10 +612,10 @@ TEST(StudyReport, ScoresHandMadeRecordsByTheOneRule) {
   // Fault-free: 4 runs, one alarming at 15 s (at risk 15 s), the others 20 s each.
   for (int i = 0; i < 3; ++i) runs.push_back(HandRecord(i, "none", {}));
   runs.push_back(HandRecord(3, "none", {150}));
-  runs.back().isolated_fault = "gyro-drift";
-  // Motor failure on the middle-left wheel, onset 5 s: isolated right by the answer alone in
-  // every run; run 12 alarmed at 3.0 s first (at risk 3 s), run 13 at 6.5 s (δ = 1.5 s), run
-  // 14 never.
+  runs.back().isolation.decisions = {Decision("gyro-drift", -1, -1, 15.0)};
+  // Motor failure on the middle-left wheel, onset 5 s: isolated right by the final answer alone
+  // in every run; run 12 alarmed at 3.0 s first (at risk 3 s), run 13 at 6.5 s (δ = 1.5 s; its
+  // first decision gyro-offset, revised), run 14 never.
   for (int i = 10; i < 15; ++i) {
     std::vector<int> alarms = {52};  // δ = 0.2 s
     if (i == 12) alarms = {30, 52};
@@ -570,9 +623,9 @@ TEST(StudyReport, ScoresHandMadeRecordsByTheOneRule) {
     if (i == 14) alarms = {};
     RunRecord r = HandRecord(i, "motor-failure", alarms);
     r.fault_wheel = "middle-left";
-    r.isolated_fault = i == 14 ? "none" : "motor-failure";
-    r.isolated_wheel = i == 14 ? "" : "middle-left";
-    r.isolated_side = i == 14 ? "" : "left";
+    if (i != 14) r.isolation.decisions = {Decision("motor-failure", 1, 0, 6.0)};
+    // Run 13 first decided gyro-offset (its heading alarmed first), then revised to the wheel.
+    if (i == 13) r.isolation.decisions.insert(r.isolation.decisions.begin(), Decision("gyro-offset", -1, -1, 7.5));
     runs.push_back(r);
   }
   // Gyro offsets of 3° (run 20, detected 0.1 s) and 8° (run 21 detected 0.1 s, run 22 detected
@@ -581,7 +634,7 @@ TEST(StudyReport, ScoresHandMadeRecordsByTheOneRule) {
   runs.push_back(HandRecord(21, "gyro-offset", {51}, DegToRad(8)));
   runs.push_back(HandRecord(22, "gyro-offset", {70}, DegToRad(8)));
   for (RunRecord& r : runs)
-    if (r.fault_type == "gyro-offset") r.isolated_fault = "gyro-offset";
+    if (r.fault_type == "gyro-offset") r.isolation.decisions = {Decision("gyro-offset", -1, -1, 6.0)};
 
   const StudySpec spec = ParseStudySpec(R"(seed: 1
 groups: [{name: g, runs: 1}]
@@ -592,6 +645,7 @@ targets:
   - {metric: false_alarms_per_hour, at_most: 1000}
   - {fault: gyro-offset, metric: within_1s, at_least: 0.01, magnitude_deg_at_least: 5}
   - {fault: gyro-offset, metric: within_1s, at_least: 0.01, magnitude_deg_at_least: 20}
+  - {fault: motor-failure, metric: wheel_isolated_first, at_least: 0.1}
 )", "targets.yaml", ".");
   const StudyReport rep = MakeStudyReport(runs, {1.0}, spec.targets);
   const ReportRow* motor = nullptr;
@@ -614,6 +668,21 @@ targets:
   ASSERT_TRUE(iso);
   EXPECT_EQ(iso->fault.successes, 3);
   EXPECT_EQ(iso->wheel.successes, 3);
+  // The first decision: run 13's was gyro-offset, so 2 of 5 (runs 10 and 11); one run revised.
+  EXPECT_EQ(iso->first_fault.successes, 2);
+  EXPECT_EQ(iso->first_wheel.successes, 2);
+  EXPECT_EQ(iso->first_side.successes, 2);
+  EXPECT_EQ(iso->revised, 1);
+  {
+    const ConfusionMatrix& f = rep.confusion_first;
+    const size_t mf = static_cast<size_t>(std::find(f.injected.begin(), f.injected.end(), "motor-failure") - f.injected.begin());
+    const size_t go = static_cast<size_t>(std::find(f.isolated.begin(), f.isolated.end(), "gyro-offset") - f.isolated.begin());
+    const size_t mfc = static_cast<size_t>(std::find(f.isolated.begin(), f.isolated.end(), "motor-failure") - f.isolated.begin());
+    ASSERT_LT(mf, f.injected.size());
+    ASSERT_LT(go, f.isolated.size());
+    EXPECT_EQ(f.counts[mf][go], 1);   // run 13's first decision
+    EXPECT_EQ(f.counts[mf][mfc], 2);  // runs 10, 11
+  }
   // The confusion matrix puts runs 3 and 12 under "false alarm".
   const ConfusionMatrix& m = rep.confusion;
   const auto col = [&](const std::string& c) {
@@ -642,7 +711,7 @@ targets:
   // ≥ 0.1: met; fault-free false alarms 1/4, upper 0.781 ≤ 0.9: met; per hour: 2 in 113 s,
   // Garwood upper 7.22/(113/3600) = 230 /h ≤ 1000: met; of the two 8° gyro runs one is within
   // 1 s (run 22 is 2 s late), 1/2, lower 0.095 ≥ 0.01: met; no run reaches 20°: missed.
-  ASSERT_EQ(rep.targets.size(), 6u);
+  ASSERT_EQ(rep.targets.size(), 7u);
   EXPECT_FALSE(rep.targets[0].met);
   EXPECT_NEAR(rep.targets[0].judged, WilsonScoreInterval(2, 5).lower, 1e-12);
   EXPECT_STREQ(rep.targets[0].judged_on, "Wilson lower");
@@ -657,15 +726,23 @@ targets:
   EXPECT_TRUE(rep.targets[4].met);
   EXPECT_EQ(rep.targets[5].runs, 0);
   EXPECT_FALSE(rep.targets[5].met);
+  // The final decision's wheel: 3/5 (target 1); the first decision's: 2/5, Wilson lower 0.118.
+  EXPECT_EQ(rep.targets[1].rate.successes, 3);
+  EXPECT_EQ(rep.targets[6].rate.successes, 2);
+  EXPECT_NEAR(rep.targets[6].judged, WilsonScoreInterval(2, 5).lower, 1e-12);
+  EXPECT_TRUE(rep.targets[6].met);
   const std::string md = rep.ToMarkdown();
   EXPECT_THAT(md, HasSubstr("## Targets"));
-  EXPECT_THAT(md, HasSubstr("4 of 6 met"));
+  EXPECT_THAT(md, HasSubstr("5 of 7 met"));
+  EXPECT_THAT(md, HasSubstr("Confusion matrix of the first decision"));
   EXPECT_THAT(md, HasSubstr("motor-failure: within_1s >= 0.5"));
   EXPECT_THAT(md, HasSubstr("gyro-offset, magnitude >= 5 deg: within_1s >= 0.01"));
   EXPECT_THAT(md, HasSubstr("**missed** (no runs)"));
   EXPECT_THAT(md, HasSubstr("| all runs | 12 |"));
   const nlohmann::json j = rep.ToJson();
-  EXPECT_EQ(j["targets"].size(), 6u);
+  EXPECT_EQ(j["targets"].size(), 7u);
+  EXPECT_EQ(j["confusion_first"]["injected"], j["confusion"]["injected"]);
+  EXPECT_NE(j["confusion_first"]["counts"], j["confusion"]["counts"]);  // run 13
   EXPECT_EQ(j["targets"][0]["met"], false);
   EXPECT_EQ(j["false_alarms_all_runs"][0]["false_alarms_per_hour"]["false_alarm_runs"], 2);
 }

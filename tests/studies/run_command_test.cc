@@ -155,6 +155,16 @@ TEST(Summary, CarriesTheRequiredFields) {
   EXPECT_TRUE(j["isolation"]["wheel"].is_null());
   EXPECT_TRUE(j["isolation"]["side"].is_null());
   EXPECT_NEAR(j["isolation"]["time_s"].get<double>(), 3.0, 1e-9);
+  // The final decision above; the first and every decision beside it, each with its time.
+  ASSERT_TRUE(j["isolation"]["decisions"].is_array());
+  ASSERT_GE(j["isolation"]["decisions"].size(), 1u);
+  EXPECT_EQ(j["isolation"]["revisions"].get<int>() + 1, static_cast<int>(j["isolation"]["decisions"].size()));
+  EXPECT_EQ(j["isolation"]["first"], j["isolation"]["decisions"][0]);
+  EXPECT_EQ(j["isolation"]["first"]["fault"], "gyro-offset");
+  EXPECT_NEAR(j["isolation"]["first"]["decided_s"].get<double>(),
+              3.0 + IsolationParams{}.window_s, 1e-9);  // t_a + window_s
+  EXPECT_EQ(j["isolation"]["first"]["row"], 4);
+  EXPECT_THAT(j["isolation"]["first"]["evidence"].get<std::string>(), ::testing::HasSubstr("heading z = "));
 }
 
 using ::testing::HasSubstr;

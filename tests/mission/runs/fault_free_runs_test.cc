@@ -27,7 +27,7 @@ TEST_P(FaultFreeMission, NoResidualAlarmsAndIsolationNone) {
   }
   EXPECT_FALSE(r.detection.any.adaptive.any_alarm);
   EXPECT_FALSE(r.detection.any.fixed.any_alarm);
-  EXPECT_EQ(r.isolation.fault, "none");
+  EXPECT_EQ(r.isolation.Final().fault, "none");
   // The scored samples cover the mission: the monitor was active on (nearly) all of it.
   const auto active = r.series.Column(Signal::kMonitorActive);
   double n = 0;

@@ -70,11 +70,11 @@ TEST_P(WheelFaultIsolation, DetectedAndIsolatedOnItsWheel) {
       w.type == FaultType::kMotorFailure ? ResidualFamily::kWheelSpeed : ResidualFamily::kMotorCurrent;
   EXPECT_TRUE(r.detection.channel[ChannelIndex(own, w.wheel)].adaptive.detected)
       << ChannelName(ChannelIndex(own, w.wheel)) << " did not alarm";
-  EXPECT_EQ(r.isolation.fault, ToString(w.type));
-  EXPECT_EQ(r.isolation.wheel, w.wheel) << "isolated on "
-                                        << (r.isolation.wheel >= 0 ? WheelName(r.isolation.wheel) : "no wheel");
-  EXPECT_EQ(r.isolation.side, w.wheel / 3);
-  EXPECT_GE(r.isolation.time_s, kOnset_s);
+  EXPECT_EQ(r.isolation.Final().fault, ToString(w.type));
+  EXPECT_EQ(r.isolation.Final().wheel, w.wheel) << "isolated on "
+                                        << (r.isolation.Final().wheel >= 0 ? WheelName(r.isolation.Final().wheel) : "no wheel");
+  EXPECT_EQ(r.isolation.Final().side, w.wheel / 3);
+  EXPECT_GE(r.isolation.Final().time_s, kOnset_s);
   const IsolationScore s = ScoreIsolation(r.isolation, ToString(w.type), w.wheel, any.alarms);
   EXPECT_TRUE(s.fault && s.wheel && s.side);
 }
@@ -106,10 +106,10 @@ TEST(GyroFaultIsolation, OffsetAndDriftAreIsolatedWithoutAWheel) {
     if (f.type == FaultType::kGyroOffset) {
       EXPECT_LE(h.detection_delay_s, kFastDelay_s);
     }
-    EXPECT_EQ(r.isolation.fault, ToString(f.type));
-    EXPECT_EQ(r.isolation.wheel, -1);
-    EXPECT_EQ(r.isolation.side, -1);
-    EXPECT_NEAR(r.isolation.time_s, h.first_alarm_s, 1e-12);  // the heading residual decided
+    EXPECT_EQ(r.isolation.Final().fault, ToString(f.type));
+    EXPECT_EQ(r.isolation.Final().wheel, -1);
+    EXPECT_EQ(r.isolation.Final().side, -1);
+    EXPECT_NEAR(r.isolation.Final().time_s, h.first_alarm_s, 1e-12);  // the heading residual decided
     EXPECT_TRUE(ScoreIsolation(r.isolation, ToString(f.type), -1, r.detection.any.adaptive.alarms).fault);
   }
 }

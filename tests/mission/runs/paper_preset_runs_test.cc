@@ -91,7 +91,7 @@ TEST(PaperPreset, StraightMotorFailureRaisesNoHeadingOrVelocityAlarm) {
   EXPECT_FALSE(r.heading().fixed.any_alarm) << r.heading().fixed.first_alarm_s;
   EXPECT_FALSE(r.velocity().fixed.any_alarm) << r.velocity().fixed.first_alarm_s;
   ExpectNoActuatorAlarms(r);
-  EXPECT_EQ(r.isolation.fault, "none");
+  EXPECT_EQ(r.isolation.Final().fault, "none");
   // The same run with the default monitor sees the failure at once (so this test is about the
   // preset, not about a fault that nothing could see).
   RunConfig d;
@@ -100,7 +100,7 @@ TEST(PaperPreset, StraightMotorFailureRaisesNoHeadingOrVelocityAlarm) {
   const RunResult rd = RunMission(d);
   ASSERT_TRUE(rd.ok()) << rd.BriefReport();
   EXPECT_TRUE(rd.detection.any.adaptive.detected);
-  EXPECT_EQ(rd.isolation.fault, "motor-failure");
+  EXPECT_EQ(rd.isolation.Final().fault, "motor-failure");
 }
 
 TEST(PaperPreset, GyroOffsetAlarmsOnHeadingWithinOneSecond) {
@@ -119,7 +119,7 @@ TEST(PaperPreset, GyroOffsetAlarmsOnHeadingWithinOneSecond) {
   EXPECT_LE(h.detection_delay_s, 1.0);
   EXPECT_FALSE(r.velocity().adaptive.false_alarm);
   ExpectNoActuatorAlarms(r);
-  EXPECT_EQ(r.isolation.fault, "gyro-offset");
+  EXPECT_EQ(r.isolation.Final().fault, "gyro-offset");
 }
 
 }  // namespace

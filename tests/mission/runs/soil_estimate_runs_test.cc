@@ -77,7 +77,7 @@ TEST(SoilEstimateRuns, AOneWheelFaultStaysInItsStructuredResidualWhileTheSoilCon
     if (type == FaultType::kMotorDegradation) {
       EXPECT_TRUE(r.detection.channel[ChannelIndex(ResidualFamily::kMotorCurrent, w)].adaptive.detected)
           << "the wheel's structured residual did not alarm";
-      EXPECT_EQ(r.isolation.wheel, w);
+      EXPECT_EQ(r.isolation.Final().wheel, w);
     }
     // The estimate at the end is the fault-free run's (within the noise of two runs that part
     // at the onset): the fault is not absorbed. 0.02 is a fifth of the soil error it learnt.

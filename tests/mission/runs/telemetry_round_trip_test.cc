@@ -64,9 +64,9 @@ void ExpectSameVerdict(const RunResult& run, const RunResult& mon, double tolera
       EXPECT_NEAR(a.first_alarm_s, b.first_alarm_s, tolerance_s) << ToString(f);
     }
   }
-  EXPECT_EQ(run.isolation.fault, mon.isolation.fault);
-  EXPECT_EQ(run.isolation.wheel, mon.isolation.wheel);
-  EXPECT_EQ(run.isolation.side, mon.isolation.side);
+  EXPECT_EQ(run.isolation.Final().fault, mon.isolation.Final().fault);
+  EXPECT_EQ(run.isolation.Final().wheel, mon.isolation.Final().wheel);
+  EXPECT_EQ(run.isolation.Final().side, mon.isolation.Final().side);
 }
 
 class TelemetryRoundTrip : public ::testing::TestWithParam<ObserverMode> {};
@@ -78,7 +78,7 @@ TEST_P(TelemetryRoundTrip, SameAlarmsAndIsolationAsTheRun) {
   const RunResult run = RunMission(c, o);
   ASSERT_TRUE(run.ok()) << run.BriefReport();
   ASSERT_TRUE(run.detection.any.adaptive.detected);  // the test compares a detected fault
-  ASSERT_EQ(run.isolation.fault, "motor-degradation");
+  ASSERT_EQ(run.isolation.Final().fault, "motor-degradation");
 
   const TimeSeries csv = TimeSeries::FromCsv(run.series.ToCsv(), "timeseries.csv");
   const TelemetryLog log = ReadTelemetryLog(csv, {}, LogOptions(c), "timeseries.csv");
@@ -110,8 +110,8 @@ TEST_P(TelemetryRoundTrip, DroppedRowsAreBridged) {
   EXPECT_EQ(mon.run.series.RowCount(), run.series.RowCount());  // one row per grid instant
   EXPECT_TRUE(mon.run.detection.any.adaptive.detected);
   EXPECT_NEAR(mon.run.detection.any.adaptive.first_alarm_s, run.detection.any.adaptive.first_alarm_s, 0.1);
-  EXPECT_EQ(run.isolation.fault, mon.run.isolation.fault);
-  EXPECT_EQ(run.isolation.wheel, mon.run.isolation.wheel);
+  EXPECT_EQ(run.isolation.Final().fault, mon.run.isolation.Final().fault);
+  EXPECT_EQ(run.isolation.Final().wheel, mon.run.isolation.Final().wheel);
 }
 
 // A log as untidy as a real one (issue 23): an epoch clock (t_0 = 1.7e9 s), ±3 ms timestamp
@@ -150,8 +150,8 @@ TEST_P(TelemetryRoundTrip, JitteredEpochLogWithDropsGivesTheRunsVerdict) {
   ASSERT_TRUE(mon.run.detection.any.adaptive.detected);
   EXPECT_NEAR(mon.run.detection.any.adaptive.first_alarm_s - kEpoch, run.detection.any.adaptive.first_alarm_s, 0.1);
   EXPECT_NEAR(mon.run.detection.any.adaptive.detection_delay_s, run.detection.any.adaptive.detection_delay_s, 0.1);
-  EXPECT_EQ(run.isolation.fault, mon.run.isolation.fault);
-  EXPECT_EQ(run.isolation.wheel, mon.run.isolation.wheel);
+  EXPECT_EQ(run.isolation.Final().fault, mon.run.isolation.Final().fault);
+  EXPECT_EQ(run.isolation.Final().wheel, mon.run.isolation.Final().wheel);
 }
 
 INSTANTIATE_TEST_SUITE_P(Observer, TelemetryRoundTrip,

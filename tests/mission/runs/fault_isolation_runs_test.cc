@@ -75,7 +75,7 @@ TEST_P(WheelFaultIsolation, DetectedAndIsolatedOnItsWheel) {
                                         << (r.isolation.Final().wheel >= 0 ? WheelName(r.isolation.Final().wheel) : "no wheel");
   EXPECT_EQ(r.isolation.Final().side, w.wheel / 3);
   EXPECT_GE(r.isolation.Final().time_s, kOnset_s);
-  const IsolationScore s = ScoreIsolation(r.isolation, ToString(w.type), w.wheel, any.alarms);
+  const IsolationScore s = ScoreIsolation(r.isolation.Final(), ToString(w.type), w.wheel, any.alarms);
   EXPECT_TRUE(s.fault && s.wheel && s.side);
 }
 
@@ -110,7 +110,7 @@ TEST(GyroFaultIsolation, OffsetAndDriftAreIsolatedWithoutAWheel) {
     EXPECT_EQ(r.isolation.Final().wheel, -1);
     EXPECT_EQ(r.isolation.Final().side, -1);
     EXPECT_NEAR(r.isolation.Final().time_s, h.first_alarm_s, 1e-12);  // the heading residual decided
-    EXPECT_TRUE(ScoreIsolation(r.isolation, ToString(f.type), -1, r.detection.any.adaptive.alarms).fault);
+    EXPECT_TRUE(ScoreIsolation(r.isolation.Final(), ToString(f.type), -1, r.detection.any.adaptive.alarms).fault);
   }
 }
 

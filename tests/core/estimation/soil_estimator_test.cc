@@ -16,7 +16,7 @@
 namespace roverhm {
 namespace {
 
-constexpr double kT = 0.02;  // sample period [s]
+constexpr double kSoilPeriod_s = 0.02;  // sample period [s]
 
 // A constructed run: constant forward speed v, a yaw rate that sweeps ±ψ̇_a with period 10 s
 // (so both sides' slips sweep through the traction curve, μ_max and C_rr are separately
@@ -72,15 +72,15 @@ double Drive(const SoilEstimator& est, SoilEstimatorData& data, ConstructedRun& 
              F&& before) {
   Measurement m;
   RoverOutputs obs;
-  const long n = std::lround(seconds / kT);
+  const long n = std::lround(seconds / kSoilPeriod_s);
   double t = t0;
   for (long k = 0; k < n; ++k) {
-    t = t0 + static_cast<double>(k) * kT;
+    t = t0 + static_cast<double>(k) * kSoilPeriod_s;
     before(t);
     run.Sample(t, m, obs);
-    est.Update(data, {kT, &m, &obs});
+    est.Update(data, {kSoilPeriod_s, &m, &obs});
   }
-  return t + kT;
+  return t + kSoilPeriod_s;
 }
 
 TEST(SoilRegressionUpdate, IsTheBatchWeightedLeastSquaresSolution) {
@@ -93,7 +93,7 @@ TEST(SoilRegressionUpdate, IsTheBatchWeightedLeastSquaresSolution) {
   const Eigen::Vector2d truth(0.73, 0.041), theta0(0.6, 0.05);
   const Eigen::Matrix2d prior = Eigen::Vector2d(25.0, 400.0).asDiagonal();
   const double sigma = 0.01;
-  for (const double lambda : {1.0, std::exp(-kT / 5.0)}) {
+  for (const double lambda : {1.0, std::exp(-kSoilPeriod_s / 5.0)}) {
     Eigen::Vector2d theta = theta0;
     Eigen::Matrix2d info = prior;
     Eigen::Matrix2d batch_info = prior;
@@ -186,10 +186,10 @@ TEST(SoilEstimator, DoesNotAbsorbAStepFaultOnOneWheel) {
     long healthy = 0, updates = 0;
     Measurement m;
     RoverOutputs obs;
-    const long n = std::lround(p.time_constant_s / kT);
+    const long n = std::lround(p.time_constant_s / kSoilPeriod_s);
     for (long k = 0; k < n; ++k) {
-      run.Sample(t + static_cast<double>(k) * kT, m, obs);
-      est.Update(data, {kT, &m, &obs});
+      run.Sample(t + static_cast<double>(k) * kSoilPeriod_s, m, obs);
+      est.Update(data, {kSoilPeriod_s, &m, &obs});
       const auto& scale = friction ? run.friction_scale : run.torque_scale;
       for (const int used : data.used_wheel) {
         ++updates;
@@ -219,6 +219,31 @@ TEST(SoilEstimator, OnAStraightLegOnlyTheRollingResistanceMoves) {
   EXPECT_EQ(data.friction_equations, 0);
   EXPECT_DOUBLE_EQ(data.theta(0), 0.6);
   EXPECT_NEAR(data.theta(1), 0.08, 1e-6);
+}
+
+TEST(SoilEstimator, HoldsItsEstimateBelowTheMinimumSpeedAndStartsAboveIt) {
+  // A run at 0.04 m/s, under the default v_min = 0.05 m/s, on a soil other than the nominal:
+  // nothing moves, not even the information (no forgetting). The same run at 0.1 m/s learns it.
+  SoilEstimatorParams p;
+  ConstructedRun run;
+  run.soil = {0.5, 0.08};
+  run.speed_m_s = 0.04;
+  const SoilEstimator est(p, run.rover, SoilContact{0.6, 0.05});
+  SoilEstimatorData data;
+  est.Initialise(data);
+  const Eigen::Matrix2d start = data.information;
+  double t = Drive(est, data, run, 0.0, 10.0, [](double) {});
+  EXPECT_EQ(data.friction_equations + data.resistance_equations, 0);
+  EXPECT_DOUBLE_EQ(data.theta(0), 0.6);
+  EXPECT_DOUBLE_EQ(data.theta(1), 0.05);
+  EXPECT_EQ(data.information, start);
+  run.speed_m_s = 0.1;
+  Drive(est, data, run, t, 5.0 * p.time_constant_s, [](double) {});
+  EXPECT_GT(data.friction_equations, 0);
+  // Exact equations once the speed filter has followed the step to 0.1 m/s (its lag biases the
+  // first slips; that bias is forgotten with τ): after 5τ the estimate is at the run's soil.
+  EXPECT_NEAR(data.theta(0), 0.5, 1e-3);
+  EXPECT_NEAR(data.theta(1), 0.08, 1e-3);
 }
 
 TEST(SoilEstimatorParams, ValidateNamesTheField) {

@@ -260,13 +260,13 @@ TEST(RunConfigScoring, ScoringIsItsOwnSection) {
 // (the old files in results/ keep working).
 TEST(RunConfigRenamedKeys, OldSpellingsReadAsTheNewKeyWithAWarning) {
   const std::vector<RenamedKey> renamed = RunConfigRenamedKeys();
-  EXPECT_EQ(renamed.size(), 1u + 4u + 3u);  // monitor.preset, detection, isolation
+  EXPECT_EQ(renamed.size(), 1u + 4u + 4u);  // monitor.preset, detection, isolation
   for (const RenamedKey& r : renamed) {
     if (r.old_key == "monitor.preset") continue;  // below: it is not a plain rename
     SCOPED_TRACE(r.old_key);
     const std::string leaf = r.old_key.substr(r.old_key.rfind('.') + 1);
     const std::string section = r.old_key.substr(r.old_key.find('.') + 1, r.old_key.rfind('.') - r.old_key.find('.') - 1);
-    const std::string value = leaf == "window_s" ? "3.25" : "0.75";
+    const std::string value = leaf == "window_s" ? "3.25" : leaf == "revision_ratio" ? "2.5" : "0.75";  // in range
     RunConfig old_c, new_c;
     testing::internal::CaptureStderr();
     ReadLayer("monitor:\n  " + section + ":\n    " + leaf + ": " + value + "\n", old_c);

@@ -388,7 +388,7 @@ TEST(ResultStore, RoundTripsRecordsIncludingNaNAndRejectsDuplicates) {
 // A store written by an older schema (here 4: one isolation answer per run, no decisions) is
 // refused with the versions and what to do, not read with the isolation it lacks.
 TEST(ResultStore, RefusesAnOlderSchemaWithAClearMessage) {
-  const fs::path d = TempDir("store-old");
+  const fs::path d = MonteCarloTempDir("store-old");
   const std::string path = (d / "s.sqlite").string();
   {
     ResultStore store(path);

@@ -212,7 +212,7 @@ IsolationResult IsolateFault(const IsolationTraces& tr, const IsolationParams& p
     const IsolationDecision& current = result.decisions.back();
     IsolationDecision next = Decide(tr, ev, p);
     if (SameAnswer(next, current)) continue;
-    const bool more_specific = next.row < current.row;
+    const bool more_specific = next.row < current.row && next.strength >= current.strength;
     const bool stronger = next.row == current.row && next.strength >= p.revision_ratio * current.strength;
     if (!more_specific && !stronger) continue;
     next.decided_s = tr.t_s[k];

@@ -42,7 +42,7 @@
 //
 //   (a) A_k comes from a more specific row, r_k < r_D (the table's order is its specificity:
 //       a stopped wheel, then a per-wheel current, then a per-wheel speed, then the heading,
-//       then a side, then the velocity), or
+//       then a side, then the velocity), with a deciding peak at least as strong, s_k ≥ s_D, or
 //   (b) A_k comes from the same row with s_k ≥ revision_ratio · s_D (a stronger wheel, side or
 //       class of the same kind of evidence).
 //
@@ -53,7 +53,11 @@
 // residuals put −½ of a wheel's fault on its two neighbours, so a wheel the decision names only
 // because its neighbour's fault reflects on it is overtaken by the faulty wheel's own, at least
 // twice as large, peak; and alarm-level noise peaks (|z| just above 1) do not replace a decision
-// made on one 50 % smaller. Every decision is recorded with the sample time it was made
+// made on one 50 % smaller. Rule (a) asks s_k ≥ s_D because specificity alone is not evidence:
+// on the development set (15 runs per group, before this condition) every one of its 5
+// revisions replaced a right decision by a wrong one, each on a peak 1.1–6× weaker than the
+// decision's (a motor-current peak of |z| = 8 replaced 2.5 s later by a "stopped" neighbour
+// at |z| = 2.1, turning slowly; docs/model.md §7a). Every decision is recorded with the sample time it was made
 // (`decided_s`) and the evidence that made it; the final decision is the last.
 #pragma once
 

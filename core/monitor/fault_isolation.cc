@@ -23,8 +23,8 @@ const FieldTable<IsolationParams>& IsolationFields() {
                           "offset, otherwise a drift"));
     t.push_back(Number<I>("revision_ratio", [](auto& q) -> auto& { return q.revision_ratio; }, "1",
                           Between(1, 1e6, true),
-                          "a later answer of the same signature-table row replaces the decision only when its "
-                          "deciding peak |R/dR_tol| is at least this multiple of the current decision's"));
+                          "a later answer of a signature-table row at least as specific replaces the decision only "
+                          "when its deciding peak |R/dR_tol| is at least this multiple of the current decision's"));
     return t;
   }();
   return table;
@@ -212,9 +212,8 @@ IsolationResult IsolateFault(const IsolationTraces& tr, const IsolationParams& p
     const IsolationDecision& current = result.decisions.back();
     IsolationDecision next = Decide(tr, ev, p);
     if (SameAnswer(next, current)) continue;
-    const bool more_specific = next.row < current.row && next.strength >= current.strength;
-    const bool stronger = next.row == current.row && next.strength >= p.revision_ratio * current.strength;
-    if (!more_specific && !stronger) continue;
+    // A row at least as specific, on a peak ρ times as strong (header: "revisions").
+    if (next.row > current.row || next.strength < p.revision_ratio * current.strength) continue;
     next.decided_s = tr.t_s[k];
     result.decisions.push_back(next);
   }

@@ -37,28 +37,29 @@
 // channel's alarms since t_a and its signed peak since t_a (the largest |z| seen, so evidence
 // is never forgotten: an early false alarm stays on the record, and a later real signature has
 // to out-rank it). At every later active sample k the table is applied to W_k; its answer A_k
-// (fault, wheel, side) replaces the current decision D (row r_D, strength s_D) when A_k differs
-// from D and
+// (fault, wheel, side; row r_k, strength s_k) replaces the current decision D (row r_D,
+// strength s_D) when A_k differs from D and
 //
-//   (a) A_k comes from a more specific row, r_k < r_D (the table's order is its specificity:
-//       a stopped wheel, then a per-wheel current, then a per-wheel speed, then the heading,
-//       then a side, then the velocity), with a deciding peak at least as strong, s_k ≥ s_D, or
-//   (b) A_k comes from the same row with s_k ≥ revision_ratio · s_D (a stronger wheel, side or
-//       class of the same kind of evidence).
+//   r_k ≤ r_D and s_k ≥ revision_ratio · s_D:
 //
-// Rule (a) lets the decision climb the table at most five times; rule (b) needs the deciding
-// peak to grow by the factor ρ = revision_ratio per revision, and peaks over a growing window
-// never shrink. So the decision cannot flip back and forth on alternating weak evidence: going
-// A → B → A within one row needs s_A,new ≥ ρ² s_A,old. ρ = 1.5 by default: the structured
-// residuals put −½ of a wheel's fault on its two neighbours, so a wheel the decision names only
-// because its neighbour's fault reflects on it is overtaken by the faulty wheel's own, at least
-// twice as large, peak; and alarm-level noise peaks (|z| just above 1) do not replace a decision
-// made on one 50 % smaller. Rule (a) asks s_k ≥ s_D because specificity alone is not evidence:
-// on the development set (15 runs per group, before this condition) every one of its 5
-// revisions replaced a right decision by a wrong one, each on a peak 1.1–6× weaker than the
-// decision's (a motor-current peak of |z| = 8 replaced 2.5 s later by a "stopped" neighbour
-// at |z| = 2.1, turning slowly; docs/model.md §7a). Every decision is recorded with the sample time it was made
-// (`decided_s`) and the evidence that made it; the final decision is the last.
+// a row at least as specific (the table's order is its specificity: a stopped wheel, a per-wheel
+// current, a per-wheel speed, the heading, a side, the velocity) on a deciding peak ρ times as
+// strong. Less specific evidence never revises (a gyro step after a wheel-level decision does
+// not make it a gyro fault), and a more specific row is a more precise answer, not stronger
+// evidence: it too needs the peak to grow by ρ. On the development set (15 runs per group), a
+// rule that let a more specific row revise on any peak made 5 revisions in 300 runs, all 5 from
+// a right decision to a wrong one on a peak 1.1–6x weaker (a motor-current peak of |z| = 8
+// replaced by a slowly turning neighbour's "stopped" speed at |z| = 2.1); asking only s_k ≥ s_D
+// still made 2, both from right to wrong (docs/model.md §7a).
+//
+// No flip-flop: each revision needs the deciding peak to grow by ρ, and peaks over a growing
+// window never shrink, so going A → B → A needs A's peak to grow by ρ² over the one it was first
+// decided on. ρ = 1.5 by default: the structured residuals put −½ of a wheel's fault on its two
+// neighbours, so a wheel the decision names only because its neighbour's fault reflects on it is
+// overtaken by the faulty wheel's own, at least twice as large, peak; and alarm-level noise
+// peaks (|z| just above 1) do not replace a decision made on one two thirds of it. Every decision
+// is recorded with the sample time it was made (`decided_s`) and the evidence that made it; the
+// final decision is the last.
 #pragma once
 
 #include <array>
@@ -79,7 +80,7 @@ struct IsolationParams {
   double window_s = 1.0;         // evidence window after the first alarm [s]
   double locked_fraction = 0.5;  // f: R_ω < −f·|ω_obs| reads as a stopped wheel
   double step_fraction = 0.5;    // a heading step vs a ramp
-  double revision_ratio = 1.5;   // ρ: a same-row revision needs a deciding peak ≥ ρ·the current one's
+  double revision_ratio = 1.5;   // ρ: a revision needs a deciding peak ≥ ρ·the current one's
   // Throws std::invalid_argument naming "<name>.<field>" and its value.
   void Validate(const std::string& name = "isolation") const;
   bool operator==(const IsolationParams& o) const {

@@ -276,11 +276,12 @@ TEST(IsolationRevisions, VelocityOnlyFirstDecisionRevisedByAPerWheelCurrent) {
   EXPECT_NEAR(r.Final().decided_s, 3.5, kTimeTol_s);
 }
 
-// A more specific row revises only on a peak at least as strong as the decision's (header, rule
-// (a)): the development set's case, a strong per-wheel current (degradation of the middle-left
-// wheel, |z| = 8) and later a weak "stopped" reading of its neighbour (R = -2.5 < -0.5 U, |z| =
-// 2.5). The stopped reading of the wheel itself at |z| = 9 then revises.
-TEST(IsolationRevisions, AMoreSpecificRowNeedsAPeakAtLeastAsStrong) {
+// A more specific row revises only on a peak ρ times as strong as the decision's (header,
+// "revisions"): the development set's case, a strong per-wheel current (degradation of the
+// middle-left wheel, |z| = 8) and later a weak "stopped" reading of its neighbour (R = -2.5 <
+// -0.5 U, |z| = 2.5), then one of the wheel itself just stronger (|z| = 9 < 1.5 · 8). A stopped
+// reading at |z| = 13 ≥ 12 revises.
+TEST(IsolationRevisions, AMoreSpecificRowNeedsThePeakToGrowByTheRatio) {
   IsolationTraces tr = Quiet();
   WheelFault(tr, F::kMotorCurrent, 1, 2.0, 8.0);
   Hold(tr, ChannelIndex(F::kWheelSpeed, 0), 4.0, -2.5);
@@ -288,7 +289,9 @@ TEST(IsolationRevisions, AMoreSpecificRowNeedsAPeakAtLeastAsStrong) {
   ASSERT_EQ(weak.decisions.size(), 1u);
   EXPECT_EQ(weak.Final().fault, "motor-degradation");
   EXPECT_EQ(weak.Final().wheel, 1);
-  Hold(tr, ChannelIndex(F::kWheelSpeed, 1), 5.0, -9.0);
+  Hold(tr, ChannelIndex(F::kWheelSpeed, 1), 4.5, -9.0);
+  EXPECT_EQ(IsolateFault(tr, kParams).decisions.size(), 1u);
+  Hold(tr, ChannelIndex(F::kWheelSpeed, 1), 5.0, -13.0);
   const IsolationResult strong = IsolateFault(tr, kParams);
   ASSERT_EQ(strong.decisions.size(), 2u);
   EXPECT_EQ(strong.Final().fault, "motor-failure");

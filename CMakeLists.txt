@@ -13,7 +13,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(ROVERHM_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(ROVERHM_UNITY_TESTS "Compile the GoogleTest files eight to a translation unit (tests/CMakeLists.txt)" ON)
+option(ROVERHM_UNITY "Compile the sources of each library layer and test suite eight to a translation unit" ON)
 option(ROVERHM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(ROVERHM_WERROR "Treat compiler warnings as errors" ON)
 option(ROVERHM_FUZZ "Build the libFuzzer targets tests/fuzz/*_fuzzer.cc (clang only)" OFF)
@@ -69,6 +69,18 @@ if(ROVERHM_WERROR)
 endif()
 
 include(GNUInstallDirs)
+# Unity build (ROVERHM_UNITY, default ON): a target's sources are compiled eight to a translation
+# unit, so Eigen, yaml-cpp, nlohmann/json, CLI11, gtest and the project headers are parsed, and
+# their inline templates instantiated and optimised, once per eight files instead of once per
+# file. CI builds from a fresh clone without ccache twice (Release and the sanitizers), so this is
+# most of its build time (measured in scripts/test.sh's comment). The files of a target therefore
+# share a namespace: a helper in an anonymous namespace must have a name no other file of the
+# same target uses. -DROVERHM_UNITY=OFF compiles file by file, e.g. to edit one file quickly.
+function(roverhm_unity target)
+  if(ROVERHM_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
+endfunction()
 # Helper: a layer library whose sources are the .cc files of its folder tree.
 function(roverhm_layer name dir)
   file(GLOB_RECURSE _srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.cc)
@@ -79,6 +91,7 @@ function(roverhm_layer name dir)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/roverhm>)
   target_compile_options(${name} PRIVATE ${ROVERHM_WARNINGS})
   set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
+  roverhm_unity(${name})
   set_target_properties(${name} PROPERTIES EXPORT_NAME ${name})
 endfunction()
 

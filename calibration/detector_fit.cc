@@ -17,7 +17,6 @@ namespace roverhm {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Smallest CUSUM threshold written (h > 0 is its range): a nominal statistic that never leaves
 // 0 leaves nothing to fit, and any excursion then alarms.
 constexpr double kMinCusumThreshold = 1e-6;
@@ -162,7 +161,7 @@ class FamilyEvaluator {
     for (long i : used_) {
       const RunTrace& run = runs_[i];
       const ThresholdReplay zero(tp, run.sample_period_s, init_), one(unit, run.sample_period_s, init_);
-      Series y(run.t_s.size(), kNaN);
+      Series y(run.t_s.size(), NAN);
       for (int c = FirstChannel(family_); c < FirstChannel(family_) + ChannelCount(family_); ++c) {
         const ChannelSeries in = run.Channel(c, health_[i]);
         zero.CalcSeries(in, tol0);
@@ -195,7 +194,7 @@ class FamilyEvaluator {
     for (long i : used_) {
       const RunTrace& run = runs_[i];
       const ThresholdReplay replay(tp, run.sample_period_s, init_);
-      Series y(run.t_s.size(), kNaN);
+      Series y(run.t_s.size(), NAN);
       for (int c = FirstChannel(family_); c < FirstChannel(family_) + ChannelCount(family_); ++c) {
         replay.CalcSeries(run.Channel(c, health_[i]), tol, &G, &scale);
         for (long k = 0; k < run.size(); ++k) {
@@ -215,7 +214,7 @@ class FamilyEvaluator {
     Result r;
     for (long i : used_) {
       const RunTrace& run = runs_[i];
-      Series y(run.t_s.size(), kNaN);
+      Series y(run.t_s.size(), NAN);
       for (int c = FirstChannel(family_); c < FirstChannel(family_) + ChannelCount(family_); ++c)
         for (long k = 0; k < run.size(); ++k)
           if (run.Nominal(k)) y[k] = std::max(std::isnan(y[k]) ? 0.0 : y[k], std::abs(run.residual[c][k]));

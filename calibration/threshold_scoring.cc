@@ -15,7 +15,6 @@ namespace roverhm {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Threshold replays, one per family, rebuilt only when the family's parameters, the initial
 // state or the sample period change: one per candidate, never per run (building one allocates
@@ -42,7 +41,7 @@ class FamilyReplays {
 // after onset (sampled and interpolated; NaN: none yet).
 struct RunOutcome {
   double s_star = 0.0;
-  double first_after = kNaN, first_after_interpolated = kNaN;
+  double first_after = NAN, first_after_interpolated = NAN;
   void Fold(const RunTrace& run, const std::vector<double>& statistic, const std::vector<double>& level) {
     s_star = std::max(s_star, CalcCriticalScale(run.t_s, statistic, level, run.active, run.onset_s));
     if (run.fault_free()) return;
@@ -112,9 +111,9 @@ const AlarmRecord* AlarmProfile::FirstAfter(double scale) const {
 }
 
 double AlarmProfile::DelayAt(double scale) const {
-  if (!fault_present) return kNaN;
+  if (!fault_present) return NAN;
   const AlarmRecord* a = FirstAfter(scale);
-  return a ? a->t_s - onset_s : kNaN;
+  return a ? a->t_s - onset_s : NAN;
 }
 
 bool AlarmProfile::DetectedAt(double scale, double window_s) const {
@@ -190,7 +189,7 @@ CandidateScore TraceScorer::Score(const HealthMonitorParams& candidate, Detector
     alarms.alarm_before_onset = o.s_star > 1.0;
     alarms.delay_s = o.first_after - run.onset_s;  // NaN when no alarm after onset
     score.false_alarm_runs += IsFalseAlarm(alarms);
-    ws.delay_s[i] = ws.interpolated_delay_s[i] = kNaN;
+    ws.delay_s[i] = ws.interpolated_delay_s[i] = NAN;
     if (run.fault_free()) continue;
     ++score.faulty_runs;
     const bool detected = DetectedWithin(alarms, window);
@@ -205,15 +204,15 @@ CandidateScore TraceScorer::Score(const HealthMonitorParams& candidate, Detector
       detected_delay_sum += delay;
     }
   }
-  score.false_alarm_rate = n_runs > 0 ? static_cast<double>(score.false_alarm_runs) / n_runs : kNaN;
+  score.false_alarm_rate = n_runs > 0 ? static_cast<double>(score.false_alarm_runs) / n_runs : NAN;
   score.false_alarm_interval = WilsonScoreInterval(score.false_alarm_runs, n_runs);
   const double faulty = static_cast<double>(score.faulty_runs);
-  score.detection_rate = score.faulty_runs > 0 ? score.detected_runs / faulty : kNaN;
-  score.mean_delay_s = score.faulty_runs > 0 ? delay_sum / faulty : kNaN;
-  score.mean_interpolated_delay_s = score.faulty_runs > 0 ? interpolated_sum / faulty : kNaN;
+  score.detection_rate = score.faulty_runs > 0 ? score.detected_runs / faulty : NAN;
+  score.mean_delay_s = score.faulty_runs > 0 ? delay_sum / faulty : NAN;
+  score.mean_interpolated_delay_s = score.faulty_runs > 0 ? interpolated_sum / faulty : NAN;
   score.mean_detected_delay_s = score.detected_runs > 0
                                     ? detected_delay_sum / static_cast<double>(score.detected_runs)
-                                    : kNaN;
+                                    : NAN;
   return score;
 }
 

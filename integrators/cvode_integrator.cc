@@ -18,15 +18,17 @@
 
 namespace roverhm {
 
-namespace {
-
-// How the Newton matrix's Jacobian is obtained.
-enum class JacobianMode {
+// How the Newton matrix's Jacobian is obtained. Not in the anonymous namespace: a member of
+// CvodeIntegrator::Impl has this type (GCC's -Wsubobject-linkage when the file is compiled in a
+// unity translation unit).
+enum class CvodeJacobianMode {
   kCvodeDq,        // CVODE's own dense difference quotients (no pattern known)
   kGroupedDq,      // our column-grouped DQ over JacobianPattern() (any solver)
   kAnalyticDense,  // system's dense Jacobian (dense solver, or KLU via the pattern)
   kAnalyticSparse  // system's sparse Jacobian (KLU)
 };
+
+namespace {
 
 std::string FlagName(int flag) {
   char* name = CVodeGetReturnFlagName(flag);
@@ -67,7 +69,7 @@ struct CvodeIntegrator::Impl {
   bool have_saved_jac = false, reuse_pending = false;
   long jacobians_reused = 0;  // since (Re)Init
 
-  JacobianMode jacobian_mode = JacobianMode::kCvodeDq;
+  CvodeJacobianMode jacobian_mode = CvodeJacobianMode::kCvodeDq;
   std::optional<GroupedDifferenceQuotient> dq;
   Eigen::SparseMatrix<double> J_sparse;  // pattern-shaped scratch (grouped DQ, KLU)
   Eigen::MatrixXd J_dense;               // scratch for KLU from a dense Jacobian
@@ -185,16 +187,16 @@ struct CvodeIntegrator::Impl {
     // Stage 1: obtain the values, in J_sparse (pattern-shaped) or J_dense.
     bool in_sparse = false;
     switch (jacobian_mode) {
-      case JacobianMode::kGroupedDq:
+      case CvodeJacobianMode::kGroupedDq:
         dq_rhs_evals += dq->Compute(system, tt, x, f0, dq_scale, J_sparse);
         in_sparse = true;
         break;
-      case JacobianMode::kAnalyticSparse:
+      case CvodeJacobianMode::kAnalyticSparse:
         for (double& v : J_sparse.coeffs()) v = 0.0;
         system.CalcSparseJacobian(tt, x, J_sparse);
         in_sparse = true;
         break;
-      case JacobianMode::kAnalyticDense:
+      case CvodeJacobianMode::kAnalyticDense:
         if (solver == LinearSolverKind::kDense) {
           SUNMatZero(Jm);
           Eigen::Map<Eigen::MatrixXd> J(SUNDenseMatrix_Data(Jm), n, n);
@@ -204,7 +206,7 @@ struct CvodeIntegrator::Impl {
         J_dense.setZero();
         system.CalcDenseJacobian(tt, x, J_dense);
         break;
-      case JacobianMode::kCvodeDq:
+      case CvodeJacobianMode::kCvodeDq:
         throw std::logic_error("FillJacobian called in CVODE-DQ mode");
     }
     // Stage 2: copy into the solver's storage.
@@ -297,14 +299,14 @@ struct CvodeIntegrator::Impl {
         [[fallthrough]];
       case JacobianKind::kAuto:
         if (analytic_available) {
-          jacobian_mode = analytic_sparse ? JacobianMode::kAnalyticSparse : JacobianMode::kAnalyticDense;
+          jacobian_mode = analytic_sparse ? CvodeJacobianMode::kAnalyticSparse : CvodeJacobianMode::kAnalyticDense;
           break;
         }
         [[fallthrough]];
       case JacobianKind::kDifferenceQuotient:
         jacobian_mode = (has_pattern || solver == LinearSolverKind::kSparseKlu)
-                            ? JacobianMode::kGroupedDq
-                            : JacobianMode::kCvodeDq;
+                            ? CvodeJacobianMode::kGroupedDq
+                            : CvodeJacobianMode::kCvodeDq;
         break;
     }
 
@@ -315,15 +317,15 @@ struct CvodeIntegrator::Impl {
       for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) full_pattern.emplace_back(i, j, 1.0);
     }
-    if (jacobian_mode == JacobianMode::kGroupedDq) {
+    if (jacobian_mode == CvodeJacobianMode::kGroupedDq) {
       dq.emplace(n, full_pattern);
       J_sparse = dq->structure();
     } else if (solver == LinearSolverKind::kSparseKlu ||
-               jacobian_mode == JacobianMode::kAnalyticSparse) {
+               jacobian_mode == CvodeJacobianMode::kAnalyticSparse) {
       GroupedDifferenceQuotient shape(n, full_pattern);
       J_sparse = shape.structure();
     }
-    if (jacobian_mode == JacobianMode::kAnalyticDense && solver != LinearSolverKind::kDense)
+    if (jacobian_mode == CvodeJacobianMode::kAnalyticDense && solver != LinearSolverKind::kDense)
       J_dense.resize(n, n);
 
     switch (solver) {
@@ -337,9 +339,9 @@ struct CvodeIntegrator::Impl {
         break;
     }
     Check(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver");
-    if (options.reuse_jacobian_across_resets && jacobian_mode != JacobianMode::kCvodeDq)
+    if (options.reuse_jacobian_across_resets && jacobian_mode != CvodeJacobianMode::kCvodeDq)
       saved_jac = CheckPtr(SUNMatClone(A), "SUNMatClone");
-    if (jacobian_mode != JacobianMode::kCvodeDq)
+    if (jacobian_mode != CvodeJacobianMode::kCvodeDq)
       Check(CVodeSetJacFn(mem, &Impl::Jac), "CVodeSetJacFn");
   }
 

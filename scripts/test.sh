@@ -10,9 +10,9 @@
 # and the command line as a process run in the Release half only.
 #
 # Every phase prints its wall time ("== phase NAME: N s"), so a CI log shows where the time goes.
-# CI runs this on a fresh clone of a 2-core machine without ccache. Both builds compile the test
-# files eight to a translation unit (ROVERHM_UNITY_TESTS) and link with lld when it is installed
-# (ROVERHM_LLD); see the README's "Two commands".
+# CI runs this on a fresh clone of a 2-core machine without ccache. Both builds compile every
+# library layer and test suite eight files to a translation unit (ROVERHM_UNITY) and link with lld
+# when it is installed (ROVERHM_LLD); see the README's "Two commands".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="$(nproc)"

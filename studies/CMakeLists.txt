@@ -11,6 +11,7 @@ add_library(roverhm_study_spec OBJECT ${_study_spec_srcs})
 target_include_directories(roverhm_study_spec PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_options(roverhm_study_spec PRIVATE ${ROVERHM_WARNINGS})
 target_link_libraries(roverhm_study_spec PUBLIC roverhm_mission)
+roverhm_unity(roverhm_study_spec)
 
 file(GLOB_RECURSE _study_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/studies/*.cc)
 list(FILTER _study_srcs EXCLUDE REGEX ".*/studies/main\\.cc$")
@@ -19,6 +20,7 @@ list(FILTER _study_srcs EXCLUDE REGEX ".*/studies/rosbag/.*")
 list(REMOVE_ITEM _study_srcs ${_study_spec_srcs})
 add_library(roverhm_studies ${_study_srcs} $<TARGET_OBJECTS:roverhm_study_spec>)
 add_library(roverhm::roverhm_studies ALIAS roverhm_studies)
+roverhm_unity(roverhm_studies)
 # Provenance of every output (studies/io/provenance.h): the version and the commit of the source
 # tree at configure time; "unknown" outside a git checkout (a source tarball still builds).
 find_package(Git QUIET)

@@ -28,15 +28,9 @@ function(roverhm_test name dir)
   # do in the sanitizer build; without -ffast-math the level changes speed, not the arithmetic
   # (and the x86-64 baseline has no FMA to contract into).
   target_compile_options(${_exe} PRIVATE ${ROVERHM_WARNINGS} $<$<CONFIG:Release>:-O1>)
-  # Unity build (ROVERHM_UNITY_TESTS, default ON): the test files of a suite are compiled eight
-  # to a translation unit, so gtest, Eigen and the project headers are parsed once per eight
-  # files instead of once per file (tests/calibration, 7 files at -O1: 35.3 CPU-s one by one,
-  # 11.6 CPU-s as one unit). The files therefore share a namespace: a helper in an anonymous
-  # namespace must have a name no other test file of the same suite uses (-DROVERHM_UNITY_TESTS=OFF
-  # compiles them one by one, e.g. to edit a single file quickly).
-  if(ROVERHM_UNITY_TESTS)
-    set_target_properties(${_exe} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-  endif()
+  # Unity build (ROVERHM_UNITY, CMakeLists.txt): eight test files to a translation unit
+  # (tests/calibration, 7 files at -O1: 35.3 CPU-s one by one, 11.6 CPU-s as one unit).
+  roverhm_unity(${_exe})
   target_link_libraries(${_exe} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
   target_compile_definitions(${_exe} PRIVATE
     ROVERHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ROVERHM_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -12,7 +12,6 @@ namespace roverhm {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void CheckSeries(const std::vector<double>& t, size_t n, const char* what) {
   if (t.size() != n) {
@@ -89,7 +88,7 @@ RunVerdict ScoreRun(const AlarmOutcome& a, double window_s) {
 }
 
 double DetectionDelay(const AlarmOutcome& a) {
-  return a.fault_present && !a.alarm_before_onset ? a.delay_s : kNaN;
+  return a.fault_present && !a.alarm_before_onset ? a.delay_s : NAN;
 }
 
 DetectionResult EvaluateDetection(const std::vector<double>& t, const std::vector<bool>& alarm,
@@ -98,12 +97,12 @@ DetectionResult EvaluateDetection(const std::vector<double>& t, const std::vecto
   CheckSeries(t, alarm.size(), "EvaluateDetection");
   CheckSeries(t, active.size(), "EvaluateDetection (monitor_active)");
   DetectionResult r;
-  const double t_f = onset ? *onset : kNaN;
+  const double t_f = onset ? *onset : NAN;
   r.fault_present = onset.has_value();
   r.onset_s = t_f;
   r.alarms.fault_present = r.fault_present;
-  r.first_alarm_s = kNaN;
-  double first_false_alarm = kNaN;
+  r.first_alarm_s = NAN;
+  double first_false_alarm = NAN;
   bool prev = false;
   for (size_t i = 0; i < t.size(); ++i) {
     if (!(alarm[i] && active[i])) {
@@ -188,7 +187,7 @@ PoissonRate FalseAlarmsPerHour(long events, double at_risk_s) {
   r.events = events;
   r.exposure_h = at_risk_s / 3600.0;
   if (r.exposure_h == 0.0) {
-    r.per_hour = events > 0 ? INFINITY : kNaN;
+    r.per_hour = events > 0 ? INFINITY : NAN;
     r.lower = events > 0 ? INFINITY : 0.0;
     return r;
   }
@@ -204,7 +203,7 @@ HealthRecovery EvaluateHealthRecovery(const std::vector<double>& t,
                                       const DetectionParams& p) {
   CheckSeries(t, h.size(), "EvaluateHealthRecovery");
   HealthRecovery r;
-  r.recovery_time_s = kNaN;
+  r.recovery_time_s = NAN;
   double sum = 0.0;
   int count = 0;
   for (size_t i = 0; i < t.size(); ++i)
@@ -213,7 +212,7 @@ HealthRecovery EvaluateHealthRecovery(const std::vector<double>& t,
       ++count;
     }
   if (count == 0) {
-    r.prefault_level = kNaN;
+    r.prefault_level = NAN;
     return r;
   }
   const double level = sum / count;
@@ -226,7 +225,7 @@ HealthRecovery EvaluateHealthRecovery(const std::vector<double>& t,
   if (i == t.size()) {
     // Never left the band after onset (or no sample after onset at all).
     r.recovered = first_after < t.size();
-    r.recovery_time_s = r.recovered ? 0.0 : kNaN;
+    r.recovery_time_s = r.recovered ? 0.0 : NAN;
     return r;
   }
   r.departed = true;

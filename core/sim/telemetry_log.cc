@@ -72,12 +72,6 @@ std::vector<double> Values(const TimeSeries& raw, const Used& u, const std::stri
   return v;
 }
 
-std::string Seconds(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v << " s";
-  return os.str();
-}
 
 // Instants of every row for the period `period_s` (global rounding from t_0); false when two
 // rows land on one instant (the first such row in `clash`).
@@ -193,15 +187,15 @@ LogGrid MakeLogGrid(const std::vector<double>& t, const TelemetryLogOptions& o, 
   for (size_t r = 1; r < n; ++r) {
     if (!(t[r] > t[r - 1])) {
       std::ostringstream os;
-      os << Where(source, static_cast<long>(r) + 1, t_label) << ": time " << Seconds(t[r])
-         << " is not after the previous row's " << Seconds(t[r - 1]) << " (time must increase strictly)";
+      os << Where(source, static_cast<long>(r) + 1, t_label) << ": time " << LogSeconds(t[r])
+         << " is not after the previous row's " << LogSeconds(t[r - 1]) << " (time must increase strictly)";
       throw std::invalid_argument(os.str());
     }
     dt[r - 1] = t[r] - t[r - 1];
     if (dt[r - 1] > o.max_gap_s) {
       std::ostringstream os;
-      os << Where(source, static_cast<long>(r) + 1, t_label) << ": gap of " << Seconds(dt[r - 1])
-         << " after the previous row (t = " << Seconds(t[r - 1]) << ") is longer than log.max_gap_s = "
+      os << Where(source, static_cast<long>(r) + 1, t_label) << ": gap of " << LogSeconds(dt[r - 1])
+         << " after the previous row (t = " << LogSeconds(t[r - 1]) << ") is longer than log.max_gap_s = "
          << o.max_gap_s << " s: the monitor cannot bridge it (split the log at the gap, or raise log.max_gap_s)";
       throw std::invalid_argument(os.str());
     }
@@ -213,8 +207,8 @@ LogGrid MakeLogGrid(const std::vector<double>& t, const TelemetryLogOptions& o, 
   const double span_samples = (t[n - 1] - t[0]) / median;
   if (!(span_samples < static_cast<double>(kMaxLogSamples))) {
     std::ostringstream os;
-    os << source << ": column '" << t_label << "' spans " << Seconds(t[n - 1] - t[0]) << " at a period of "
-       << Seconds(median) << ": " << span_samples << " sample instants, more than the limit of " << kMaxLogSamples;
+    os << source << ": column '" << t_label << "' spans " << LogSeconds(t[n - 1] - t[0]) << " at a period of "
+       << LogSeconds(median) << ": " << span_samples << " sample instants, more than the limit of " << kMaxLogSamples;
     throw std::invalid_argument(os.str());
   }
   LogGrid g;
@@ -225,8 +219,8 @@ LogGrid MakeLogGrid(const std::vector<double>& t, const TelemetryLogOptions& o, 
     const long m = std::lround(dt[r - 1] / median);
     if (m < 1) {
       std::ostringstream os;
-      os << Where(source, static_cast<long>(r) + 1, t_label) << ": interval " << Seconds(dt[r - 1])
-         << " after the previous row is less than half the log's period " << Seconds(median)
+      os << Where(source, static_cast<long>(r) + 1, t_label) << ": interval " << LogSeconds(dt[r - 1])
+         << " after the previous row is less than half the log's period " << LogSeconds(median)
          << ": two rows on one sample instant (timestamp jitter above +-25 % of the period)";
       throw std::invalid_argument(os.str());
     }
@@ -241,8 +235,8 @@ LogGrid MakeLogGrid(const std::vector<double>& t, const TelemetryLogOptions& o, 
     if (!AssignInstants(t, g.log_period_s, k, clash)) {
       std::ostringstream os;
       os << Where(source, static_cast<long>(clash) + 1, t_label) << ": rows " << clash << " and " << clash + 1
-         << " (t = " << Seconds(t[clash - 1]) << ", " << Seconds(t[clash]) << ") fall on one sample instant of the "
-         << "log's period " << Seconds(g.log_period_s) << " (timestamp jitter above +-25 % of the period)";
+         << " (t = " << LogSeconds(t[clash - 1]) << ", " << LogSeconds(t[clash]) << ") fall on one sample instant of the "
+         << "log's period " << LogSeconds(g.log_period_s) << " (timestamp jitter above +-25 % of the period)";
       throw std::invalid_argument(os.str());
     }
     const bool same = k == g.k;
@@ -397,6 +391,13 @@ TelemetryLog ReadTelemetryLog(const TimeSeries& raw, const TelemetryColumnMap& m
     log.rover_columns[static_cast<int>(i)] = std::move(v);
   }
   return log;
+}
+
+std::string LogSeconds(double t_s) {
+  std::ostringstream os;
+  os.precision(12);
+  os << t_s << " s";
+  return os.str();
 }
 
 }  // namespace roverhm

@@ -206,4 +206,8 @@ struct TelemetryLog {
 TelemetryLog ReadTelemetryLog(const TimeSeries& raw, const TelemetryColumnMap& map,
                               const TelemetryLogOptions& options, const std::string& source);
 
+// A time as the log's error messages give it: 12 significant digits and " s" (an epoch
+// timestamp stays exact to the microsecond).
+std::string LogSeconds(double t_s);
+
 }  // namespace roverhm

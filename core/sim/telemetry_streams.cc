@@ -10,15 +10,9 @@ namespace roverhm {
 
 namespace {
 
-std::string Seconds(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v << " s";
-  return os.str();
-}
 
 std::string MessageAt(const std::string& source, const TelemetryStream& s, size_t m) {
-  return source + ": " + s.label + ": message " + std::to_string(m + 1) + " (t = " + Seconds(s.t_s[m]) + ")";
+  return source + ": " + s.label + ": message " + std::to_string(m + 1) + " (t = " + LogSeconds(s.t_s[m]) + ")";
 }
 
 void CheckStream(const TelemetryStream& s, const std::string& source) {
@@ -31,7 +25,7 @@ void CheckStream(const TelemetryStream& s, const std::string& source) {
                                   ": time is not finite");
     if (m > 0 && !(s.t_s[m] > s.t_s[m - 1]))
       throw std::invalid_argument(MessageAt(source, s, m) + ": time is not after the previous message's " +
-                                  Seconds(s.t_s[m - 1]) + " (a stream's times must increase strictly)");
+                                  LogSeconds(s.t_s[m - 1]) + " (a stream's times must increase strictly)");
     for (size_t c = 0; c < s.columns.size(); ++c)
       if (!std::isfinite(s.Value(m, c)))
         throw std::invalid_argument(MessageAt(source, s, m) + ": " + s.columns[c] + " is " +
@@ -91,8 +85,8 @@ MergedTelemetry MergeTelemetryStreams(const std::vector<TelemetryStream>& stream
     while (first < rows && static_cast<double>(g.k[static_cast<size_t>(first)]) < need) ++first;
     if (first == rows)
       throw std::invalid_argument(source + ": " + streams[latest].label + ": its first message (t = " +
-                                  Seconds(streams[latest].t_s[0]) + ") is after the last message of the clock, " +
-                                  c.label + " (t = " + Seconds(c.t_s.back()) + "): the streams do not overlap");
+                                  LogSeconds(streams[latest].t_s[0]) + ") is after the last message of the clock, " +
+                                  c.label + " (t = " + LogSeconds(c.t_s.back()) + "): the streams do not overlap");
     if (first > 0) {
       start += static_cast<size_t>(first);
       continue;
@@ -113,7 +107,7 @@ MergedTelemetry MergeTelemetryStreams(const std::vector<TelemetryStream>& stream
         if (!((b - a) * g.period_s > o.gap_s * (1 + 1e-9))) continue;
         if (s.t_s[m] - s.t_s[m - 1] > o.max_gap_s) {
           std::ostringstream os;
-          os << MessageAt(source, s, m) << ": gap of " << Seconds(s.t_s[m] - s.t_s[m - 1])
+          os << MessageAt(source, s, m) << ": gap of " << LogSeconds(s.t_s[m] - s.t_s[m - 1])
              << " after the previous message is longer than log.max_gap_s = " << o.max_gap_s
              << " s: the monitor cannot bridge it (split the bag at the gap, or raise log.max_gap_s)";
           throw std::invalid_argument(os.str());
@@ -135,14 +129,14 @@ MergedTelemetry MergeTelemetryStreams(const std::vector<TelemetryStream>& stream
       for (long r = 0; r < cut; ++r) {
         if (!((static_cast<double>(g.k[static_cast<size_t>(r)]) - last) * g.period_s > o.gap_s * (1 + 1e-9))) continue;
         if (r == 0)
-          throw std::invalid_argument(source + ": " + s.label + ": its last message (t = " + Seconds(s.t_s.back()) +
+          throw std::invalid_argument(source + ": " + s.label + ": its last message (t = " + LogSeconds(s.t_s.back()) +
                                       ") is more than log.gap_s before the clock's first message used, " + c.label +
-                                      " (t = " + Seconds(c.t_s[start]) + "): the streams do not overlap");
+                                      " (t = " + LogSeconds(c.t_s[start]) + "): the streams do not overlap");
         cut = r;
         std::ostringstream os;
-        os << source << ": " << s.label << " ends at t = " << Seconds(s.t_s.back()) << ", before the clock's last "
-           << "message (t = " << Seconds(c.t_s.back()) << "): the log is cut at t = "
-           << Seconds(c.t_s[start + static_cast<size_t>(r)]);
+        os << source << ": " << s.label << " ends at t = " << LogSeconds(s.t_s.back()) << ", before the clock's last "
+           << "message (t = " << LogSeconds(c.t_s.back()) << "): the log is cut at t = "
+           << LogSeconds(c.t_s[start + static_cast<size_t>(r)]);
         end_warnings.push_back(os.str());
         break;
       }

@@ -80,8 +80,8 @@ struct Trace {
   double wall_s = 0.0, simulated_s = 0.0;
 };
 
-Trace RunTrace(RunConfig c, const RestartOptions& restart, double rtol, double atol_scale,
-               const TerrainProvider& terrain) {
+Trace SimulateTrace(RunConfig c, const RestartOptions& restart, double rtol, double atol_scale,
+                    const TerrainProvider& terrain) {
   c.restart = restart;
   c.integrator.rtol = rtol;
   if (atol_scale > 0) c.atol_scale = atol_scale;
@@ -304,7 +304,7 @@ ToleranceStudyReport RunToleranceStudy(const ToleranceStudyOptions& options) {
         run.config.mission.duration_s = options.duration_s;
         RunOutcome& out = outcomes[slot.at(index)];  // one slot per worker call: no sharing
         out.group = run.group;
-        const Trace ref = RunTrace(run.config, RestartOptions{}, options.reference_rtol,
+        const Trace ref = SimulateTrace(run.config, RestartOptions{}, options.reference_rtol,
                                    options.reference_atol_scale, terrain);
         out.reference_status = ref.status;
         out.reference_steps = ref.steps;
@@ -313,7 +313,7 @@ ToleranceStudyReport RunToleranceStudy(const ToleranceStudyOptions& options) {
         double simulated = ref.simulated_s;
         for (const RestartOptions& restart : options.restarts)
           for (double rtol : options.rtols) {
-            const Trace c = RunTrace(run.config, restart, rtol, 0.0, terrain);
+            const Trace c = SimulateTrace(run.config, restart, rtol, 0.0, terrain);
             simulated += c.simulated_s;
             out.candidates.push_back(Compare(ref, c));
           }

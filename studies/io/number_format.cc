@@ -16,4 +16,6 @@ nlohmann::json JsonNumber(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
 }
 
+std::string FormatSeconds(double t_s) { return FormatNumber(t_s, "%.2f") + " s"; }
+
 }  // namespace roverhm

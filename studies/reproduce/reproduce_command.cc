@@ -14,6 +14,7 @@
 #include "studies/io/finite_output.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/exit_codes.h"
+#include "studies/io/number_format.h"
 #include "studies/plot/gnuplot.h"
 #include "studies/run/run_outputs.h"
 #include "studies/run/run_report.h"
@@ -91,11 +92,6 @@ std::vector<double> Scaled(std::vector<double> v, double k) {
 // clipped excursions are marked (studies/plot/gnuplot.h), so the thresholds stay readable.
 constexpr double kClipRatio = 8.0;
 
-std::string Seconds(double t) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.2f s", t);
-  return b;
-}
 
 // Vertical lines at the fault onset and at the first alarm of each threshold kind (a note in
 // the key when a kind never alarms).
@@ -103,7 +99,7 @@ void MarkOnsetAndAlarms(const Case& c, const ResidualDetection& d, plot::Panel& 
   if (c.result.fault_onset_s) {
     plot::Marker onset;
     onset.x = *c.result.fault_onset_s;
-    onset.label = "fault onset " + Seconds(onset.x);
+    onset.label = "fault onset " + FormatSeconds(onset.x);
     onset.color = "#000000";
     onset.dash_type = 2;
     p.markers.push_back(onset);
@@ -117,7 +113,7 @@ void MarkOnsetAndAlarms(const Case& c, const ResidualDetection& d, plot::Panel& 
     }
     plot::Marker alarm;
     alarm.x = result->first_alarm_s;
-    alarm.label = std::string("first ") + name + " alarm " + Seconds(alarm.x);
+    alarm.label = std::string("first ") + name + " alarm " + FormatSeconds(alarm.x);
     alarm.color = result == &d.adaptive ? "#d62728" : "#555555";
     alarm.dash_type = result == &d.adaptive ? 3 : 4;
     p.markers.push_back(alarm);
@@ -205,7 +201,7 @@ void RenderMissionFigure(const std::vector<Case>& cases, const std::string& miss
   if (mc[1]->result.fault_onset_s) {
     plot::Marker onset;
     onset.x = *mc[1]->result.fault_onset_s;
-    onset.label = "fault onset (B, C) " + Seconds(onset.x);
+    onset.label = "fault onset (B, C) " + FormatSeconds(onset.x);
     onset.color = "#000000";
     health.markers.push_back(onset);
   }

@@ -30,12 +30,6 @@ double YawOf(const geometry_msgs::Quaternion& q) {
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
 }
 
-std::string Seconds(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v << " s";
-  return os.str();
-}
 
 std::string Unit(Signal s) { return Spec(s).unit; }
 
@@ -104,7 +98,7 @@ class BagTopic {
   }
 
   std::string Where(size_t index, double t) const {
-    return path_ + ": " + Label() + ": message " + std::to_string(index + 1) + " (t = " + Seconds(t) + ")";
+    return path_ + ": " + Label() + ": message " + std::to_string(index + 1) + " (t = " + LogSeconds(t) + ")";
   }
 
  private:

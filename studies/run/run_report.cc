@@ -11,7 +11,6 @@ namespace roverhm {
 
 namespace {
 
-std::string Seconds(double t) { return FormatNumber(t, "%.2f") + " s"; }
 
 std::string Pad(std::string s, size_t width) {
   // Column widths count code points, not bytes ("—" is three bytes).
@@ -27,17 +26,17 @@ RunEnd DescribeRunEnd(const RunResult& r) {
   RunEnd e;
   if (!r.ok()) {
     e.word = "solver failure";
-    e.detail = r.report.message.empty() ? "at " + Seconds(r.report.t_end_s) : r.report.message;
+    e.detail = r.report.message.empty() ? "at " + FormatSeconds(r.report.t_end_s) : r.report.message;
   } else if (r.outcome.completed) {
     e.word = "completed";
-    e.detail = "every waypoint reached at " + Seconds(r.outcome.completion_time_s);
+    e.detail = "every waypoint reached at " + FormatSeconds(r.outcome.completion_time_s);
   } else if (r.report.status == HybridStatus::kCompleted) {
     e.word = "time limit";
-    e.detail = Seconds(r.report.t_end_s) + " reached before the last waypoint";
+    e.detail = FormatSeconds(r.report.t_end_s) + " reached before the last waypoint";
   } else {
     e.word = "stopped";
     const std::string& why = r.outcome.stop_reason.empty() ? r.report.message : r.outcome.stop_reason;
-    e.detail = why + (why.find(" at t = ") == std::string::npos ? " at t = " + Seconds(r.report.t_end_s) : "");
+    e.detail = why + (why.find(" at t = ") == std::string::npos ? " at t = " + FormatSeconds(r.report.t_end_s) : "");
   }
   return e;
 }
@@ -65,7 +64,7 @@ std::string FaultText(const std::vector<FaultSpec>& faults) {
         break;
     }
     if (IsWheelFault(f.type)) one += std::string(", ") + WheelName(f.wheel) + " wheel";
-    one += ", onset " + Seconds(f.onset_s);
+    one += ", onset " + FormatSeconds(f.onset_s);
     s += (s.empty() ? "" : "; ") + one;
   }
   return s.empty() ? "none (fault-free run)" : s;
@@ -77,12 +76,12 @@ std::string BriefVerdict(const DetectionResult& d) {
   const std::string verdict = DetectionVerdict(d);
   switch (d.verdict) {
     case RunVerdict::kFalseAlarm:
-      return verdict + " at " + Seconds(d.first_alarm_s) + (d.fault_present ? " (before the onset)" : "");
+      return verdict + " at " + FormatSeconds(d.first_alarm_s) + (d.fault_present ? " (before the onset)" : "");
     case RunVerdict::kDetected:
-      return verdict + ", delay " + Seconds(d.detection_delay_s);
+      return verdict + ", delay " + FormatSeconds(d.detection_delay_s);
     case RunVerdict::kMissed:
       return std::isfinite(d.detection_delay_s)
-                 ? verdict + ", first alarm " + Seconds(d.detection_delay_s) + " after the onset"
+                 ? verdict + ", first alarm " + FormatSeconds(d.detection_delay_s) + " after the onset"
                  : verdict;
     case RunVerdict::kNoAlarm:
       break;
@@ -95,8 +94,8 @@ std::string FormatDetectionTable(const std::vector<FaultSpec>& faults, std::opti
   std::string out = "fault: " + FaultText(faults) + "\n";
   if (onset_s) {
     out += "detection window: " + FormatNumber(window_s, "%.3g") + " s after the onset (detected = no alarm before " +
-           Seconds(*onset_s) + " and the first alarm in [" + Seconds(*onset_s) + ", " +
-           Seconds(*onset_s + window_s) + "]; an alarm before the onset is a false alarm, not a detection)\n";
+           FormatSeconds(*onset_s) + " and the first alarm in [" + FormatSeconds(*onset_s) + ", " +
+           FormatSeconds(*onset_s + window_s) + "]; an alarm before the onset is a false alarm, not a detection)\n";
   } else {
     out += "detection window: none (fault-free run: any alarm is a false alarm)\n";
   }
@@ -110,9 +109,9 @@ std::string FormatDetectionTable(const std::vector<FaultSpec>& faults, std::opti
       if (d->fault_present && d->false_alarm)
         delay = "— (false alarm: not scored)";
       else if (d->fault_present && std::isfinite(d->detection_delay_s))
-        delay = Seconds(d->detection_delay_s) + (d->detected ? "" : " (after the window)");
+        delay = FormatSeconds(d->detection_delay_s) + (d->detected ? "" : " (after the window)");
       out += "  " + Pad(name, w_res) + Pad(kind, w_kind) + Pad(DetectionVerdict(*d), w_verdict) +
-             Pad(d->any_alarm ? Seconds(d->first_alarm_s) : "—", w_first) + delay + "\n";
+             Pad(d->any_alarm ? FormatSeconds(d->first_alarm_s) : "—", w_first) + delay + "\n";
     }
   }
   return out;
@@ -126,7 +125,7 @@ std::string DecisionText(const IsolationDecision& d) {
   std::string out = d.fault;
   if (d.wheel >= 0) out += std::string(", ") + WheelName(d.wheel) + " wheel";
   else if (d.side >= 0) out += std::string(", ") + SideName(d.side) + " side";
-  return out + ", decided by the alarm at t = " + Seconds(d.time_s);
+  return out + ", decided by the alarm at t = " + FormatSeconds(d.time_s);
 }
 
 }  // namespace
@@ -134,8 +133,8 @@ std::string DecisionText(const IsolationDecision& d) {
 std::string IsolationText(const IsolationResult& iso) {
   std::string out = DecisionText(iso.Final());
   if (iso.Revisions() > 0)
-    out += " (revised at t = " + Seconds(iso.Final().decided_s) + "; first decision at t = " +
-           Seconds(iso.First().decided_s) + ": " + DecisionText(iso.First()) + "; " +
+    out += " (revised at t = " + FormatSeconds(iso.Final().decided_s) + "; first decision at t = " +
+           FormatSeconds(iso.First().decided_s) + ": " + DecisionText(iso.First()) + "; " +
            std::to_string(iso.Revisions()) + (iso.Revisions() == 1 ? " revision)" : " revisions)");
   return out;
 }
@@ -144,7 +143,7 @@ std::string IsolationDecisionsText(const IsolationResult& iso) {
   std::string out;
   for (size_t i = 0; i < iso.decisions.size(); ++i) {
     const IsolationDecision& d = iso.decisions[i];
-    out += std::string("  ") + (i == 0 ? "first decision" : "revision") + " at t = " + Seconds(d.decided_s) +
+    out += std::string("  ") + (i == 0 ? "first decision" : "revision") + " at t = " + FormatSeconds(d.decided_s) +
            ": " + DecisionText(d) + " (row " + std::to_string(d.row) + ", " + d.evidence + ")\n";
   }
   return out;

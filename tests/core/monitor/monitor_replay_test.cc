@@ -26,7 +26,6 @@ namespace {
 const std::vector<double> kNone;
 const std::vector<double> kOne{1.0};
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kRounding = 1e-13;  // closed forms vs Padé-13 expm, O(1) values
 constexpr double kRk4 = 1e-11;       // RK4 with 40 steps per sample: truncation ~(hλ)⁴/120 per
                                      // step, measured ≤ 1.2e-12 over the 500 samples; 10× margin
@@ -278,19 +277,19 @@ TEST(ScaledThresholds, FirstAlarmsAndCriticalScaleByHand) {
   EXPECT_DOUBLE_EQ(a.after_onset_interpolated_s, 0.5);  // the sample before is inactive
   EXPECT_DOUBLE_EQ(CalcCriticalScale(t, r, tol, active, 0.3), 1.0);
   // Fault-free: every sample is before onset.
-  a = FindFirstAlarms(t, r, tol, all, kNaN, 4.0);
+  a = FindFirstAlarms(t, r, tol, all, NAN, 4.0);
   EXPECT_DOUBLE_EQ(a.before_onset_s, 0.4);
   EXPECT_TRUE(std::isnan(a.after_onset_s));
-  EXPECT_DOUBLE_EQ(CalcCriticalScale(t, r, tol, all, kNaN), 4.5);
+  EXPECT_DOUBLE_EQ(CalcCriticalScale(t, r, tol, all, NAN), 4.5);
   // A zero tolerance under a non-zero residual alarms at every scale.
-  EXPECT_EQ(CalcCriticalScale(t, r, {0.2, 0.0, 0.2, 0.2, 0.2, 0.2}, all, kNaN),
+  EXPECT_EQ(CalcCriticalScale(t, r, {0.2, 0.0, 0.2, 0.2, 0.2, 0.2}, all, NAN),
             std::numeric_limits<double>::infinity());
   // So does a negative tolerance, even under R = 0 (0 > s·tol for every s).
   const std::vector<double> r0 = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   const std::vector<double> neg = {0.2, 0.2, -1e-6, 0.2, 0.2, 0.2};
-  EXPECT_EQ(CalcCriticalScale(t, r0, neg, all, kNaN), std::numeric_limits<double>::infinity());
-  EXPECT_DOUBLE_EQ(FindFirstAlarms(t, r0, neg, all, kNaN, 100.0).before_onset_s, 0.2);
-  EXPECT_EQ(CalcCriticalScale(t, r0, tol, all, kNaN), 0.0);  // no residual, no alarm at any s
+  EXPECT_EQ(CalcCriticalScale(t, r0, neg, all, NAN), std::numeric_limits<double>::infinity());
+  EXPECT_DOUBLE_EQ(FindFirstAlarms(t, r0, neg, all, NAN, 100.0).before_onset_s, 0.2);
+  EXPECT_EQ(CalcCriticalScale(t, r0, tol, all, NAN), 0.0);  // no residual, no alarm at any s
   EXPECT_THROW(FindFirstAlarms(t, r, {0.2}, all, 0.3), std::invalid_argument);
   EXPECT_THROW(FindFirstAlarms(t, r, tol, {1, 1}, 0.3), std::invalid_argument);
   EXPECT_THROW(FindFirstAlarms(t, r, tol, all, 0.3, 0.0), std::invalid_argument);

@@ -7,7 +7,15 @@
 # integrators/, mission/ (with the run-config reader) and calibration/, and the seeded
 # reader-mutation loop over the run-config, study-file and DTM readers (label fuzz): the
 # numerical kernels and the code that reads untrusted input. The studies layer, whole missions
-# and the command line as a process run in the Release half only.
+# and the command line as a process run in the Release half only, and so do four optimiser
+# convergence tests of calibration/ (the asan test preset's filter, CMakePresets.json: three
+# TuneThresholds and one TuneParetoFront test that run the NLopt loop over the trace scorer
+# thousands of times; at -O1 with the sanitizers they took 215 of that half's 275 CPU-s). The
+# tuner and the scorer still run under the sanitizers in calibration/'s other tests.
+#
+# Measured on this 2-core machine from a fresh clone, packages installed, no ccache (2026-12-20):
+# build 310 s, ctest 91 s, smoke runs 52 s, asan-build 333 s, asan-ctest 33 s (153 s before the
+# filter): 828 s in all (README "Two commands").
 #
 # Every phase prints its wall time ("== phase NAME: N s"), so a CI log shows where the time goes.
 # CI runs this on a fresh clone of a 2-core machine without ccache. Both builds compile every

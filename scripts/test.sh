@@ -14,8 +14,8 @@
 # tuner and the scorer still run under the sanitizers in calibration/'s other tests.
 #
 # Measured on this 2-core machine from a fresh clone, packages installed, no ccache (2026-12-20):
-# build 310 s, ctest 91 s, smoke runs 52 s, asan-build 333 s, asan-ctest 33 s (153 s before the
-# filter): 828 s in all (README "Two commands").
+# build 310 s, ctest 91 s, smoke runs 52 s, asan-build 333 s, asan-ctest 153 s: 948 s; with the
+# filter the asan-ctest phase, measured again on its own, takes 33 s: 828 s (README "Two commands").
 #
 # Every phase prints its wall time ("== phase NAME: N s"), so a CI log shows where the time goes.
 # CI runs this on a fresh clone of a 2-core machine without ccache. Both builds compile every

@@ -7,12 +7,20 @@
 # integrators/, mission/ (with the run-config reader) and calibration/, and the seeded
 # reader-mutation loop over the run-config, study-file and DTM readers (label fuzz): the
 # numerical kernels and the code that reads untrusted input. The studies layer, whole missions
-# and the command line as a process run in the Release half only.
+# and the command line as a process run in the Release half only, and so do four optimiser
+# convergence tests of calibration/ (the asan test preset's filter, CMakePresets.json: three
+# TuneThresholds and one TuneParetoFront test that run the NLopt loop over the trace scorer
+# thousands of times; at -O1 with the sanitizers they took 215 of that half's 275 CPU-s). The
+# tuner and the scorer still run under the sanitizers in calibration/'s other tests.
+#
+# Measured on this 2-core machine from a fresh clone, packages installed, no ccache (2026-12-20):
+# build 310 s, ctest 91 s, smoke runs 52 s, asan-build 333 s, asan-ctest 153 s: 948 s; with the
+# filter the asan-ctest phase, measured again on its own, takes 33 s: 828 s (README "Two commands").
 #
 # Every phase prints its wall time ("== phase NAME: N s"), so a CI log shows where the time goes.
-# CI runs this on a fresh clone of a 2-core machine without ccache. Both builds compile the test
-# files eight to a translation unit (ROVERHM_UNITY_TESTS) and link with lld when it is installed
-# (ROVERHM_LLD); see the README's "Two commands".
+# CI runs this on a fresh clone of a 2-core machine without ccache. Both builds compile every
+# library layer and test suite eight files to a translation unit (ROVERHM_UNITY) and link with lld
+# when it is installed (ROVERHM_LLD); see the README's "Two commands".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="$(nproc)"

@@ -5,13 +5,13 @@
 # numbers. It needs the Release build (bash scripts/main.sh builds it). On the 2-core
 # development machine it takes about two and a half hours (the Monte Carlo step about 100 min of it,
 # plus 20-45 for bench --tolerance and ~10-20 for detectability); `--only NAME[,NAME...]` runs a subset: paper, accuracy, calibration,
-# tuning, identification, monitor, montecarlo, detectability, bench.
+# tuning, identification, monitor, montecarlo, detectors, detectability, bench.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 R=./build/roverhm
 [ -x "$R" ] || { echo "regenerate_results: $R not built (run bash scripts/main.sh first)" >&2; exit 1; }
 only="${2:-}"
-[ "${1:-}" = "--only" ] || only="paper,accuracy,calibration,tuning,identification,monitor,montecarlo,detectability,bench"
+[ "${1:-}" = "--only" ] || only="paper,accuracy,calibration,tuning,identification,monitor,montecarlo,detectors,detectability,bench"
 want() { [[ ",$only," == *",$1,"* ]]; }
 step() { echo "== $1 ($(date +%H:%M:%S))"; }
 
@@ -72,6 +72,15 @@ if want montecarlo; then
   mc development 8 development-oracle studies/evaluation/oracle.yaml
   python3 scripts/evaluation_table.py --out results/montecarlo/evaluation_table.md
   rm -f results/montecarlo/*/study.sqlite*
+fi
+if want detectors; then
+  step detectors
+  # The three detectors on the same runs (results/detectors/README.md): the development set at
+  # 15 runs per group (~5 min on 2 cores), the evaluation set at 8 (~10 min).
+  "$R" detectors studies/evaluation/development.yaml --runs 15 --force --quiet --out results/detectors/development
+  "$R" detectors studies/evaluation/evaluation.yaml --runs 8 --force --quiet --out results/detectors/evaluation
+  python3 scripts/detectors_table.py results/detectors/development results/detectors/evaluation \
+      --out results/detectors/pooled.md
 fi
 if want detectability; then
   step detectability

@@ -14,6 +14,7 @@
 #include "studies/calibrate/parameter_changes.h"
 #include "studies/io/atomic_file.h"
 #include "studies/io/number_format.h"
+#include "studies/io/provenance.h"
 #include "studies/montecarlo/study_options.h"
 #include "studies/run/run_outputs.h"
 
@@ -91,15 +92,16 @@ double ScaleForRate(double r, const std::vector<AlarmProfile>& profiles, const s
   return cand[hi];
 }
 
-void Detectors(DetectorsOptions o) {
+void Detectors(DetectorsOptions o, const CLI::App& cmd) {
   StudySpec spec = o.study.Load();
+  const Provenance provenance = o.study.ProvenanceOf(spec, cmd);
   const std::string& study_path = o.study.study_path;
+  for (double r : o.rates)  // before anything is written
+    if (!(r > 0) || !std::isfinite(r))
+      throw std::invalid_argument("--rates: value " + FormatNumber(r) + " is not a positive rate per hour");
   PrepareOutputDirectory(o.out_dir, o.force);
   const HealthMonitorParams monitor = spec.CommonMonitor("detectors");
   const DetectionParams detection = spec.CommonScoring("detectors").detection;
-  for (double r : o.rates)
-    if (!(r > 0) || !std::isfinite(r))
-      throw std::invalid_argument("--rates: value " + FormatNumber(r) + " is not a positive rate per hour");
   StudyExecutionOptions eo;
   eo.threads = o.study.Threads();
   eo.progress = !o.study.quiet;
@@ -153,6 +155,7 @@ void Detectors(DetectorsOptions o) {
     }
     md << "\nCells: detected within W, mean delay of the detected runs.\n\n";
   }
+  md << provenance.ToMarkdown();
   WriteFileAtomically(o.out_dir + "/summary.md", md.str());
   WriteFileAtomically(o.out_dir + "/summary.csv", csv.str());
   if (!o.study.quiet) std::cout << md.str();
@@ -176,7 +179,7 @@ void AddDetectorsCommand(CLI::App& app) {
   cmd->add_option("--rates", o->rates, "False alarms per hour of the equal-rate operating points")
       ->capture_default_str();
   cmd->add_flag("--force", o->force, "Overwrite an existing report directory");
-  cmd->callback([o]() { Detectors(*o); });
+  cmd->callback([o, cmd]() { Detectors(*o, *cmd); });
 }
 
 }  // namespace roverhm

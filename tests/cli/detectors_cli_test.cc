@@ -1,0 +1,91 @@
+// `roverhm detectors` end to end on a small study: the report compares the three detectors at
+// the levels in force and at every equal-rate point, per group, in Markdown and CSV, with its
+// provenance; bad input is refused before anything is written, and an existing report is kept
+// without --force.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "studies/io/exit_codes.h"
+#include "studies/io/provenance.h"
+#include "tests/cli/roverhm_path.h"
+
+namespace roverhm {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// 6 s missions: 2 fault-free runs and 2 gyro offsets of 8° (detected at once by every detector).
+const char* kDetectorsStudy = R"(seed: 5
+config:
+  mission: {duration_s: 6}
+groups:
+  - {name: nominal, runs: 2}
+  - name: gyro
+    runs: 2
+    config: {faults: [{type: gyro-offset, magnitude_deg: 8, onset_s: 3}]}
+)";
+
+int RunDetectors(const std::string& args) {
+  const int rc = std::system((cli_test::kRoverhm + " detectors " + args + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string DetectorsFile(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(DetectorsCli, ComparesTheThreeDetectorsPerGroupAtEveryOperatingPoint) {
+  const fs::path d = fs::temp_directory_path() / ("roverhm_cli_detectors_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string study = (d / "study.yaml").string();
+  std::ofstream(study) << kDetectorsStudy;
+  const std::string out = (d / "report").string();
+  ASSERT_EQ(RunDetectors(study + " --rates 0.5,2 --threads 2 --quiet --out " + out), kExitDone);
+
+  const std::string md = DetectorsFile(fs::path(out) / "summary.md");
+  for (const char* section : {"## adaptive", "## static", "## cusum", "## Provenance"})
+    EXPECT_THAT(md, HasSubstr(section));
+  EXPECT_THAT(md, HasSubstr("4 usable runs"));
+  EXPECT_THAT(md, HasSubstr(RoverhmGitCommit()));
+  EXPECT_THAT(md, HasSubstr("`roverhm detectors`"));
+
+  // CSV: one row per detector x operating point (the levels in force and each rate) x faulty
+  // group; the gyro offset is detected by every detector at the levels in force.
+  std::istringstream csv(DetectorsFile(fs::path(out) / "summary.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_THAT(line, HasSubstr("detector,point,scale,false_alarms"));
+  int rows = 0;
+  std::set<std::string> detectors;
+  while (std::getline(csv, line)) {
+    ++rows;
+    detectors.insert(line.substr(0, line.find(',')));
+    EXPECT_THAT(line, HasSubstr(",gyro,2,")) << line;
+    if (line.find(",calibrated,") != std::string::npos) EXPECT_THAT(line, HasSubstr(",gyro,2,2,1,")) << line;
+  }
+  EXPECT_EQ(rows, 3 * 3);
+  EXPECT_EQ(detectors, (std::set<std::string>{"adaptive", "static", "cusum"}));
+
+  // An existing report is kept without --force; a bad rate is refused before anything is written.
+  EXPECT_EQ(RunDetectors(study + " --quiet --out " + out), kExitRefused);
+  const std::string bad_out = (d / "bad").string();
+  EXPECT_EQ(RunDetectors(study + " --rates 0 --quiet --out " + bad_out), kExitBadInput);
+  EXPECT_FALSE(fs::exists(bad_out));
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace roverhm

@@ -176,7 +176,8 @@ void AddDetectorsCommand(CLI::App& app) {
   cmd->add_option("--traces", o->traces_dir,
                   "Keep every run's trace in this directory and read the runs stored there under the same "
                   "configuration instead of simulating them again (shared with calibrate --traces)");
-  cmd->add_option("--rates", o->rates, "False alarms per hour of the equal-rate operating points")
+  cmd->add_option("--rates", o->rates, "False alarms per hour of the equal-rate operating points (comma-separated)")
+      ->delimiter(',')
       ->capture_default_str();
   cmd->add_flag("--force", o->force, "Overwrite an existing report directory");
   cmd->callback([o, cmd]() { Detectors(*o, *cmd); });

@@ -61,9 +61,11 @@ TEST(DetectorsCli, ComparesTheThreeDetectorsPerGroupAtEveryOperatingPoint) {
   EXPECT_THAT(md, HasSubstr("4 usable runs"));
   EXPECT_THAT(md, HasSubstr(RoverhmGitCommit()));
   EXPECT_THAT(md, HasSubstr("`roverhm detectors`"));
+  EXPECT_THAT(md, HasSubstr("--rates 0.5,2"));  // the flags as given: the line reruns the command
 
   // CSV: one row per detector x operating point (the levels in force and each rate) x faulty
-  // group; the gyro offset is detected by every detector at the levels in force.
+  // group. At the levels in force the adaptive threshold and the CUSUM detect the 8° offset in
+  // both runs; the static level (15.5°, calibrated) in neither.
   std::istringstream csv(DetectorsFile(fs::path(out) / "summary.csv"));
   std::string line;
   std::getline(csv, line);
@@ -74,7 +76,9 @@ TEST(DetectorsCli, ComparesTheThreeDetectorsPerGroupAtEveryOperatingPoint) {
     ++rows;
     detectors.insert(line.substr(0, line.find(',')));
     EXPECT_THAT(line, HasSubstr(",gyro,2,")) << line;
-    if (line.find(",calibrated,") != std::string::npos) EXPECT_THAT(line, HasSubstr(",gyro,2,2,1,")) << line;
+    if (line.find(",calibrated,") != std::string::npos) {
+      EXPECT_THAT(line, HasSubstr(line.rfind("static", 0) == 0 ? ",gyro,2,0,0," : ",gyro,2,2,1,")) << line;
+    }
   }
   EXPECT_EQ(rows, 3 * 3);
   EXPECT_EQ(detectors, (std::set<std::string>{"adaptive", "static", "cusum"}));

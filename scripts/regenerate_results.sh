@@ -3,7 +3,7 @@
 # dependency order, with the commands each results/*/README.md gives. Run it after a change that
 # alters the simulations, the reports or the figures, then read each README against the new
 # numbers. It needs the Release build (bash scripts/main.sh builds it). On the 2-core
-# development machine it takes about two and a half hours (the Monte Carlo step about 100 min of it,
+# development machine it takes about three hours (the Monte Carlo step about 100 min of it,
 # plus 20-45 for bench --tolerance and ~10-20 for detectability); `--only NAME[,NAME...]` runs a subset: paper, accuracy, calibration,
 # tuning, identification, monitor, montecarlo, detectors, detectability, bench.
 set -euo pipefail
@@ -76,11 +76,21 @@ fi
 if want detectors; then
   step detectors
   # The three detectors on the same runs (results/detectors/README.md): the development set at
-  # 15 runs per group (~5 min on 2 cores), the evaluation set at 8 (~10 min).
+  # 15 runs per group (~5 min on 2 cores), the evaluation set at 8 (~10 min); then the CUSUM
+  # ablation through montecarlo (~5 + 9 min).
   "$R" detectors studies/evaluation/development.yaml --runs 15 --force --quiet --out results/detectors/development
   "$R" detectors studies/evaluation/evaluation.yaml --runs 8 --force --quiet --out results/detectors/evaluation
   python3 scripts/detectors_table.py results/detectors/development results/detectors/evaluation \
       --out results/detectors/pooled.md
+  # The CUSUM ablation on the targets' windows, paired run by run with results/montecarlo (the
+  # montecarlo step above): the same studies and seeds with studies/evaluation/cusum.yaml.
+  "$R" montecarlo studies/evaluation/development.yaml --runs 15 --config studies/evaluation/cusum.yaml \
+      --force --quiet --out results/detectors/development-cusum
+  "$R" montecarlo studies/evaluation/evaluation.yaml --runs 8 --config studies/evaluation/cusum.yaml \
+      --force --quiet --out results/detectors/evaluation-cusum
+  rm -f results/detectors/*/study.sqlite*
+  python3 scripts/paired_targets.py --pair results/montecarlo/evaluation results/detectors/evaluation-cusum \
+      --pair results/montecarlo/development results/detectors/development-cusum --out results/detectors/targets.md
 fi
 if want detectability; then
   step detectability

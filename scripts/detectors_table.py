@@ -12,22 +12,11 @@ Wilson 95 % interval and the mean delay of the detected runs (weighted by their 
 the false alarms per hour and the fault-free runs that alarmed, as the report gives them. Nothing else is computed."""
 import argparse
 import csv
-import math
 import os
 import sys
 from collections import OrderedDict, defaultdict
 
-Z = 1.959963984540054  # two-sided 95 %
-
-
-def wilson(k, n):
-    if n == 0:
-        return (math.nan, math.nan)
-    p = k / n
-    d = 1 + Z * Z / n
-    c = (p + Z * Z / (2 * n)) / d
-    h = Z * math.sqrt(p * (1 - p) / n + Z * Z / (4 * n * n)) / d
-    return (max(0.0, c - h), min(1.0, c + h))
+from report_text import wilson, write_text
 
 
 def fault_of(group):
@@ -80,11 +69,7 @@ def main():
     ap.add_argument("--out", help="Markdown file to write (default: stdout)")
     a = ap.parse_args()
     text = "\n".join(table(d) for d in a.dirs)
-    if a.out:
-        with open(a.out, "w") as f:
-            f.write(text)
-    else:
-        sys.stdout.write(text)
+    write_text(text, a.out)
 
 
 if __name__ == "__main__":

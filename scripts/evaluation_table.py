@@ -12,6 +12,8 @@ import json
 import os
 import sys
 
+from report_text import write_text
+
 
 def load(path):
     try:
@@ -66,11 +68,7 @@ def main():
     runs = ", ".join(f"{n} {s[n]['runs']['total']} runs" for n in names)
     lines += ["", f"Rates with 95 % intervals (Wilson; Garwood per hour), ✗ = target missed on its bound. {runs}."]
     text = "\n".join(lines) + "\n"
-    if a.out:
-        with open(a.out, "w") as f:
-            f.write(text)
-    else:
-        sys.stdout.write(text)
+    write_text(text, a.out)
 
 
 if __name__ == "__main__":

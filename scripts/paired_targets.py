@@ -14,22 +14,12 @@ scoring rule: a run with a pre-onset alarm is a false alarm and neither detected
 final decision names the fault (and its wheel, for wheel faults)."""
 import argparse
 import csv
-import math
 import os
 import sys
 
-Z = 1.959963984540054  # two-sided 95 %
+from report_text import wilson, write_text
+
 RAN_TO_END = ("completed", "time-limit")
-
-
-def wilson(k, n):
-    if n == 0:
-        return (math.nan, math.nan)
-    p = k / n
-    d = 1 + Z * Z / n
-    c = (p + Z * Z / (2 * n)) / d
-    h = Z * math.sqrt(p * (1 - p) / n + Z * Z / (4 * n * n)) / d
-    return (max(0.0, c - h), min(1.0, c + h))
 
 
 def load(path):
@@ -106,11 +96,7 @@ def main():
     ap.add_argument("--out", help="Markdown file to write (default: stdout)")
     a = ap.parse_args()
     text = "\n".join(compare(b, c, *a.labels) for b, c in a.pair)
-    if a.out:
-        with open(a.out, "w") as f:
-            f.write(text)
-    else:
-        sys.stdout.write(text)
+    write_text(text, a.out)
 
 
 if __name__ == "__main__":

@@ -28,6 +28,8 @@ import statistics
 import struct
 import sys
 
+from report_text import write_text
+
 FAMILIES = [("heading", 1, "heading_threshold"), ("velocity", 1, "velocity_threshold"),
             ("wheel_speed", 6, "wheel_speed_threshold"), ("motor_current", 6, "motor_current_threshold"),
             ("effort", 2, "effort_threshold")]
@@ -169,11 +171,7 @@ def main():
                 fault, name, len(vals), statistics.median(vals), vals[int(0.1 * (len(vals) - 1))], sigma,
                 "%.4g" % c if c is not None else "–", "%.2f" % (c / sigma) if c is not None else "–"))
     text = "\n".join(lines) + "\n"
-    if a.out:
-        with open(a.out, "w") as f:
-            f.write(text)
-    else:
-        sys.stdout.write(text)
+    write_text(text, a.out)
 
 
 if __name__ == "__main__":

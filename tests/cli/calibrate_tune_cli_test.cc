@@ -49,10 +49,7 @@ groups:
     vary: {'faults[0].onset_s': {uniform: [3, 5]}}
 )";
 
-int RunRoverhm(const std::string& args) {
-  const int rc = std::system((kRoverhm + " " + args + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+int RunRoverhm(const std::string& args) { return cli_test::RunRoverhmQuietly(args); }
 
 // Runs roverhm with stdout and stderr into `output`; returns the exit status.
 int RunRoverhm(const std::string& args, std::string& output) {

@@ -2,9 +2,6 @@
 // the levels in force and at every equal-rate point, per group, in Markdown and CSV, with its
 // provenance; bad input is refused before anything is written, and an existing report is kept
 // without --force.
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -36,10 +33,7 @@ groups:
     config: {faults: [{type: gyro-offset, magnitude_deg: 8, onset_s: 3}]}
 )";
 
-int RunDetectors(const std::string& args) {
-  const int rc = std::system((cli_test::kRoverhm + " detectors " + args + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+int RunDetectors(const std::string& args) { return cli_test::RunRoverhmQuietly("detectors " + args); }
 
 std::string DetectorsFile(const fs::path& p) {
   std::ifstream in(p);

@@ -2,6 +2,8 @@
 // the levels in force and at every equal-rate point, per group, in Markdown and CSV, with its
 // provenance; bad input is refused before anything is written, and an existing report is kept
 // without --force.
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -15,6 +17,7 @@
 #include "studies/io/exit_codes.h"
 #include "studies/io/provenance.h"
 #include "tests/cli/roverhm_path.h"
+#include "tests/scratch_dir.h"
 
 namespace roverhm {
 namespace {
@@ -40,13 +43,18 @@ std::string DetectorsFile(const fs::path& p) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-TEST(DetectorsCli, ComparesTheThreeDetectorsPerGroupAtEveryOperatingPoint) {
-  const fs::path d = fs::temp_directory_path() / ("roverhm_cli_detectors_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  const std::string study = (d / "study.yaml").string();
+class DetectorsCli : public ScratchDirTest {
+ protected:
+  fs::path ScratchPath(const ::testing::TestInfo& info) const override {
+    return fs::temp_directory_path() /
+           ("roverhm_cli_detectors_" + std::string(info.name()) + "_" + std::to_string(::getpid()));
+  }
+};
+
+TEST_F(DetectorsCli, ComparesTheThreeDetectorsPerGroupAtEveryOperatingPoint) {
+  const std::string study = Path("study.yaml");
   std::ofstream(study) << kDetectorsStudy;
-  const std::string out = (d / "report").string();
+  const std::string out = Path("report");
   ASSERT_EQ(RunDetectors(study + " --rates 0.5,2 --threads 2 --quiet --out " + out), kExitDone);
 
   const std::string md = DetectorsFile(fs::path(out) / "summary.md");
@@ -79,10 +87,9 @@ TEST(DetectorsCli, ComparesTheThreeDetectorsPerGroupAtEveryOperatingPoint) {
 
   // An existing report is kept without --force; a bad rate is refused before anything is written.
   EXPECT_EQ(RunDetectors(study + " --quiet --out " + out), kExitRefused);
-  const std::string bad_out = (d / "bad").string();
+  const std::string bad_out = Path("bad");
   EXPECT_EQ(RunDetectors(study + " --rates 0 --quiet --out " + bad_out), kExitBadInput);
   EXPECT_FALSE(fs::exists(bad_out));
-  fs::remove_all(d);
 }
 
 }  // namespace

@@ -24,10 +24,13 @@ function(roverhm_test name dir)
   # A test's own translation units are compiled at -O1 in Release too: the code under test is
   # the layer libraries, built at the build type's level (-O3); what a test file adds is setting
   # up inputs and comparing, where -O3 only costs compile time (test_problems_test.cc: 20.5
-  # CPU-s at -O3, 12.4 at -O1). Templates instantiated in a test file run at -O1 there, as they
-  # do in the sanitizer build; without -ffast-math the level changes speed, not the arithmetic
-  # (and the x86-64 baseline has no FMA to contract into).
-  target_compile_options(${_exe} PRIVATE ${ROVERHM_WARNINGS} $<$<CONFIG:Release>:-O1>)
+  # CPU-s at -O3, 12.4 at -O1). Templates instantiated in a test file run at -O1 there; without
+  # -ffast-math the level changes speed, not the arithmetic
+  # (and the x86-64 baseline has no FMA to contract into). In the sanitizer build the test files
+  # are compiled at -O0 (the layers under test at the preset's -O1): the core suite took 159
+  # CPU-s to compile at -O1 and 88 at -O0, and the sanitizer tests ran as fast (40 s and 39 s).
+  target_compile_options(${_exe} PRIVATE ${ROVERHM_WARNINGS} $<$<CONFIG:Release>:-O1>
+                         $<$<BOOL:${ROVERHM_SANITIZE}>:-O0>)
   # Unity build (ROVERHM_UNITY, CMakeLists.txt): eight test files to a translation unit
   # (tests/calibration, 7 files at -O1: 35.3 CPU-s one by one, 11.6 CPU-s as one unit).
   roverhm_unity(${_exe})

@@ -13,9 +13,9 @@
 # thousands of times; at -O1 with the sanitizers they took 215 of that half's 275 CPU-s). The
 # tuner and the scorer still run under the sanitizers in calibration/'s other tests.
 #
-# Measured on this 2-core machine from a fresh clone, packages installed, no ccache (2026-12-20):
-# build 310 s, ctest 91 s, smoke runs 52 s, asan-build 333 s, asan-ctest 153 s: 948 s; with the
-# filter the asan-ctest phase, measured again on its own, takes 33 s: 828 s (README "Two commands").
+# Measured on this 2-core machine from a fresh clone, packages installed, no ccache (2026-12-20,
+# commit 0b3ca83): build 296 s, ctest 106 s, smoke runs 51 s, asan-build 277 s, asan-ctest 41 s:
+# 779 s in all (README "Two commands"); the machine is noisy, the same phases varied by 10 %.
 #
 # Every phase prints its wall time ("== phase NAME: N s"), so a CI log shows where the time goes.
 # CI runs this on a fresh clone of a 2-core machine without ccache. Both builds compile every

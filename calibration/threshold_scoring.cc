@@ -15,7 +15,6 @@ namespace roverhm {
 
 namespace {
 
-
 // Threshold replays, one per family, rebuilt only when the family's parameters, the initial
 // state or the sample period change: one per candidate, never per run (building one allocates
 // its ZOH matrices). ForEachTest keeps one per thread, so that consecutive runs of a Score reuse

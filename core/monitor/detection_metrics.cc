@@ -12,7 +12,6 @@ namespace roverhm {
 
 namespace {
 
-
 void CheckSeries(const std::vector<double>& t, size_t n, const char* what) {
   if (t.size() != n) {
     std::ostringstream os;

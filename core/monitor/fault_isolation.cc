@@ -61,26 +61,43 @@ void Accumulate(const IsolationTraces& tr, size_t k, Evidence& ev) {
   }
 }
 
-// The decision of row `row` read on channel c (its signed peak is the evidence).
-IsolationDecision Located(const char* fault, int wheel, int side, int row, int c, const ChannelEvidence& e,
-                          const char* why) {
+// The table's answer at one sample, and what its evidence text is made of (the deciding
+// channel, its evidence, the row's reason). It becomes an IsolationDecision, text and all, only
+// when it is recorded (Recorded): the revision scan asks the table at every sample.
+struct Answer {
+  const char* fault = "none";
+  int wheel = -1, side = -1, row = 0, channel = 0;
+  ChannelEvidence e;
+  const char* why = "";
+  double strength() const { return std::abs(e.z); }
+  bool Same(const IsolationDecision& d) const { return d.fault == fault && d.wheel == wheel && d.side == side; }
+};
+
+// The answer of row `row` read on channel c (its signed peak is the evidence).
+Answer Located(const char* fault, int wheel, int side, int row, int c, const ChannelEvidence& e, const char* why) {
+  return Answer{fault, wheel, side, row, c, e, why};
+}
+
+// The answer as a decision made at decided_s.
+IsolationDecision Recorded(const Answer& a, double decided_s) {
   IsolationDecision d;
-  d.fault = fault;
-  d.wheel = wheel;
-  d.side = side;
-  d.time_s = e.first_alarm_s;
-  d.row = row;
-  d.strength = std::abs(e.z);
-  const char* unit = UnitOf(ChannelAt(c).family);
+  d.fault = a.fault;
+  d.wheel = a.wheel;
+  d.side = a.side;
+  d.time_s = a.e.first_alarm_s;
+  d.decided_s = decided_s;
+  d.row = a.row;
+  d.strength = a.strength();
+  const char* unit = UnitOf(ChannelAt(a.channel).family);
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%s z = %.3g (R = %.3g %s, U = %.3g %s)%s%s", ChannelName(c).c_str(), e.z,
-                e.residual, unit, e.expected, unit, *why ? ": " : "", why);
+  std::snprintf(buf, sizeof buf, "%s z = %.3g (R = %.3g %s, U = %.3g %s)%s%s", ChannelName(a.channel).c_str(),
+                a.e.z, a.e.residual, unit, a.e.expected, unit, *a.why ? ": " : "", a.why);
   d.evidence = buf;
   return d;
 }
 
 // The signature table (header) over the evidence accumulated so far.
-IsolationDecision Decide(const IsolationTraces& tr, const Evidence& ev, const IsolationParams& p) {
+Answer Decide(const IsolationTraces& tr, const Evidence& ev, const IsolationParams& p) {
   using F = ResidualFamily;
   auto at = [&](F f, int i) -> const ChannelEvidence& { return ev[ChannelIndex(f, i)]; };
 
@@ -150,10 +167,6 @@ IsolationDecision Decide(const IsolationTraces& tr, const Evidence& ev, const Is
   return Located("motor-degradation|friction", -1, -1, 6, vc, ev[vc], "velocity only");
 }
 
-bool SameAnswer(const IsolationDecision& a, const IsolationDecision& b) {
-  return a.fault == b.fault && a.wheel == b.wheel && a.side == b.side;
-}
-
 }  // namespace
 
 const IsolationDecision& IsolationResult::First() const {
@@ -201,21 +214,18 @@ IsolationResult IsolateFault(const IsolationTraces& tr, const IsolationParams& p
     Accumulate(tr, k, ev);
     last_s = tr.t_s[k];
   }
-  IsolationDecision first = Decide(tr, ev, p);
-  first.decided_s = k < n ? t_end : last_s;
-  result.decisions.push_back(first);
+  result.decisions.push_back(Recorded(Decide(tr, ev, p), k < n ? t_end : last_s));
 
-  // Revisions over the growing window (header: rules (a) and (b)).
+  // Revisions over the growing window (header: "revisions").
   for (; k < n; ++k) {
     if (!tr.active[k]) continue;
     Accumulate(tr, k, ev);
     const IsolationDecision& current = result.decisions.back();
-    IsolationDecision next = Decide(tr, ev, p);
-    if (SameAnswer(next, current)) continue;
+    const Answer next = Decide(tr, ev, p);
+    if (next.Same(current)) continue;
     // A row at least as specific, on a peak ρ times as strong (header: "revisions").
-    if (next.row > current.row || next.strength < p.revision_ratio * current.strength) continue;
-    next.decided_s = tr.t_s[k];
-    result.decisions.push_back(next);
+    if (next.row > current.row || next.strength() < p.revision_ratio * current.strength) continue;
+    result.decisions.push_back(Recorded(next, tr.t_s[k]));
   }
   return result;
 }

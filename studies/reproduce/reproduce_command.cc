@@ -92,7 +92,6 @@ std::vector<double> Scaled(std::vector<double> v, double k) {
 // clipped excursions are marked (studies/plot/gnuplot.h), so the thresholds stay readable.
 constexpr double kClipRatio = 8.0;
 
-
 // Vertical lines at the fault onset and at the first alarm of each threshold kind (a note in
 // the key when a kind never alarms).
 void MarkOnsetAndAlarms(const Case& c, const ResidualDetection& d, plot::Panel& p) {

@@ -11,7 +11,6 @@ namespace roverhm {
 
 namespace {
 
-
 std::string Pad(std::string s, size_t width) {
   // Column widths count code points, not bytes ("—" is three bytes).
   size_t chars = 0;
